@@ -1,0 +1,2 @@
+choreo_library(choreo_core)
+target_link_libraries(choreo_core ${CHOREO_LIBRARY_SCOPE} Eigen3::Eigen TBB::tbb PkgConfig::FFTW3F)

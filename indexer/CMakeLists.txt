@@ -1,0 +1,2 @@
+choreo_library(choreo_indexer)
+target_link_libraries(choreo_indexer ${CHOREO_LIBRARY_SCOPE} choreo_core choreo_storage)

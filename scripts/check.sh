@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The test command (README.md, and .ci/run through it): a warnings-as-errors release build with
+# every test, then an AddressSanitizer + UndefinedBehaviorSanitizer build with every test again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=$(nproc)
+
+echo "== release build (warnings are errors) =="
+cmake -S . -B build-check -DCMAKE_BUILD_TYPE=Release -DCHOREO_WERROR=ON
+cmake --build build-check -j "$jobs"
+ctest --test-dir build-check --output-on-failure -j "$jobs"
+
+echo "== ASan + UBSan build =="
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCHOREO_WERROR=ON -DCHOREO_SANITIZE=ON \
+  -DCHOREO_BUILD_BENCH=OFF
+cmake --build build-asan -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build-asan --output-on-failure -j "$jobs"
+
+echo "== all tests passed in both builds =="

@@ -1,0 +1,92 @@
+// The dance database `choreo index` builds and `choreo generate` reads (DESIGN.md section 5):
+// a folder with HDF5 shards (shard-00000.h5, ...) and a manifest written last.
+//
+// Contract between indexer/ (writes it) and search/ (reads it). The reader loads the index
+// eagerly (codebook, music PDFs, tracks, segments with their boundary poses: small) and the
+// per-frame motion of a track lazily, from its shard, when the search needs it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/motion/motion.h"
+
+namespace choreo::storage {
+
+inline constexpr int kDatabaseSchemaVersion = 1;
+
+// z-score -> PCA -> k-means codebook over the 34 music features.
+struct Codebook {
+  int feature_dim = 34;
+  int pca_dim = 16;
+  int clusters = 32;
+  std::vector<float> feature_mean;   // feature_dim
+  std::vector<float> feature_scale;  // feature_dim: 1 / standard deviation (0 for constant)
+  std::vector<float> components;     // pca_dim x feature_dim, rows are principal axes
+  std::vector<float> centroids;      // clusters x pca_dim
+};
+
+struct MusicRecord {
+  std::string id;            // e.g. "mBR0", or the file stem for manifest corpora
+  std::string genre;         // may be empty
+  std::vector<float> pdf;    // clusters: label PDF of the whole piece, smoothed (no zero bin)
+  std::vector<int> tracks;   // indices into DatabaseIndex::tracks
+};
+
+struct TrackRecord {
+  std::string name;          // sequence name, e.g. gBR_sBM_cAll_d04_mBR0_ch01
+  int music = -1;            // index into DatabaseIndex::music
+  int shard = -1;            // which shard holds its frames
+  int frame_count = 0;       // after trimming motion and music to the shorter
+  int first_segment = 0;     // its segments are [first_segment, first_segment + segment_count)
+  int segment_count = 0;
+  std::vector<int> beat_frames;
+};
+
+// A beat-to-beat piece of a track: frames [first_frame, last_frame] (track-local, inclusive).
+// Consecutive segments of a track share a frame: one's last_frame is the next one's first_frame.
+struct SegmentRecord {
+  int track = -1;
+  int first_frame = 0;
+  int last_frame = 0;
+};
+
+struct DatabaseIndex {
+  std::string folder;
+  nlohmann::json settings;   // every setting the build used (fps, clusters, pca, seed, ...)
+  Codebook codebook;
+  std::vector<MusicRecord> music;
+  std::vector<TrackRecord> tracks;
+  std::vector<SegmentRecord> segments;
+  std::vector<float> segment_histograms;  // segments x clusters: label counts of each segment
+  // FK joint positions (24 x 3, metres, y up) of each segment's first and last frame:
+  // segments x 72 each. What the pose-alignment kernel needs without loading frames.
+  std::vector<float> segment_first_joints;
+  std::vector<float> segment_last_joints;
+
+  int clusters() const { return codebook.clusters; }
+  const float* SegmentHistogram(int s) const {
+    return segment_histograms.data() + std::size_t(s) * codebook.clusters;
+  }
+  const float* SegmentFirstJoints(int s) const { return segment_first_joints.data() + std::size_t(s) * 72; }
+  const float* SegmentLastJoints(int s) const { return segment_last_joints.data() + std::size_t(s) * 72; }
+};
+
+// The per-frame data of one track.
+struct TrackFrames {
+  motion::Motion motion;              // root positions + 24 local rotations, at settings fps
+  std::vector<float> joints;          // frame_count x 24 x 3, FK positions
+  std::vector<std::uint16_t> labels;  // frame_count codebook labels
+};
+
+// Opens a database folder: reads and checks the manifest (schema version, checksums of every
+// shard) and loads the index. Errors (kNotFound, kFormat, kSchemaMismatch) name the file.
+DatabaseIndex ReadDatabaseIndex(const std::string& folder);
+// Loads one track's frames from its shard.
+TrackFrames ReadTrackFrames(const DatabaseIndex& index, int track);
+
+}  // namespace choreo::storage

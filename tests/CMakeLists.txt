@@ -1,0 +1,30 @@
+# One GoogleTest executable per folder of tests/, one test file per unit inside it.
+include(GoogleTest)
+
+file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(choreo_test_support STATIC ${support_sources})
+target_include_directories(choreo_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(choreo_test_support PUBLIC choreo_options choreo_core choreo_storage GTest::gtest)
+target_compile_definitions(choreo_test_support PRIVATE
+  CHOREO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CHOREO_BINARY_PATH="$<TARGET_FILE:choreo>"
+  CHOREO_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
+
+function(choreo_test_suite folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target choreo_${folder}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE choreo_test_support choreo_core choreo_storage
+                                          choreo_indexer choreo_search GTest::gtest_main GTest::gmock
+                                          nlohmann_json::nlohmann_json)
+  add_dependencies(${target} choreo)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 DISCOVERY_MODE PRE_TEST
+                       PROPERTIES TIMEOUT 900)
+endfunction()
+
+foreach(folder core storage indexer search cli)
+  choreo_test_suite(${folder})
+endforeach()

@@ -1,0 +1,37 @@
+// Helpers shared by the test suites: where ../shared is, scratch folders, running the binary.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+namespace choreo::testing {
+
+// ../shared beside the repository root, or $CHOREO_SHARED; empty if neither exists.
+std::string SharedDir();
+// The repository root.
+std::string SourceDir();
+// A fresh empty folder for one test, under the build tree: build/test-tmp/<suite>.<test>.
+std::string ScratchDir();
+// Path of the built `choreo` executable.
+std::string ChoreoBinary();
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+// Runs `choreo args...` and captures its exit code and output.
+RunResult RunChoreo(const std::vector<std::string>& args);
+// Runs a shell command line (through /bin/sh) and captures its exit code and output.
+RunResult RunShell(const std::string& command_line);
+
+}  // namespace choreo::testing
+
+// Skips the current test, saying why, when ../shared is not available.
+#define CHOREO_REQUIRE_SHARED()                                                        \
+  do {                                                                                 \
+    if (::choreo::testing::SharedDir().empty())                                        \
+      GTEST_SKIP() << "../shared not found (set CHOREO_SHARED to the shared folder)"; \
+  } while (0)

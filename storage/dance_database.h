@@ -14,21 +14,11 @@
 #include <nlohmann/json.hpp>
 
 #include "core/motion/motion.h"
+#include "core/stats/codebook.h"
 
 namespace choreo::storage {
 
 inline constexpr int kDatabaseSchemaVersion = 1;
-
-// z-score -> PCA -> k-means codebook over the 34 music features.
-struct Codebook {
-  int feature_dim = 34;
-  int pca_dim = 16;
-  int clusters = 32;
-  std::vector<float> feature_mean;   // feature_dim
-  std::vector<float> feature_scale;  // feature_dim: 1 / standard deviation (0 for constant)
-  std::vector<float> components;     // pca_dim x feature_dim, rows are principal axes
-  std::vector<float> centroids;      // clusters x pca_dim
-};
 
 struct MusicRecord {
   std::string id;            // e.g. "mBR0", or the file stem for manifest corpora
@@ -58,7 +48,7 @@ struct SegmentRecord {
 struct DatabaseIndex {
   std::string folder;
   nlohmann::json settings;   // every setting the build used (fps, clusters, pca, seed, ...)
-  Codebook codebook;
+  stats::Codebook codebook;
   std::vector<MusicRecord> music;
   std::vector<TrackRecord> tracks;
   std::vector<SegmentRecord> segments;

@@ -17,6 +17,7 @@
 #include "core/motion/forward_kinematics.h"
 #include "storage/base64.h"
 #include "storage/file_util.h"
+#include "storage/joint_side.h"
 #include "storage/preview_assets.h"
 
 namespace choreo::storage {
@@ -75,21 +76,9 @@ double FloorHeight(const motion::JointPositions& joints) {
   return lowest[k] - 0.03;
 }
 
-int Side(int joint) {
-  using namespace motion;
-  switch (joint) {
-    case kLeftHip: case kLeftKnee: case kLeftAnkle: case kLeftToes: case kLeftInnerShoulder:
-    case kLeftShoulder: case kLeftElbow: case kLeftWrist: case kLeftHand:
-      return 1;
-    case kRightHip: case kRightKnee: case kRightAnkle: case kRightToes: case kRightInnerShoulder:
-    case kRightShoulder: case kRightElbow: case kRightWrist: case kRightHand:
-      return -1;
-    default:
-      return 0;
-  }
+double Round(double v, double unit) {
+  return std::round(v / unit) * unit;
 }
-
-double Round(double v, double unit) { return std::round(v / unit) * unit; }
 
 // JSON inside <script>: "<" only occurs in strings, where \u003c keeps "</script>" out.
 std::string ScriptSafeJson(const json& value) {
@@ -97,8 +86,10 @@ std::string ScriptSafeJson(const json& value) {
   std::string out;
   out.reserve(text.size());
   for (char c : text) {
-    if (c == '<') out += "\\u003c";
-    else out += c;
+    if (c == '<')
+      out += "\\u003c";
+    else
+      out += c;
   }
   return out;
 }
@@ -162,7 +153,7 @@ std::string BuildPreviewHtml(const motion::Motion& motion, const PreviewContent&
   for (int j = 0; j < motion::kJointCount; ++j) {
     names.push_back(std::string(motion::JointNames()[j]));
     parents.push_back(motion::JointParents()[j]);
-    sides.push_back(Side(j));
+    sides.push_back(JointSide(j));
   }
   meta["names"] = names;
   meta["parents"] = parents;
@@ -218,8 +209,8 @@ PreviewSummary WritePreview(const std::string& path, const motion::Motion& motio
                             const PreviewOptions& options) {
   motion.Validate(options.motion_name);
   PreviewContent content;
-  content.title = options.title.empty() ? std::filesystem::path(path).stem().string()
-                                        : options.title;
+  content.title =
+      options.title.empty() ? std::filesystem::path(path).stem().string() : options.title;
   if (!options.song_path.empty()) {
     content.song = LoadPreviewSong(options.song_path, options.song_as_is);
   }
@@ -263,8 +254,8 @@ PreviewSummary WritePreview(const std::string& path, const motion::Motion& motio
   PreviewSummary summary;
   summary.html_bytes = html.size();
   summary.frames = motion.FrameCount();
-  summary.motion_bytes = (std::size_t(summary.frames) * (12 + (motion::kJointCount - 1) * 6) + 2) /
-                         3 * 4;
+  summary.motion_bytes =
+      (std::size_t(summary.frames) * (12 + (motion::kJointCount - 1) * 6) + 2) / 3 * 4;
   summary.song_bytes = content.song ? (content.song->bytes.size() + 2) / 3 * 4 : 0;
   summary.beats = static_cast<int>(content.beat_seconds.size());
   summary.segments = static_cast<int>(content.segments.size());

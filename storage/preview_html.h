@@ -22,12 +22,12 @@ namespace choreo::storage {
 struct PreviewSegment {
   int start_frame = 0;  // output frames of the dance, [start_frame, end_frame]
   int end_frame = 0;
-  std::string track;    // source track name
+  std::string track;            // source track name
   int source_first_frame = -1;  // -1 when the file does not say
   int source_last_frame = -1;
-  double stretch = 0.0;         // output length / source length; 0 when not given
-  bool transition = false;      // a blended transition leads into this segment
-  bool seam = false;            // not the continuation of the previous segment in its source
+  double stretch = 0.0;     // output length / source length; 0 when not given
+  bool transition = false;  // a blended transition leads into this segment
+  bool seam = false;        // not the continuation of the previous segment in its source
 };
 
 struct PreviewProvenance {
@@ -69,10 +69,10 @@ std::string BuildPreviewHtml(const motion::Motion& motion, const PreviewContent&
                              const std::string& motion_name = "motion");
 
 struct PreviewOptions {
-  std::string song_path;        // empty: a silent preview
-  std::string provenance_path;  // empty: none (unless provenance_text is set)
-  std::string provenance_text;  // provenance JSON already in memory; wins over the path
-  std::string title;            // default: the output file's stem
+  std::string song_path;               // empty: a silent preview
+  std::string provenance_path;         // empty: none (unless provenance_text is set)
+  std::string provenance_text;         // provenance JSON already in memory; wins over the path
+  std::string title;                   // default: the output file's stem
   std::string motion_name = "motion";  // names the motion in error messages (usually its file)
   // Beats to mark, in seconds. Unset: analysed from the song (storage::AnalyzeAudioFile), else
   // the provenance's beats or segment starts.

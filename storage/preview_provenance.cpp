@@ -81,7 +81,8 @@ PreviewProvenance ParsePreviewProvenance(const std::string& json_text, double mo
     }
     if (item.contains("transition")) {
       const json& t = item.at("transition");
-      s.transition = t.is_boolean() ? t.get<bool>() : (t.is_number() ? t.get<double>() != 0 : false);
+      s.transition =
+          t.is_boolean() ? t.get<bool>() : (t.is_number() ? t.get<double>() != 0 : false);
     }
     Require(s.start_frame >= 0, ErrorKind::kFormat, where + ".start_frame is negative");
     out.segments.push_back(std::move(s));

@@ -27,7 +27,9 @@ struct MemoryFile {
   sf_count_t position = 0;
 };
 
-sf_count_t MemoryLength(void* user) { return sf_count_t(static_cast<MemoryFile*>(user)->data.size()); }
+sf_count_t MemoryLength(void* user) {
+  return sf_count_t(static_cast<MemoryFile*>(user)->data.size());
+}
 
 sf_count_t MemorySeek(sf_count_t offset, int whence, void* user) {
   auto* file = static_cast<MemoryFile*>(user);
@@ -58,7 +60,9 @@ sf_count_t MemoryWrite(const void* in, sf_count_t count, void* user) {
   return count;
 }
 
-sf_count_t MemoryTell(void* user) { return static_cast<MemoryFile*>(user)->position; }
+sf_count_t MemoryTell(void* user) {
+  return static_cast<MemoryFile*>(user)->position;
+}
 
 // libsndfile gives each Ogg stream a random serial number; a fixed one (and each page's CRC
 // recomputed) makes the same song give the same bytes, so previews are reproducible.
@@ -171,12 +175,12 @@ PreviewSong LoadPreviewSong(const std::string& path, bool as_is) {
   song.name = fs::path(path).filename().string();
   const std::string ext = LowerExtension(path);
   static const std::pair<const char*, const char*> kEmbedded[] = {
-      {"mp3", "audio/mpeg"}, {"ogg", "audio/ogg"}, {"oga", "audio/ogg"},
+      {"mp3", "audio/mpeg"}, {"ogg", "audio/ogg"},   {"oga", "audio/ogg"},
       {"opus", "audio/ogg"}, {"flac", "audio/flac"}, {"wav", "audio/wav"},
-      {"m4a", "audio/mp4"}, {"aac", "audio/aac"},   {"webm", "audio/webm"},
+      {"m4a", "audio/mp4"},  {"aac", "audio/aac"},   {"webm", "audio/webm"},
   };
-  const bool compressed = ext == "mp3" || ext == "ogg" || ext == "oga" || ext == "opus" ||
-                          ext == "flac";
+  const bool compressed =
+      ext == "mp3" || ext == "ogg" || ext == "oga" || ext == "opus" || ext == "flac";
   if (compressed || as_is) {
     song.mime = "application/octet-stream";
     for (const auto& [e, mime] : kEmbedded) {

@@ -190,7 +190,7 @@
 
   // ---------------------------------------------------------------- camera
   const canvas = $('view');
-  const ctx = canvas.getContext('2d');
+  const ctx = canvas.getContext('2d', {alpha: false});  // opaque: cheaper to composite
   const kFov = 40 * Math.PI / 180;
   const camera = {yaw: 0, pitch: 0.28, dist: 4.2, tx: 0, ty: 0, tz: 0};
   let followOn = true;
@@ -409,24 +409,27 @@
       ctx.closePath();
       ctx.fill();
     }
-    // Grid lines, fading with distance from the dancer.
+    // Grid lines, fading with distance from the dancer: one stroke per ring of lines at the
+    // same distance (+i and -i on both axes).
     ctx.lineWidth = 1;
     const lines = Math.round(kFloorHalf / kTile);
-    for (let i = -lines; i <= lines; ++i) {
-      const alpha = 0.55 * (1 - Math.abs(i) / (lines + 1));
+    for (let ring = 0; ring <= lines; ++ring) {
+      const alpha = 0.55 * (1 - ring / (lines + 1));
       ctx.strokeStyle = 'rgba(110,124,150,' + alpha.toFixed(3) + ')';
       ctx.beginPath();
-      for (let axis = 0; axis < 2; ++axis) {
-        if (axis === 0) {
-          toCamera(gx + i * kTile, floorY, gz - kFloorHalf, tmpA);
-          toCamera(gx + i * kTile, floorY, gz + kFloorHalf, tmpB);
-        } else {
-          toCamera(gx - kFloorHalf, floorY, gz + i * kTile, tmpA);
-          toCamera(gx + kFloorHalf, floorY, gz + i * kTile, tmpB);
-        }
-        if (clipSegment(tmpA, tmpB)) {
-          ctx.moveTo(screenX(clipA), screenY(clipA));
-          ctx.lineTo(screenX(clipB), screenY(clipB));
+      for (const i of ring === 0 ? [0] : [-ring, ring]) {
+        for (let axis = 0; axis < 2; ++axis) {
+          if (axis === 0) {
+            toCamera(gx + i * kTile, floorY, gz - kFloorHalf, tmpA);
+            toCamera(gx + i * kTile, floorY, gz + kFloorHalf, tmpB);
+          } else {
+            toCamera(gx - kFloorHalf, floorY, gz + i * kTile, tmpA);
+            toCamera(gx + kFloorHalf, floorY, gz + i * kTile, tmpB);
+          }
+          if (clipSegment(tmpA, tmpB)) {
+            ctx.moveTo(screenX(clipA), screenY(clipA));
+            ctx.lineTo(screenX(clipB), screenY(clipB));
+          }
         }
       }
       ctx.stroke();
@@ -741,7 +744,8 @@
 
   // ---------------------------------------------------------------- bench
   // ?bench=SECONDS: plays from the start for that long counting the frames the browser presents,
-  // then renders 200 random seeks to time the renderer alone; reports JSON in #bench and the title.
+  // then renders 200 seeks spread over the dance to time drawing and raster alone; reports JSON in
+  // #bench and the title.
   function runBench(seconds) {
     setSpeed(1);
     seek(0);
@@ -755,10 +759,12 @@
       frameListeners.splice(frameListeners.indexOf(listener), 1);
       pause();
       const playedTo = time;
+      // Reading a pixel back makes the canvas rasterise now, so this times drawing and raster.
       const seekMs = [];
       for (let i = 0; i < 200; ++i) {
         const t0 = performance.now();
         seek(duration * ((i * 0.618034) % 1));
+        ctx.getImageData(0, 0, 1, 1);
         seekMs.push(performance.now() - t0);
       }
       seekMs.sort((a, b) => a - b);
@@ -807,6 +813,9 @@
     seek: seek, play: play, pause: pause, setSpeed: setSpeed,
     state: () => ({time: time, frame: poseAt(time), playing: playing, speed: speed,
                    duration: duration, song: hasSong(), segment: shownSegment,
+                   song_time: hasSong() ? audio.currentTime : null,
+                   song_paused: hasSong() ? audio.paused : null,
+                   song_ready_state: audio.readyState,
                    camera: Object.assign({}, camera)}),
   };
 

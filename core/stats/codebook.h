@@ -11,10 +11,10 @@
 namespace choreo::stats {
 
 struct CodebookSettings {
-  int pca_dim = 16;          // D, 1..feature_dim
-  int clusters = 32;         // K, 2..65535
-  std::uint64_t seed = 0;    // k-means++ seeding
-  int max_iterations = 100;  // Lloyd iterations at most
+  int pca_dim = 16;              // D, 1..feature_dim
+  int clusters = 32;             // K, 2..65535
+  std::uint64_t seed = 0;        // k-means++ seeding
+  int max_iterations = 100;      // Lloyd iterations at most
   std::size_t sample_limit = 0;  // fit on at most this many frames (a seeded sample); 0 = all
 };
 
@@ -31,10 +31,18 @@ struct Codebook {
   void Validate() const;
 };
 
+// What a fit did, for summaries and logs.
+struct CodebookFitReport {
+  std::size_t frames_used = 0;  // all frames, or the sample size
+  int iterations = 0;           // Lloyd iterations run
+  bool converged = false;       // the last iteration changed no label
+  double inertia = 0.0;         // k-means sum of squared distances, in PCA space
+};
+
 // Fits the codebook on `count` frames of `feature_dim` values (frame-major). Deterministic for a
 // seed at any thread count.
 Codebook FitCodebook(const float* frames, std::size_t count, int feature_dim,
-                     const CodebookSettings& settings);
+                     const CodebookSettings& settings, CodebookFitReport* report = nullptr);
 
 // Nearest-centroid label of each frame (frame-major input of codebook.feature_dim values).
 void LabelFrames(const Codebook& codebook, const float* frames, std::size_t count,

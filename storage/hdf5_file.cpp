@@ -52,6 +52,7 @@ hid_t NativeType() {
   else if constexpr (std::is_same_v<T, std::int32_t>) return H5T_NATIVE_INT32;
   else if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
   else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_NATIVE_UINT8;
+  else if constexpr (std::is_same_v<T, std::uint16_t>) return H5T_NATIVE_UINT16;
   else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_NATIVE_UINT32;
   else if constexpr (std::is_same_v<T, std::uint64_t>) return H5T_NATIVE_UINT64;
   else static_assert(sizeof(T) == 0, "unsupported HDF5 element type");
@@ -423,6 +424,7 @@ CHOREO_H5_INSTANTIATE(double)
 CHOREO_H5_INSTANTIATE(std::int32_t)
 CHOREO_H5_INSTANTIATE(std::int64_t)
 CHOREO_H5_INSTANTIATE(std::uint8_t)
+CHOREO_H5_INSTANTIATE(std::uint16_t)
 CHOREO_H5_INSTANTIATE(std::uint32_t)
 CHOREO_H5_INSTANTIATE(std::uint64_t)
 #undef CHOREO_H5_INSTANTIATE

@@ -42,7 +42,7 @@ class H5File {
   std::vector<std::string> Children(const std::string& group = "/") const;
   void CreateGroup(const std::string& group);
 
-  // Datasets. T is float, double, int32_t, int64_t, uint8_t, uint32_t or uint64_t.
+  // Datasets. T is float, double, int32_t, int64_t, uint8_t, uint16_t, uint32_t or uint64_t.
   // `dims` are the dataset's dimensions (row-major); their product must equal the element count.
   template <typename T>
   void Write(const std::string& name, const T* data, const Dims& dims,

@@ -1,2 +1,3 @@
 choreo_library(choreo_core)
-target_link_libraries(choreo_core ${CHOREO_LIBRARY_SCOPE} Eigen3::Eigen TBB::tbb PkgConfig::FFTW3F)
+target_link_libraries(choreo_core ${CHOREO_LIBRARY_SCOPE} Eigen3::Eigen TBB::tbb PkgConfig::FFTW3F
+                                         PkgConfig::SOXR)  # soxr: the CQT's octave halving

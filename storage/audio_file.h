@@ -13,6 +13,7 @@ struct DecodedAudio {
   double sample_rate = 0.0;      // of `samples`
   double source_sample_rate = 0.0;
   int source_channels = 0;
+  std::size_t source_frames = 0;  // sample frames decoded from the file
   std::vector<float> samples;    // mono
 };
 

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
 
 #include "core/audio/music_features.h"
 
@@ -11,10 +14,43 @@ namespace choreo::audio {
 struct AnalysisSettings {
   double fps = 60.0;         // 60 (30720 Hz) or 30 (15360 Hz); hop is always 512 samples
   double start_bpm = 120.0;  // the tempo prior's centre for beat tracking (librosa's default)
+  std::string source_name;   // names the input in warnings (e.g. the file); may be empty
 };
 
 // Sample rate analysis runs at: fps * 512.
-inline double AnalysisSampleRate(double fps) { return fps * 512.0; }
+inline double AnalysisSampleRate(double fps) {
+  return fps * 512.0;
+}
+
+inline constexpr int kHopLength = 512;
+inline constexpr int kMelBands = 128;
+
+// Every librosa output of ../shared/refs/librosa/*.h5 (what `choreo analyze` writes). Matrices are
+// row-major (n_features, frame_count), as librosa lays them out.
+struct AnalysisResult {
+  double sample_rate = 0.0;
+  std::size_t sample_count = 0;
+  int frame_count = 0;                      // T = 1 + sample_count / 512
+  std::vector<float> melspec_db;            // (128, T); empty unless keep_melspec
+  std::vector<float> mfcc;                  // (20, T)
+  std::vector<float> onset_env;             // (T,)
+  std::vector<std::int64_t> onset_peaks;    // frame indices, ascending
+  std::vector<float> chroma_cens;           // (12, T)
+  double estimated_tuning = 0.0;            // fractions of a CQT bin (1/36 octave)
+  double tempo_bpm = 0.0;                   // feature.tempo(env, start_bpm) (120 for silence)
+  std::vector<std::int64_t> beats;          // beat_track(env, start_bpm = tempo_bpm)
+  double beats_tempo_bpm = 0.0;             // the tempo that beat_track returned with it
+  std::vector<std::int64_t> beats_default;  // beat_track(env, start_bpm = settings.start_bpm)
+  double beats_default_tempo_bpm = 0.0;     // 0 for silence
+};
+
+// The whole chain. Errors: Error(kInvalidInput) for no samples, NaN/Inf samples or settings out
+// of range. Silence gives empty beat lists and a warning.
+AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSettings& settings,
+                       bool keep_melspec = false);
+
+// The paper's per-frame matrix and beats from a full analysis: beat_frames = beats_default.
+MusicFeatures ToMusicFeatures(const AnalysisResult& analysis, double fps);
 
 // Features and beats of mono samples at AnalysisSampleRate(settings.fps). Silence gives an empty
 // beat list (and a warning); NaN/Inf samples are Error(kInvalidInput).

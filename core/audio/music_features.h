@@ -19,11 +19,11 @@ inline constexpr int kMusicFeatureDim = 34;
 
 struct MusicFeatures {
   double fps = 60.0;
-  double duration_seconds = 0.0;       // of the analysed samples
-  double tempo_bpm = 0.0;              // 0 when there are no beats
+  double duration_seconds = 0.0;  // of the analysed samples
+  double tempo_bpm = 0.0;         // 0 when there are no beats
   int frame_count = 0;
-  std::vector<float> frames;           // frame_count * kMusicFeatureDim, frame-major
-  std::vector<int> beat_frames;        // ascending; empty for silence
+  std::vector<float> frames;     // frame_count * kMusicFeatureDim, frame-major
+  std::vector<int> beat_frames;  // ascending; empty for silence
 
   const float* Frame(int t) const { return frames.data() + std::size_t(t) * kMusicFeatureDim; }
 };

@@ -1,0 +1,96 @@
+// choreo analyze AUDIO [-o OUT.h5] [--fps 60|30] [--start-bpm X] [--json]: librosa-compatible
+// music features and beats of one audio file (docs/audio.md).
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli/command.h"
+#include "core/audio/analysis.h"
+#include "core/error.h"
+#include "storage/analysis_file.h"
+#include "storage/audio_file.h"
+
+namespace choreo::cli {
+namespace {
+
+struct AnalyzeOptions {
+  std::string input;
+  std::string output;
+  double fps = 60.0;
+  double start_bpm = 120.0;
+  bool json = false;
+};
+
+void RunAnalyze(const AnalyzeOptions& options) {
+  Require(options.fps == 60.0 || options.fps == 30.0, ErrorKind::kUsage,
+          "--fps must be 60 or 30, got " + std::to_string(options.fps));
+  Require(options.start_bpm > 0, ErrorKind::kUsage, "--start-bpm must be positive");
+  audio::AnalysisSettings settings;
+  settings.fps = options.fps;
+  settings.start_bpm = options.start_bpm;
+  settings.source_name = options.input;
+  const storage::DecodedAudio decoded =
+      storage::LoadAudio(options.input, audio::AnalysisSampleRate(options.fps));
+  audio::AnalysisResult analysis;
+  try {
+    analysis = audio::Analyze(decoded.samples.data(), decoded.samples.size(), settings,
+                              !options.output.empty());
+  } catch (const Error& e) {
+    throw Error(e.kind(), options.input + ": " + e.what());
+  }
+  if (!options.output.empty()) {
+    storage::AnalysisSource source;
+    source.file = options.input;
+    source.sample_rate = decoded.source_sample_rate;
+    source.channels = decoded.source_channels;
+    source.frames = decoded.source_frames;
+    storage::WriteAnalysisFile(options.output, analysis, decoded.samples, source, settings);
+  }
+  const double duration = static_cast<double>(analysis.sample_count) / analysis.sample_rate;
+  const double frame_seconds = audio::kHopLength / analysis.sample_rate;
+  if (options.json) {
+    nlohmann::json out;
+    out["file"] = options.input;
+    out["duration_s"] = duration;
+    out["fps"] = options.fps;
+    out["tempo_bpm"] = analysis.beats_default_tempo_bpm;
+    nlohmann::json times = nlohmann::json::array();
+    for (std::int64_t b : analysis.beats_default) times.push_back(b * frame_seconds);
+    out["beat_times"] = times;
+    out["beat_frames"] = analysis.beats_default;
+    if (!options.output.empty()) out["output"] = options.output;
+    std::printf("%s\n", out.dump().c_str());
+  } else {
+    std::printf("%s: %.2f s, tempo %.2f BPM, %zu beats%s%s\n", options.input.c_str(), duration,
+                analysis.beats_default_tempo_bpm, analysis.beats_default.size(),
+                options.output.empty() ? "" : " -> ", options.output.c_str());
+  }
+}
+
+void SetupAnalyze(CLI::App* command) {
+  auto options = std::make_shared<AnalyzeOptions>();
+  auto common = AddCommonOptions(command);
+  command
+      ->add_option("AUDIO", options->input,
+                   "Audio file: anything libsndfile reads (WAV, FLAC, OGG/Vorbis, Opus, MP3)")
+      ->required();
+  command->add_option("-o,--output", options->output,
+                      "HDF5 file to write (librosa-compatible datasets, see docs/audio.md)");
+  command->add_option("--fps", options->fps, "Feature frame rate: 60 (30720 Hz) or 30 (15360 Hz)")
+      ->capture_default_str();
+  command
+      ->add_option("--start-bpm", options->start_bpm, "Centre of the tempo prior for beat tracking")
+      ->capture_default_str();
+  command->add_flag("--json", options->json, "Print tempo and beat times as JSON");
+  command->callback([options, common] {
+    CommandScope scope(*common);
+    RunAnalyze(*options);
+  });
+}
+
+}  // namespace
+
+CHOREO_REGISTER_COMMAND("analyze", "Music features and beats of an audio file", 10, SetupAnalyze);
+
+}  // namespace choreo::cli

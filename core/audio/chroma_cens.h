@@ -1,0 +1,25 @@
+// Chroma energy normalised statistics, as librosa.feature.chroma_cens (0.10.2, REFERENCE.md
+// section 2.12): CQT magnitudes folded to 12 pitch classes, L1-normalised, quantised to
+// {0, .25, .5, .75, 1}, smoothed over 41 frames with a Hann window, then L2-normalised.
+#pragma once
+
+#include <vector>
+
+namespace choreo::audio {
+
+struct ChromaCensSettings {
+  int n_chroma = 12;
+  int bins_per_octave = 36;  // of the CQT; a multiple of n_chroma
+  int win_len_smooth = 41;   // >= 1; the Hann window has win_len_smooth + 2 points
+};
+
+// Folds CQT rows into chroma: chroma[c, t] += rows of pitch class c, for one octave of rows
+// (first_row .. first_row + rows - 1) at a time. `chroma` is (n_chroma, frames), zeroed by
+// the caller.
+void AccumulateChroma(const float* cqt_rows, int first_row, int rows, int frames,
+                      const ChromaCensSettings& settings, float* chroma);
+
+// CENS from folded chroma (n_chroma, frames), in place.
+void ChromaToCens(float* chroma, int frames, const ChromaCensSettings& settings = {});
+
+}  // namespace choreo::audio

@@ -1,0 +1,61 @@
+// Constant-Q transform magnitudes, as librosa.cqt (0.10.2, REFERENCE.md section 2.10): octave by
+// octave from the top, each octave's 36 filters applied as a sparse FFT-domain basis to a
+// rectangular-window STFT, and the signal halved in rate (octave_halving.h) between octaves.
+// Only one octave's signal and responses are alive at a time, so memory stays ~N/2 floats.
+#pragma once
+
+#include <complex>
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace choreo::audio {
+
+inline constexpr double kC1Hz = 32.70319566257483;  // 440 * 2^(-45/12)
+
+struct CqtSettings {
+  double fmin = kC1Hz;        // lowest bin before tuning, Hz
+  int n_bins = 252;           // 1.. ; filters above 0.91 * Nyquist are rejected
+  int bins_per_octave = 36;   // >= 1
+  double filter_scale = 1.0;  // > 0
+  double sparsity = 0.01;     // [0, 1): fraction of each filter's L1 mass dropped
+  int hop = 512;              // must be divisible by 2^(octaves - 1)
+};
+
+class ConstantQ {
+ public:
+  // `tuning` in fractions of a bin (librosa estimate_tuning), shifts fmin by 2^(tuning/bpo).
+  ConstantQ(double sample_rate, double tuning, const CqtSettings& settings = {});
+  int octaves() const { return static_cast<int>(octaves_.size()); }
+  int bins() const { return settings_.n_bins; }
+  // Columns of the CQT of n samples: the fewest frames over the octaves (1 + n / hop).
+  int Frames(std::size_t n) const;
+
+  // Magnitudes octave by octave, top first: sink(first_row, rows, frames, data) with data
+  // (rows x frames) row-major, rows first_row .. first_row + rows - 1 of the (n_bins x frames) CQT.
+  using OctaveSink = std::function<void(int first_row, int rows, int frames, const float* data)>;
+  void Magnitudes(const float* samples, std::size_t n, const OctaveSink& sink) const;
+  // The whole (n_bins x frames) magnitude matrix.
+  std::vector<float> Magnitudes(const float* samples, std::size_t n) const;
+
+  double tuned_fmin() const { return fmin_; }
+
+ private:
+  struct SparseRow {
+    std::vector<int> bins;
+    std::vector<std::complex<float>> values;
+  };
+  struct Octave {
+    int first_row = 0;
+    int n_fft = 0;
+    int hop = 0;
+    std::vector<SparseRow> rows;
+    std::vector<double> inv_sqrt_length;  // 1 / sqrt(L_k) at the original rate
+  };
+  CqtSettings settings_;
+  double sample_rate_;
+  double fmin_;
+  std::vector<Octave> octaves_;
+};
+
+}  // namespace choreo::audio

@@ -1,0 +1,177 @@
+#include "storage/audio_file.h"
+
+#include <sndfile.h>
+#include <soxr.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "core/error.h"
+
+namespace choreo::storage {
+namespace {
+
+constexpr sf_count_t kChunkFrames = 1 << 16;
+
+struct SndfileCloser {
+  void operator()(SNDFILE* file) const { sf_close(file); }
+};
+
+struct SoxrDeleter {
+  void operator()(soxr_t resampler) const { soxr_delete(resampler); }
+};
+
+std::string Seconds(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3f s", seconds);
+  return text;
+}
+
+// ceil(n * target / source), exactly when both rates are whole numbers (as resample_poly's
+// output length).
+std::size_t ResampledLength(std::size_t n, double source, double target) {
+  if (source == std::floor(source) && target == std::floor(target) && source < 1e7 &&
+      target < 1e7) {
+    const auto s = static_cast<unsigned long long>(source);
+    const auto t = static_cast<unsigned long long>(target);
+    return static_cast<std::size_t>((static_cast<unsigned long long>(n) * t + s - 1) / s);
+  }
+  return static_cast<std::size_t>(std::ceil(static_cast<double>(n) * target / source));
+}
+
+class Resampler {
+ public:
+  Resampler(const std::string& path, double source, double target) {
+    const soxr_io_spec_t io = soxr_io_spec(SOXR_FLOAT32_I, SOXR_FLOAT32_I);
+    const soxr_quality_spec_t quality = soxr_quality_spec(SOXR_HQ, 0);
+    const soxr_runtime_spec_t runtime = soxr_runtime_spec(1);
+    soxr_error_t error = nullptr;
+    resampler_.reset(soxr_create(source, target, 1, &error, &io, &quality, &runtime));
+    Require(error == nullptr && resampler_ != nullptr, ErrorKind::kInternal,
+            path + ": cannot resample " + std::to_string(source) + " Hz to " +
+                std::to_string(target) + " Hz: " + (error ? error : "soxr_create failed"));
+    ratio_ = target / source;
+    path_ = path;
+  }
+
+  // Feeds `count` samples (nullptr to flush) and appends the output to `out`.
+  void Process(const float* in, std::size_t count, std::vector<float>& out) {
+    std::size_t consumed = 0;
+    for (;;) {
+      const std::size_t room =
+          static_cast<std::size_t>(std::ceil((count - consumed) * ratio_)) + 256;
+      const std::size_t before = out.size();
+      out.resize(before + room);
+      std::size_t used = 0;
+      std::size_t done = 0;
+      const soxr_error_t error =
+          soxr_process(resampler_.get(), in ? in + consumed : nullptr, in ? count - consumed : 0,
+                       &used, out.data() + before, room, &done);
+      if (error != nullptr) throw Error(ErrorKind::kInternal, path_ + ": soxr: " + error);
+      out.resize(before + done);
+      consumed += used;
+      if (in != nullptr && consumed >= count && done < room) return;
+      if (in == nullptr && done == 0) return;
+    }
+  }
+
+ private:
+  std::unique_ptr<soxr, SoxrDeleter> resampler_;
+  double ratio_ = 1.0;
+  std::string path_;
+};
+
+}  // namespace
+
+DecodedAudio LoadAudio(const std::string& path, double target_rate) {
+  std::error_code ec;
+  Require(std::filesystem::exists(path, ec), ErrorKind::kNotFound, path + ": no such file");
+  Require(!std::filesystem::is_directory(path, ec), ErrorKind::kFormat,
+          path + ": is a folder, not an audio file");
+  Require(target_rate >= 1000 && target_rate <= 768000, ErrorKind::kInvalidInput,
+          path + ": target sample rate " + std::to_string(target_rate) + " Hz is out of range");
+  SF_INFO info{};
+  std::unique_ptr<SNDFILE, SndfileCloser> file(sf_open(path.c_str(), SFM_READ, &info));
+  if (file == nullptr) {
+    throw Error(ErrorKind::kFormat,
+                path + ": cannot decode audio (" + std::string(sf_strerror(nullptr)) + ")");
+  }
+  Require(info.channels >= 1, ErrorKind::kFormat, path + ": audio has no channels");
+  Require(info.samplerate >= 1000 && info.samplerate <= 768000, ErrorKind::kFormat,
+          path + ": unsupported sample rate " + std::to_string(info.samplerate) + " Hz");
+
+  DecodedAudio decoded;
+  decoded.source_sample_rate = info.samplerate;
+  decoded.source_channels = info.channels;
+  decoded.sample_rate = target_rate;
+  const double source_rate = info.samplerate;
+  const bool resample = source_rate != target_rate;
+  const int channels = info.channels;
+  if (info.frames > 0 && info.frames < (sf_count_t{1} << 40)) {
+    decoded.samples.reserve(
+        ResampledLength(static_cast<std::size_t>(info.frames), source_rate, target_rate) + 512);
+  }
+  std::unique_ptr<Resampler> resampler;
+  if (resample) resampler = std::make_unique<Resampler>(path, source_rate, target_rate);
+
+  std::vector<float> interleaved(static_cast<std::size_t>(kChunkFrames) * channels);
+  std::vector<float> mono(static_cast<std::size_t>(kChunkFrames));
+  std::size_t total_frames = 0;
+  for (;;) {
+    const sf_count_t got = sf_readf_float(file.get(), interleaved.data(), kChunkFrames);
+    if (got <= 0) break;
+    for (sf_count_t i = 0; i < got; ++i) {
+      const float* frame = interleaved.data() + static_cast<std::size_t>(i) * channels;
+      float value;
+      if (channels == 1) {
+        value = frame[0];
+      } else {
+        double sum = 0.0;
+        for (int c = 0; c < channels; ++c) sum += frame[c];
+        value = static_cast<float>(sum / channels);
+      }
+      if (!std::isfinite(value)) {
+        throw Error(ErrorKind::kInvalidInput,
+                    path + ": sample " + std::to_string(total_frames + i) + " (at " +
+                        Seconds((total_frames + i) / source_rate) + ") is " +
+                        (std::isnan(value) ? "NaN" : "infinite"));
+      }
+      mono[static_cast<std::size_t>(i)] = value;
+    }
+    if (resampler) {
+      resampler->Process(mono.data(), static_cast<std::size_t>(got), decoded.samples);
+    } else {
+      decoded.samples.insert(decoded.samples.end(), mono.begin(), mono.begin() + got);
+    }
+    total_frames += static_cast<std::size_t>(got);
+  }
+  const int sf_status = sf_error(file.get());
+  Require(sf_status == SF_ERR_NO_ERROR, ErrorKind::kFormat,
+          path + ": decoding failed after " + std::to_string(total_frames) + " frames (" +
+              sf_error_number(sf_status) + ")");
+  Require(total_frames > 0, ErrorKind::kInvalidInput, path + ": contains no audio samples");
+  decoded.source_frames = total_frames;
+  if (resampler) {
+    resampler->Process(nullptr, 0, decoded.samples);
+    decoded.samples.resize(ResampledLength(total_frames, source_rate, target_rate), 0.0f);
+  }
+  decoded.samples.shrink_to_fit();
+  return decoded;
+}
+
+audio::MusicFeatures AnalyzeAudioFile(const std::string& path,
+                                      const audio::AnalysisSettings& settings) {
+  const DecodedAudio decoded = LoadAudio(path, audio::AnalysisSampleRate(settings.fps));
+  try {
+    audio::AnalysisSettings named = settings;
+    named.source_name = path;
+    return audio::AnalyzeSamples(decoded.samples.data(), decoded.samples.size(), named);
+  } catch (const Error& e) {
+    throw Error(e.kind(), path + ": " + e.what());
+  }
+}
+
+}  // namespace choreo::storage

@@ -7,6 +7,9 @@ if(CHOREO_WERROR)
 endif()
 # OpenMP supplies `omp simd` directives; threads come from TBB (DESIGN.md section 8).
 target_link_libraries(choreo_options INTERFACE OpenMP::OpenMP_CXX)
+# -fopenmp would also make Eigen split large matrix products over OpenMP threads: outside TBB's
+# -j limit, and with thread-count-dependent blocking (so not byte-reproducible). TBB parallelises.
+target_compile_definitions(choreo_options INTERFACE EIGEN_DONT_PARALLELIZE)
 if(CHOREO_SANITIZE)
   target_compile_options(choreo_options INTERFACE -fsanitize=address,undefined
                                                   -fno-omit-frame-pointer -fno-sanitize-recover=all)

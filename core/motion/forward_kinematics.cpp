@@ -30,8 +30,8 @@ JointPositions ForwardKinematics(const Motion& motion) {
   out.xyz.resize(std::size_t(out.frames) * kJointCount * 3);
   tbb::parallel_for(tbb::blocked_range<int>(0, out.frames, 256), [&](const auto& range) {
     for (int f = range.begin(); f < range.end(); ++f) {
-      ForwardKinematicsPose(motion.root_positions[f], &motion.local_rotations[std::size_t(f) * kJointCount],
-                            out.Frame(f));
+      ForwardKinematicsPose(motion.root_positions[f],
+                            &motion.local_rotations[std::size_t(f) * kJointCount], out.Frame(f));
     }
   });
   return out;

@@ -23,12 +23,11 @@ void Motion::Validate(const std::string& what, double unit_tolerance) const {
     for (int j = 0; j < kJointCount; ++j) {
       const Eigen::Quaterniond& q = Rotation(f, j);
       Require(q.coeffs().allFinite(), ErrorKind::kInvalidInput,
-              what + ": rotation of joint " + std::to_string(j) + " at frame " +
-                  std::to_string(f) + " is NaN or infinite");
+              what + ": rotation of joint " + std::to_string(j) + " at frame " + std::to_string(f) +
+                  " is NaN or infinite");
       Require(std::abs(q.norm() - 1.0) <= unit_tolerance, ErrorKind::kInvalidInput,
-              what + ": rotation of joint " + std::to_string(j) + " at frame " +
-                  std::to_string(f) + " is not a unit quaternion (norm " +
-                  std::to_string(q.norm()) + ")");
+              what + ": rotation of joint " + std::to_string(j) + " at frame " + std::to_string(f) +
+                  " is not a unit quaternion (norm " + std::to_string(q.norm()) + ")");
     }
   }
 }

@@ -14,7 +14,7 @@ namespace choreo::motion {
 
 struct Motion {
   double fps = 60.0;
-  std::vector<Eigen::Vector3d> root_positions;     // [frame]
+  std::vector<Eigen::Vector3d> root_positions;      // [frame]
   std::vector<Eigen::Quaterniond> local_rotations;  // [frame * kJointCount + joint]
 
   int FrameCount() const { return static_cast<int>(root_positions.size()); }

@@ -1,5 +1,6 @@
 // Rotation conversions used across choreo. Quaternions are Eigen::Quaterniond (Hamilton product,
-// active rotation of column vectors). Axis-angle vectors are SMPL's: direction = axis, norm = angle.
+// active rotation of column vectors). Axis-angle vectors are SMPL's: direction = axis, norm =
+// angle.
 #pragma once
 
 #include <Eigen/Core>

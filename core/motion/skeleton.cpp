@@ -12,9 +12,8 @@ const std::array<std::string_view, kJointCount>& JointNames() {
 }
 
 const std::array<int, kJointCount>& JointParents() {
-  static const std::array<int, kJointCount> parents = {-1, 0,  0,  0,  1,  2,  3,  4,
-                                                        5,  6,  7,  8,  9,  9,  9,  12,
-                                                        13, 14, 16, 17, 18, 19, 20, 21};
+  static const std::array<int, kJointCount> parents = {
+      -1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
   return parents;
 }
 
@@ -48,7 +47,9 @@ const std::array<Eigen::Vector3d, kJointCount>& RestOffsets() {
   return offsets;
 }
 
-double BoneLength(int joint) { return RestOffsets()[joint].norm(); }
+double BoneLength(int joint) {
+  return RestOffsets()[joint].norm();
+}
 
 int FindJoint(std::string_view name) {
   const auto& names = JointNames();

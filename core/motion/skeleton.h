@@ -12,9 +12,29 @@ namespace choreo::motion {
 inline constexpr int kJointCount = 24;
 
 enum Joint : int {
-  kRoot = 0, kLeftHip, kRightHip, kBelly, kLeftKnee, kRightKnee, kSpine, kLeftAnkle, kRightAnkle,
-  kChest, kLeftToes, kRightToes, kNeck, kLeftInnerShoulder, kRightInnerShoulder, kHead,
-  kLeftShoulder, kRightShoulder, kLeftElbow, kRightElbow, kLeftWrist, kRightWrist, kLeftHand,
+  kRoot = 0,
+  kLeftHip,
+  kRightHip,
+  kBelly,
+  kLeftKnee,
+  kRightKnee,
+  kSpine,
+  kLeftAnkle,
+  kRightAnkle,
+  kChest,
+  kLeftToes,
+  kRightToes,
+  kNeck,
+  kLeftInnerShoulder,
+  kRightInnerShoulder,
+  kHead,
+  kLeftShoulder,
+  kRightShoulder,
+  kLeftElbow,
+  kRightElbow,
+  kLeftWrist,
+  kRightWrist,
+  kLeftHand,
   kRightHand,
 };
 

@@ -1,0 +1,43 @@
+// The batched pose-distance kernel: D_pose (pose_alignment.h) from every `from` pose to every
+// `to` pose, as DESIGN.md section 4's closed form. Per pose, x and z are centred on the pose's
+// own centroid and the sums of squares are taken once; per pair only three inner products over the
+// joints remain,
+//   S1 = sum x'_a x'_b + z'_a z'_b,  S2 = sum x'_a z'_b - z'_a x'_b,  S3 = sum y_a y_b,
+//   D^2 = |a'_xz|^2 + |b'_xz|^2 - 2 sqrt(S1^2 + S2^2) + |y_a|^2 + |y_b|^2 - 2 S3,
+// which for all pairs are small float matrix products (from_count x 48 times 48 x to_count).
+// Pairs whose D^2 is small against the sums of squares (so float cancellation would dominate:
+// near-identical poses, e.g. consecutive source segments that share a frame) are recomputed
+// exactly in double with AlignPoses, so D_pose of identical poses is 0.
+//
+// Threaded with TBB over fixed blocks of rows; every output element is computed by the same code
+// path whatever the thread count, so results are byte-identical at any -j.
+#pragma once
+
+#include <vector>
+
+#include "core/motion/motion.h"
+#include "core/motion/span.h"
+
+namespace choreo::motion {
+
+inline constexpr int kPoseFloats = kJointCount * 3;  // one pose: 24 joints x xyz
+
+struct PoseDistanceJob {
+  Span<const float> from;  // from_count x 24 x 3 joint positions (metres, y up)
+  Span<const float> to;    // to_count x 24 x 3
+  Span<float> distances;   // from_count x to_count, row-major: [i * to_count + j] = D(from_i, to_j)
+
+  std::size_t FromCount() const { return from.size / kPoseFloats; }
+  std::size_t ToCount() const { return to.size / kPoseFloats; }
+  // Spans hold whole poses, the output has room for every pair, nothing aliases, values finite.
+  bool Validate() const;
+  // Fills `distances`. Throws Error(kInvalidInput) if Validate() fails.
+  void Run() const;
+};
+
+// Poses for the kernel from FK joint positions: the given frames, as floats, and (by default)
+// relative to the root joint as DESIGN.md section 4 measures them.
+std::vector<float> PosesForDistance(const JointPositions& joints, const std::vector<int>& frames,
+                                    bool root_relative = true);
+
+}  // namespace choreo::motion

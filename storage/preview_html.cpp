@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/motion/forward_kinematics.h"
+#include "storage/audio_file.h"
 #include "storage/base64.h"
 #include "storage/file_util.h"
 #include "storage/joint_side.h"
@@ -234,19 +235,26 @@ PreviewSummary WritePreview(const std::string& path, const motion::Motion& motio
     }
   }
 
+  // Beats: given, else the song's (librosa's tracker, as the search uses), else the provenance's.
   if (options.beat_seconds) {
     content.beat_seconds = *options.beat_seconds;
     content.beat_source = "given";
-  } else if (!provenance.beat_frames.empty()) {
+  } else if (!options.song_path.empty()) {
+    const audio::MusicFeatures features = AnalyzeAudioFile(options.song_path);
+    for (int b : features.beat_frames) content.beat_seconds.push_back(b / features.fps);
+    content.beat_source = "song";
+  }
+  if (content.beat_seconds.empty() && !provenance.beat_frames.empty()) {
     for (int b : provenance.beat_frames) content.beat_seconds.push_back(b / motion.fps);
     content.beat_source = "provenance";
-  } else if (!provenance.segments.empty()) {
+  } else if (content.beat_seconds.empty() && !provenance.segments.empty()) {
     for (const PreviewSegment& s : provenance.segments) {
       content.beat_seconds.push_back(s.start_frame / motion.fps);
     }
     content.beat_seconds.push_back(provenance.segments.back().end_frame / motion.fps);
     content.beat_source = "provenance";
   }
+  if (content.beat_seconds.empty()) content.beat_source.clear();
 
   const std::string html = BuildPreviewHtml(motion, content, options.motion_name);
   WriteFileAtomically(path, html);

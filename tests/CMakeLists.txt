@@ -10,21 +10,30 @@ target_compile_definitions(choreo_test_support PRIVATE
   CHOREO_BINARY_PATH="$<TARGET_FILE:choreo>"
   CHOREO_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
 
-function(choreo_test_suite folder)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
-  if(NOT sources)
-    return()
-  endif()
-  set(target choreo_${folder}_tests)
+function(choreo_test_executable target sources)
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE choreo_test_support choreo_core choreo_storage
                                           choreo_indexer choreo_search GTest::gtest_main GTest::gmock
                                           nlohmann_json::nlohmann_json)
   add_dependencies(${target} choreo)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 DISCOVERY_MODE PRE_TEST
-                       PROPERTIES TIMEOUT 900)
+                       PROPERTIES TIMEOUT 900 ${ARGN})
+endfunction()
+
+# Browser tests (<folder>/*_browser_test.cpp) measure a page's frame rate in headless Chromium:
+# they get their own executable, run alone so other tests do not compete for the cores.
+function(choreo_test_suite folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  list(FILTER sources EXCLUDE REGEX "_browser_test\\.cpp$")
+  if(sources)
+    choreo_test_executable(choreo_${folder}_tests "${sources}")
+  endif()
 endfunction()
 
 foreach(folder core storage indexer search cli)
   choreo_test_suite(${folder})
 endforeach()
+file(GLOB browser_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_browser_test.cpp)
+if(browser_sources)
+  choreo_test_executable(choreo_browser_tests "${browser_sources}" RUN_SERIAL TRUE)
+endif()

@@ -36,6 +36,7 @@ TEST(PreviewCommand, WritesThePageAndReportsItsSize) {
   EXPECT_NE(r.out.find("MB"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("240 frames"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("2 segments, 1 seams"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("beats from the song"), std::string::npos) << r.out;
   EXPECT_NE(html.find("\"mime\":\"audio/flac\""), std::string::npos);
   EXPECT_NE(html.find("\"track\":\"b\""), std::string::npos);
 }

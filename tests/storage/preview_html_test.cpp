@@ -292,6 +292,23 @@ TEST(PreviewHtml, WritePreviewEmbedsSongAndProvenanceBeats) {
   EXPECT_EQ(Meta(ReadFile(dir + "/p.html"))["beats"], json({0.5, 1.0, 1.5}));
 }
 
+TEST(PreviewHtml, BeatsComeFromTheSongsAnalysis) {
+  const std::string dir = testing::ScratchDir();
+  testing::WriteSyntheticSong(dir + "/clicks.wav", 8.0, 0.5, 0.5);  // clicks at 0.5, 1.0, ...
+  PreviewOptions options;
+  options.song_path = dir + "/clicks.wav";
+  const PreviewSummary s = WritePreview(dir + "/out.html", testing::SyntheticDance(480), options);
+  EXPECT_EQ(s.beat_source, "song");
+  const json beats = Meta(ReadFile(dir + "/out.html"))["beats"];
+  ASSERT_GE(beats.size(), 10u) << beats.dump();
+  int on_a_click = 0;
+  for (const json& b : beats) {
+    const double t = b.get<double>();
+    on_a_click += std::abs(t - 0.5 * std::round(t / 0.5)) < 0.05;
+  }
+  EXPECT_GE(on_a_click, int(beats.size()) - 1) << beats.dump();
+}
+
 TEST(PreviewHtml, SameInputGivesTheSameBytes) {
   const std::string dir = testing::ScratchDir();
   const motion::Motion m = testing::SyntheticDance(240);

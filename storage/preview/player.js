@@ -713,7 +713,9 @@
     seek(target === undefined ? time : target);
   }
   window.addEventListener('keydown', (e) => {
-    if (e.target instanceof HTMLSelectElement) return;
+    // Form controls keep their own keys (space on a focused button already clicks it).
+    if (e.target instanceof HTMLSelectElement || e.target instanceof HTMLInputElement ||
+        (e.target instanceof HTMLButtonElement && (e.key === ' ' || e.key === 'Enter'))) return;
     if (e.key === ' ') { e.preventDefault(); playing ? pause() : play(); }
     else if (e.key === 'ArrowRight') stepBeat(1);
     else if (e.key === 'ArrowLeft') stepBeat(-1);
@@ -743,9 +745,9 @@
   }
 
   // ---------------------------------------------------------------- bench
-  // ?bench=SECONDS: plays from the start for that long counting the frames the browser presents,
-  // then renders 200 seeks spread over the dance to time drawing and raster alone; reports JSON in
-  // #bench and the title.
+  // ?bench=SECONDS: a second after loading, plays from the start for that long counting the frames
+  // the browser presents, then renders 200 seeks spread over the dance to time drawing and raster
+  // alone; reports JSON in #bench and the title.
   function runBench(seconds) {
     setSpeed(1);
     seek(0);
@@ -801,7 +803,8 @@
     render();
     document.documentElement.dataset.ready = '1';
     const bench = new URLSearchParams(location.search).get('bench');
-    if (bench !== null) runBench(Number(bench) || 5);
+    // Let the page settle (garbage from decoding the data, compilation) before measuring.
+    if (bench !== null) setTimeout(() => runBench(Number(bench) || 5), 1000);
   }
 
   const legend = $('legend');

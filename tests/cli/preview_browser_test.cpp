@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -173,6 +174,39 @@ TEST(PreviewBrowser, SeeksDrawsTheMovingFigureAndPlaysWithTheSong) {
   EXPECT_NE(segment.find("gJS_sBM_cAll_d03_mJS2_ch07"), std::string::npos) << segment;
   EXPECT_NE(segment.find("source frames 500"), std::string::npos) << segment;
   EXPECT_NE(segment.find("seam"), std::string::npos) << segment;
+
+  // Orbit by dragging and zoom with the wheel, as real input events.
+  const json before = browser.Evaluate("window.choreo.state().camera");
+  const int cx = (view.x0 + view.x1) / 2, cy = (view.y0 + view.y1) / 2;
+  browser.Command("Input.dispatchMouseEvent", {{"type", "mousePressed"},
+                                               {"x", cx},
+                                               {"y", cy},
+                                               {"button", "left"},
+                                               {"buttons", 1},
+                                               {"clickCount", 1}});
+  for (int step = 1; step <= 5; ++step) {
+    browser.Command("Input.dispatchMouseEvent", {{"type", "mouseMoved"},
+                                                 {"x", cx + 20 * step},
+                                                 {"y", cy + 6 * step},
+                                                 {"button", "left"},
+                                                 {"buttons", 1}});
+  }
+  browser.Command("Input.dispatchMouseEvent", {{"type", "mouseReleased"},
+                                               {"x", cx + 100},
+                                               {"y", cy + 30},
+                                               {"button", "left"},
+                                               {"buttons", 0},
+                                               {"clickCount", 1}});
+  browser.Command("Input.dispatchMouseEvent",
+                  {{"type", "mouseWheel"}, {"x", cx}, {"y", cy}, {"deltaX", 0}, {"deltaY", 250}});
+  const json after = browser.Evaluate(
+      "new Promise(done => requestAnimationFrame(() => done(window.choreo.state().camera)))");
+  EXPECT_NEAR(after["yaw"].get<double>() - before["yaw"].get<double>(), -100 * 0.008, 0.05)
+      << "dragging 100 px to the right orbits the camera";
+  EXPECT_GT(after["pitch"].get<double>(), before["pitch"].get<double>()) << "and raises it";
+  EXPECT_NEAR(after["dist"].get<double>() / before["dist"].get<double>(), std::exp(250 * 0.0012),
+              0.02)
+      << "the wheel zooms out";
 
   // Play: the clock runs and follows the song.
   browser.Evaluate(

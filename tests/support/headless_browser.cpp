@@ -317,6 +317,10 @@ bool HeadlessBrowser::WaitFor(const std::string& expression, double timeout_seco
   }
 }
 
+json HeadlessBrowser::Command(const std::string& method, const json& params) {
+  return Call(method, params, true, 30);
+}
+
 std::string HeadlessBrowser::Screenshot() {
   const json result = Call("Page.captureScreenshot", {{"format", "png"}}, true, 60);
   return storage::Base64Decode(result.at("data").get<std::string>());

@@ -45,6 +45,8 @@ class HeadlessBrowser {
   bool WaitFor(const std::string& expression, double timeout_seconds);
   // The viewport as PNG bytes.
   std::string Screenshot();
+  // Any DevTools command to the page (e.g. Input.dispatchMouseEvent); returns its result.
+  nlohmann::json Command(const std::string& method, const nlohmann::json& params);
 
   // Console errors, uncaught exceptions and error log entries (failed loads, ...) so far.
   const std::vector<std::string>& Errors() const { return errors_; }

@@ -125,17 +125,25 @@ std::string RenderContactSheetPng(const motion::Motion& motion, const ContactShe
   out.every = every;
   for (int i = 0; i < count; ++i) out.frames.push_back(options.first_frame + i * every);
 
-  const motion::JointPositions joints = motion::ForwardKinematics(motion);
-  double floor_y = joints.Frame(out.frames[0])[1];
-  for (int f : out.frames) {
-    for (int j = 0; j < motion::kJointCount; ++j) floor_y = std::min(floor_y, joints.At(f, j).y());
+  // FK of the chosen frames only: panel i is frame i of `joints`.
+  motion::JointPositions joints;
+  joints.frames = count;
+  joints.xyz.resize(std::size_t(count) * motion::kJointCount * 3);
+  for (int i = 0; i < count; ++i) {
+    const int f = out.frames[i];
+    motion::ForwardKinematicsPose(motion.root_positions[f], &motion.Rotation(f, 0),
+                                  joints.Frame(i));
+  }
+  double floor_y = joints.Frame(0)[1];
+  for (int i = 0; i < count; ++i) {
+    for (int j = 0; j < motion::kJointCount; ++j) floor_y = std::min(floor_y, joints.At(i, j).y());
   }
   floor_y -= 0.03;
-  const View view = MakeView(joints, out.frames[0], floor_y);
+  const View view = MakeView(joints, 0, floor_y);
   std::vector<ViewPose> poses;
   double max_v = 0.5, max_u = 0.3;
-  for (int f : out.frames) {
-    poses.push_back(Project(joints, f, view));
+  for (int i = 0; i < count; ++i) {
+    poses.push_back(Project(joints, i, view));
     const ViewPose& p = poses.back();
     for (int j = 0; j < motion::kJointCount; ++j) {
       max_u = std::max(max_u, std::abs(p.u[j]));

@@ -51,9 +51,11 @@ std::string EncodeMotion(const motion::JointPositions& joints, const std::string
     for (int j = 1; j < motion::kJointCount; ++j) {
       for (int k = 0; k < 3; ++k) {
         const double offset = p[3 * j + k] - p[k];
-        Require(std::abs(offset) < kMaxOffsetMetres, ErrorKind::kInvalidInput,
-                name + ": joint " + std::to_string(j) + " at frame " + std::to_string(f) +
-                    " is more than 32 m from the root");
+        if (!(std::abs(offset) < kMaxOffsetMetres)) {  // not Require: no message per value
+          throw Error(ErrorKind::kInvalidInput, name + ": joint " + std::to_string(j) +
+                                                    " at frame " + std::to_string(f) +
+                                                    " is more than 32 m from the root");
+        }
         const auto mm = static_cast<std::int16_t>(std::lround(offset * 1000.0));
         AppendLittle(out, static_cast<std::uint16_t>(mm), 2);
       }

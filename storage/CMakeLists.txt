@@ -1,5 +1,5 @@
 choreo_library(choreo_storage)
-target_link_libraries(choreo_storage ${CHOREO_LIBRARY_SCOPE} choreo_core PkgConfig::HDF5 PkgConfig::SNDFILE PkgConfig::SOXR PkgConfig::CAIRO
+target_link_libraries(choreo_storage ${CHOREO_LIBRARY_SCOPE} choreo_core PkgConfig::HDF5 PkgConfig::SNDFILE PkgConfig::SOXR PkgConfig::CAIRO PkgConfig::FONTCONFIG
                                             nlohmann_json::nlohmann_json)
 
 # The HTML preview's page (storage/preview/*), embedded into the binary as a generated header.

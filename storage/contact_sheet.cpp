@@ -4,6 +4,7 @@
 #include "storage/contact_sheet.h"
 
 #include <cairo.h>
+#include <fontconfig/fontconfig.h>
 
 #include <algorithm>
 #include <array>
@@ -257,6 +258,11 @@ ContactSheetSummary WriteContactSheet(const std::string& path, const motion::Mot
   const std::string png = RenderContactSheetPng(motion, options, motion_name, &summary);
   WriteFileAtomically(path, png);
   return summary;
+}
+
+void ReleaseContactSheetCaches() {
+  cairo_debug_reset_static_data();
+  FcFini();
 }
 
 }  // namespace choreo::storage

@@ -37,4 +37,9 @@ ContactSheetSummary WriteContactSheet(const std::string& path, const motion::Mot
                                       const ContactSheetOptions& options,
                                       const std::string& motion_name = "motion");
 
+// Frees the process-wide font caches Cairo and fontconfig keep for the labels (they would
+// otherwise live until exit, which LeakSanitizer reports). Call once at the end of a program,
+// when no thread draws any more; drawing again afterwards is not allowed.
+void ReleaseContactSheetCaches();
+
 }  // namespace choreo::storage

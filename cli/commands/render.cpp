@@ -52,6 +52,7 @@ void SetupRender(CLI::App* command) {
     }
     const storage::ContactSheetSummary s =
         storage::WriteContactSheet(args->output, motion, sheet, args->motion);
+    storage::ReleaseContactSheetCaches();  // a one-shot command: nothing draws after this
     if (common->quiet) return;
     std::printf("wrote %s (%dx%d, %zu poses every %d frames)\n", args->output.c_str(), s.width,
                 s.height, s.frames.size(), s.every);

@@ -112,5 +112,12 @@ TEST(ContactSheet, BadInputIsAClearError) {
   EXPECT_FALSE(std::filesystem::exists(testing::ScratchDir() + "/x.png"));
 }
 
+// Cairo's and fontconfig's font caches are freed once all tests of this executable have run.
+class ReleaseCaches : public ::testing::Environment {
+ public:
+  void TearDown() override { ReleaseContactSheetCaches(); }
+};
+const auto* const kReleaseCaches = ::testing::AddGlobalTestEnvironment(new ReleaseCaches);
+
 }  // namespace
 }  // namespace choreo::storage

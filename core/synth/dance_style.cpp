@@ -1,0 +1,108 @@
+#include "core/synth/dance_style.h"
+
+namespace choreo::synth {
+namespace {
+
+Arm MakeArm(double raise, double forward, double elbow) {
+  Arm a;
+  a.raise = raise, a.forward = forward, a.elbow = elbow;
+  return a;
+}
+
+std::vector<DanceStyle> MakeStyles() {
+  std::vector<DanceStyle> s(10);
+  // break: toprock on a wide, low stance, kicks, hops; punchy.
+  s[0].genre = "gBR", s[0].stance_width = 0.34, s[0].turnout_deg = 8, s[0].drop = 0.05;
+  s[0].groove = 0.025, s[0].lean_deg = 8, s[0].arm = MakeArm(-65, 20, 45);
+  s[0].energy = 1.1, s[0].sharpness = 1.6;
+  s[0].moves = {{"toprock", 3}, {"kick", 2}, {"step_touch", 1}, {"bounce", 1},
+                {"turn", 1},    {"hop", 1},  {"punch", 1}};
+  s[0].basic_moves = {"toprock", "kick"};
+  // pop: hits and isolations, robot arms, waves; almost no bounce.
+  s[1].genre = "gPO", s[1].stance_width = 0.3, s[1].drop = 0.03, s[1].groove = 0.008;
+  s[1].arm = MakeArm(-78, 5, 20), s[1].energy = 1.0, s[1].sharpness = 2.6;
+  s[1].moves = {{"pop", 3}, {"arm_wave", 3}, {"freeze", 1}, {"step_touch", 1}, {"groove", 1}};
+  s[1].basic_moves = {"pop", "arm_wave"};
+  // lock: points, punches, knee lifts, freezes; sharp.
+  s[2].genre = "gLO", s[2].stance_width = 0.3, s[2].drop = 0.04, s[2].groove = 0.02;
+  s[2].lean_deg = 3, s[2].arm = MakeArm(-68, 15, 35), s[2].energy = 1.1, s[2].sharpness = 2.2;
+  s[2].moves = {{"point", 3},  {"punch", 2}, {"knee_lift", 1},
+                {"freeze", 1}, {"turn", 1},  {"step_touch", 1}};
+  s[2].basic_moves = {"point", "punch"};
+  // middle hip-hop: the down bounce, grooves, step touches.
+  s[3].genre = "gMH", s[3].stance_width = 0.3, s[3].turnout_deg = 5, s[3].drop = 0.05;
+  s[3].groove = 0.025, s[3].lean_deg = 8, s[3].arm = MakeArm(-72, 20, 40);
+  s[3].energy = 1.0, s[3].sharpness = 1.2;
+  s[3].moves = {{"bounce", 3},    {"groove", 2}, {"step_touch", 2},
+                {"knee_lift", 1}, {"punch", 1},  {"turn", 0.5}};
+  s[3].basic_moves = {"bounce", "groove"};
+  // LA hip-hop: laid back grooves and sways, waves.
+  s[4].genre = "gLH", s[4].stance_width = 0.3, s[4].turnout_deg = 5, s[4].drop = 0.04;
+  s[4].groove = 0.03, s[4].lean_deg = 4, s[4].arm = MakeArm(-78, 10, 25);
+  s[4].energy = 0.95, s[4].sharpness = 1.1;
+  s[4].moves = {{"groove", 2},   {"step_touch", 2}, {"bounce", 1},
+                {"arm_wave", 1}, {"sway", 1},       {"toe_tap", 1}};
+  s[4].basic_moves = {"step_touch", "sway"};
+  // house: jacking torso, quick footwork, four-on-the-floor bounce.
+  s[5].genre = "gHO", s[5].stance_width = 0.26, s[5].drop = 0.05, s[5].groove = 0.03;
+  s[5].lean_deg = 10, s[5].arm = MakeArm(-62, 25, 55), s[5].energy = 1.0, s[5].sharpness = 1.3;
+  s[5].moves = {{"jack", 3},      {"toe_tap", 3}, {"step_touch", 2},
+                {"knee_lift", 1}, {"turn", 1},    {"hop", 0.5}};
+  s[5].basic_moves = {"jack", "toe_tap"};
+  // waack: arm whips over the head, points, poses.
+  s[6].genre = "gWA", s[6].stance_width = 0.28, s[6].drop = 0.03, s[6].groove = 0.015;
+  s[6].arm = MakeArm(-68, 10, 30), s[6].energy = 1.2, s[6].sharpness = 2.0;
+  s[6].moves = {{"waack", 4}, {"point", 2}, {"step_touch", 1}, {"freeze", 1}, {"sway", 1}};
+  s[6].basic_moves = {"waack", "point"};
+  // krump: stomps, chest pops, jabs; low, wide, forward, hard.
+  s[7].genre = "gKR", s[7].stance_width = 0.4, s[7].turnout_deg = 10, s[7].drop = 0.08;
+  s[7].groove = 0.035, s[7].lean_deg = 15, s[7].arm = MakeArm(-50, 30, 80);
+  s[7].energy = 1.3, s[7].sharpness = 2.5;
+  s[7].moves = {{"stomp", 3}, {"chest_pop", 3}, {"punch", 2}, {"hop", 1}, {"bounce", 1}};
+  s[7].basic_moves = {"stomp", "chest_pop"};
+  // street jazz: jazz squares, kicks, rock steps, turns; upright, lightly turned out.
+  s[8].genre = "gJS", s[8].stance_width = 0.26, s[8].turnout_deg = 12, s[8].drop = 0.03;
+  s[8].groove = 0.015, s[8].lean_deg = 2, s[8].arm = MakeArm(-58, 22, 30);
+  s[8].energy = 1.05, s[8].sharpness = 1.2;
+  s[8].moves = {{"jazz_square", 3}, {"kick", 2}, {"rock_step", 2},
+                {"turn", 1},        {"sway", 1}, {"step_touch", 1}};
+  s[8].basic_moves = {"jazz_square", "rock_step"};
+  // ballet jazz, in 3/4: balances, waltz boxes and turns, port de bras; turned out, rising.
+  s[9].genre = "gJB", s[9].stance_width = 0.2, s[9].turnout_deg = 25, s[9].drop = 0.01;
+  s[9].groove = -0.012, s[9].lean_deg = -3, s[9].arm = MakeArm(-60, 30, 35);
+  s[9].energy = 0.9, s[9].sharpness = 1.0;
+  s[9].moves = {{"balance", 3}, {"waltz_box", 2}, {"waltz_turn", 2}, {"port_de_bras", 2}};
+  s[9].basic_moves = {"balance", "port_de_bras"};
+  return s;
+}
+
+}  // namespace
+
+Pose DanceStyle::Neutral() const {
+  Pose p;
+  p.drop = drop;
+  p.spine_bend = lean_deg;
+  p.neck_bend = -0.5 * lean_deg;  // eyes stay on the audience
+  p.left = arm;
+  p.right = arm;
+  return p;
+}
+
+const std::vector<DanceStyle>& DanceStyles() {
+  static const std::vector<DanceStyle> styles = MakeStyles();
+  return styles;
+}
+
+Dancer MakeDancer(int id) {
+  Random random(MixSeed(0xda9ce5ull, static_cast<std::uint64_t>(id)));
+  Dancer d;
+  d.id = id;
+  d.amplitude = random.Uniform(0.85, 1.15);
+  d.sharpness = random.Uniform(0.85, 1.2);
+  d.width = random.Uniform(0.9, 1.12);
+  d.arm_raise = random.Uniform(-6.0, 6.0);
+  d.smpl_scaling = random.Uniform(88.0, 100.0);  // AIST++'s smpl_scaling lies around 89-99
+  return d;
+}
+
+}  // namespace choreo::synth

@@ -1,0 +1,47 @@
+// The dance side of each style: how a dancer of that genre stands and moves (stance, knee bend,
+// bounce, torso lean, arm carriage, how sharp the accents are) and the vocabulary of moves they
+// draw from, with weights. DanceStyles()[i] belongs to MusicStyles()[i], so the music's style
+// predicts the dance's style, as in AIST++ where each genre has its own music.
+#pragma once
+
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "core/synth/dance_pose.h"
+#include "core/synth/random.h"
+
+namespace choreo::synth {
+
+struct DanceStyle {
+  std::string_view genre;     // "gBR"
+  double stance_width = 0.3;  // metres between the ankles
+  double turnout_deg = 0.0;   // feet turned out (ballet: a lot)
+  double drop = 0.04;         // resting knee bend: metres the pelvis sits below standing
+  double groove = 0.02;       // extra sink on every beat (negative: rise on the beat)
+  double lean_deg = 0.0;      // resting forward lean of the torso
+  Arm arm;                    // resting arm carriage (mirrored for the right arm)
+  double energy = 1.0;        // scales every move's amplitudes
+  double sharpness = 1.0;     // easing exponent into the beat: 1 smooth, 2-3 hits
+  std::vector<std::pair<std::string_view, double>> moves;  // vocabulary (name, weight)
+  std::vector<std::string_view> basic_moves;               // what a basic (sBM) dance repeats
+
+  // The resting pose of this style (both arms in `arm`).
+  Pose Neutral() const;
+};
+
+// Indexed like MusicStyles().
+const std::vector<DanceStyle>& DanceStyles();
+
+// A dancer's personal way of moving: the same choreography looks different on each of them.
+struct Dancer {
+  int id = 1;                // AIST++ dNN, 1..30
+  double amplitude = 1.0;    // scales move amplitudes
+  double sharpness = 1.0;    // scales easing exponents
+  double width = 1.0;        // scales the stance width
+  double arm_raise = 0.0;    // degrees added to the resting arm elevation
+  double smpl_scaling = 93;  // the AIST++ smpl_scaling of this dancer's recordings
+};
+Dancer MakeDancer(int id);
+
+}  // namespace choreo::synth

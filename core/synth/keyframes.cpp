@@ -1,0 +1,96 @@
+#include "core/synth/keyframes.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace choreo::synth {
+namespace {
+
+constexpr double kLiftShare = 0.2;  // of a swing spent lifting off and setting down
+
+template <typename K>
+std::size_t SegmentEnd(const std::vector<K>& keys, double beat) {
+  // First key with key.beat > beat.
+  return static_cast<std::size_t>(
+      std::upper_bound(keys.begin(), keys.end(), beat,
+                       [](double b, const K& k) { return b < k.beat; }) -
+      keys.begin());
+}
+
+template <typename K>
+void InsertKey(std::vector<K>& keys, const K& key) {
+  auto it = std::lower_bound(keys.begin(), keys.end(), key.beat,
+                             [](const K& k, double b) { return k.beat < b; });
+  if (it != keys.end() && it->beat == key.beat) {
+    *it = key;
+  } else {
+    keys.insert(it, key);
+  }
+}
+
+}  // namespace
+
+double Ease(double u, double sharpness) {
+  u = std::clamp(u, 0.0, 1.0);
+  // u^p / (u^p + (1-u)^p): symmetric about the middle, so a segment's speed peaks halfway
+  // between its keys and the stops stay exactly on the keys; p = 2 is close to smoothstep,
+  // larger p holds longer around each key and moves faster in between (a hit).
+  const double p = 2.0 * std::max(1.0, sharpness);
+  const double a = std::pow(u, p), b = std::pow(1.0 - u, p);
+  return a / (a + b);
+}
+
+void Track::Add(double beat, double value, double sharpness) {
+  InsertKey(keys_, Key{beat, value, sharpness});
+}
+
+double Track::At(double beat) const {
+  if (keys_.empty()) return 0.0;
+  const std::size_t end = SegmentEnd(keys_, beat);
+  if (end == 0) return keys_.front().value;
+  if (end == keys_.size()) return keys_.back().value;
+  const Key& a = keys_[end - 1];
+  const Key& b = keys_[end];
+  const double u = (beat - a.beat) / (b.beat - a.beat);
+  return a.value + (b.value - a.value) * Ease(u, b.sharpness);
+}
+
+void FootTrack::Add(const FootKey& key) {
+  InsertKey(keys_, key);
+}
+
+FootState FootTrack::At(double beat) const {
+  FootState s;
+  if (keys_.empty()) return s;
+  const std::size_t end = SegmentEnd(keys_, beat);
+  if (end == 0 || end == keys_.size()) {
+    const FootKey& k = end == 0 ? keys_.front() : keys_.back();
+    s.toe = k.toe, s.yaw = k.yaw, s.pitch = k.pitch;
+    s.planted = k.toe.y() <= 0.0;
+    return s;
+  }
+  const FootKey& a = keys_[end - 1];
+  const FootKey& b = keys_[end];
+  const double u = (beat - a.beat) / (b.beat - a.beat);
+  const double e = Ease(u, b.sharpness);
+  s.yaw = a.yaw + (b.yaw - a.yaw) * e;
+  s.pitch = a.pitch + (b.pitch - a.pitch) * e;
+  const bool still = a.toe == b.toe && b.lift == 0.0;
+  if (still) {
+    s.toe = a.toe;
+    s.planted = a.toe.y() <= 0.0;
+    return s;
+  }
+  // The foot first rises, travels in the middle of the swing and comes down last, so it is
+  // never moving sideways while (nearly) on the floor; sin^2 gives zero vertical speed at both
+  // ends, so the step's accent is a stop.
+  const double travel = Ease((u - kLiftShare) / (1.0 - 2.0 * kLiftShare), b.sharpness);
+  const double arc = std::sin(M_PI * std::clamp(u, 0.0, 1.0));
+  s.toe.x() = a.toe.x() + (b.toe.x() - a.toe.x()) * travel;
+  s.toe.z() = a.toe.z() + (b.toe.z() - a.toe.z()) * travel;
+  s.toe.y() = a.toe.y() + (b.toe.y() - a.toe.y()) * e + b.lift * arc * arc;
+  s.planted = false;
+  return s;
+}
+
+}  // namespace choreo::synth

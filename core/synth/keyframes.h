@@ -1,0 +1,70 @@
+// Keyframed animation channels in beat time. Between two keys a value follows an ease curve whose
+// velocity is zero at both keys, so every key is a momentary stop of that channel: the dancer's
+// accents land on the keys, and moves put their keys on the beats. A key's sharpness > 1 holds
+// longer around the keys and moves faster between them (a "hit"), as in popping or krump; the
+// curve stays symmetric, so the stop is still exactly on the key.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace choreo::synth {
+
+// u^p / (u^p + (1-u)^p) with p = 2 sharpness, for u in [0, 1]: 0 -> 0, 1 -> 1, zero slope at
+// both ends, symmetric about u = 1/2.
+double Ease(double u, double sharpness = 1.0);
+
+struct Key {
+  double beat = 0.0;
+  double value = 0.0;
+  double sharpness = 1.0;  // of the segment that ends at this key, >= 1
+};
+
+// One scalar channel. Before the first key and after the last it holds their values.
+class Track {
+ public:
+  // Adds a key; a key at the same beat as an existing one replaces it.
+  void Add(double beat, double value, double sharpness = 1.0);
+  double At(double beat) const;
+  bool empty() const { return keys_.empty(); }
+  const std::vector<Key>& keys() const { return keys_; }
+
+ private:
+  std::vector<Key> keys_;
+};
+
+// Where a foot's contact point (the toe joint: the ball of the foot) is at a key, in world
+// coordinates (x, height above the floor, z), and how the foot is turned (yaw about the vertical,
+// pitch > 0 rises onto the ball of the foot or points the toes).
+struct FootKey {
+  double beat = 0.0;
+  Eigen::Vector3d toe = Eigen::Vector3d::Zero();
+  double yaw = 0.0;    // radians
+  double pitch = 0.0;  // radians
+  double lift = 0.0;   // arc height (metres) of the swing that ends at this key
+  double sharpness = 1.0;
+};
+
+struct FootState {
+  Eigen::Vector3d toe = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+  double pitch = 0.0;
+  bool planted = false;  // on the floor and not moving (it may pivot about the toe)
+};
+
+// The path of one foot: planted between equal keys, swinging between different ones. A swing
+// rises by lift * sin^2(pi u) and travels horizontally only in its middle 60%, so the foot leaves
+// and meets the floor vertically: no sliding.
+class FootTrack {
+ public:
+  void Add(const FootKey& key);
+  FootState At(double beat) const;
+  const FootKey& Last() const { return keys_.back(); }
+  bool empty() const { return keys_.empty(); }
+  const std::vector<FootKey>& keys() const { return keys_; }
+
+ private:
+  std::vector<FootKey> keys_;
+};
+
+}  // namespace choreo::synth

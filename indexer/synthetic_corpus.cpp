@@ -1,0 +1,257 @@
+#include "indexer/synthetic_corpus.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "storage/audio_writer.h"
+#include "storage/file_util.h"
+#include "storage/smpl_pickle.h"
+
+namespace choreo::indexer {
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+constexpr const char* kManifest = "synth.json";
+
+// Three decimals are plenty for seconds and BPM, and keep the JSON readable.
+double Round3(double x) {
+  return std::round(x * 1000.0) / 1000.0;
+}
+
+std::uint64_t FileSize(const fs::path& path) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  return ec ? 0 : static_cast<std::uint64_t>(size);
+}
+
+void MakeFolder(const fs::path& path) {
+  std::error_code ec;
+  fs::create_directories(path, ec);
+  Require(fs::is_directory(path), ErrorKind::kIo,
+          path.string() + ": cannot create folder" + (ec ? ": " + ec.message() : std::string()));
+  // Probe with a real file: access(W_OK) says yes to root even on read-only mounts.
+  storage::WriteFileAtomically((path / ".choreo-write-test").string(), "");
+  fs::remove(path / ".choreo-write-test", ec);
+}
+
+// Files listed by an earlier synth.json in `folder`; only names this writer makes.
+std::set<std::string> PreviousFiles(const fs::path& folder) {
+  std::set<std::string> files;
+  const fs::path manifest = folder / kManifest;
+  if (!fs::exists(manifest)) return files;
+  json old;
+  try {
+    old = json::parse(storage::ReadFile(manifest.string()));
+  } catch (const std::exception& e) {
+    log::Warn(manifest.string() + ": unreadable, earlier files are kept (" + e.what() + ")");
+    return files;
+  }
+  static const std::regex music_name(R"(music/m[A-Z]{2}[0-9]\.(wav|beats\.json))");
+  static const std::regex motion_name(
+      R"(motions/g[A-Z]{2}_s[A-Z]{2}_c[A-Za-z]+_d[0-9]{2}_m[A-Z]{2}[0-9]_ch[0-9]{2}\.pkl)");
+  auto add = [&](const json& entry, const char* key, const std::regex& pattern) {
+    if (!entry.is_object() || !entry.contains(key) || !entry[key].is_string()) return;
+    const std::string name = entry[key].get<std::string>();
+    if (std::regex_match(name, pattern)) files.insert(name);
+  };
+  if (old.contains("music") && old["music"].is_array()) {
+    for (const json& m : old["music"]) add(m, "file", music_name), add(m, "beats", music_name);
+  }
+  if (old.contains("sequences") && old["sequences"].is_array()) {
+    for (const json& s : old["sequences"]) add(s, "file", motion_name);
+  }
+  return files;
+}
+
+}  // namespace
+
+std::string BeatsJson(const synth::SongPlan& plan, const synth::Song& song) {
+  const synth::MusicStyle& style = synth::MusicStyles()[plan.style];
+  json beats = json::array();
+  for (double t : song.beat_times) beats.push_back(Round3(t));
+  json downbeats = json::array();
+  for (int i : song.downbeats) downbeats.push_back(Round3(song.beat_times[i]));
+  json j = {{"music_id", plan.music_id},
+            {"genre", std::string(style.genre)},
+            {"style", std::string(style.name)},
+            {"music", std::string(style.music)},
+            {"bpm", plan.spec.bpm},
+            {"meter", style.beats_per_bar},
+            {"key", synth::KeyName(plan.spec.tonic, style.minor)},
+            {"sample_rate", static_cast<int>(song.sample_rate)},
+            {"duration_seconds", plan.spec.seconds},
+            {"beat_times", beats},
+            {"downbeat_times", downbeats}};
+  return j.dump(1) + "\n";
+}
+
+SyntheticCorpusSummary WriteSyntheticCorpus(const std::string& folder_name,
+                                            const SyntheticCorpusSettings& settings,
+                                            ProgressSink& progress) {
+  const synth::CorpusPlan plan = synth::PlanCorpus(settings.plan);
+  const fs::path folder(folder_name);
+  MakeFolder(folder);
+  MakeFolder(folder / "motions");
+  MakeFolder(folder / "music");
+  MakeFolder(folder / "splits");
+  const std::set<std::string> previous = PreviousFiles(folder);
+  std::error_code ec;
+  fs::remove(folder / kManifest, ec);  // an interrupted run must not look complete
+
+  SyntheticCorpusSummary summary;
+  summary.folder = folder.string();
+  summary.songs = static_cast<int>(plan.songs.size());
+  summary.dances = static_cast<int>(plan.dances.size());
+
+  // Songs.
+  struct SongBeats {
+    std::vector<double> times;
+    int beats_per_bar = 4;
+  };
+  std::vector<SongBeats> song_beats(plan.songs.size());
+  std::atomic<std::size_t> done{0};
+  progress.Begin("synthesise music", plan.songs.size());
+  tbb::parallel_for(std::size_t{0}, plan.songs.size(), [&](std::size_t i) {
+    const synth::SongPlan& song_plan = plan.songs[i];
+    const synth::Song song = synth::SynthesizeSong(song_plan.spec, settings.music);
+    const fs::path wav = folder / "music" / (song_plan.music_id + ".wav");
+    storage::WriteWav(wav.string(), song.samples.data(), song.samples.size(), 1,
+                      static_cast<int>(song.sample_rate));
+    storage::WriteFileAtomically((folder / "music" / (song_plan.music_id + ".beats.json")).string(),
+                                 BeatsJson(song_plan, song));
+    song_beats[i] = {song.beat_times, song.beats_per_bar};
+    progress.Advance(++done);
+  });
+  progress.End();
+
+  // Dances.
+  std::vector<std::vector<std::string>> moves(plan.dances.size());
+  std::vector<int> frames(plan.dances.size());
+  std::vector<double> scalings(plan.dances.size());
+  done = 0;
+  progress.Begin("synthesise dances", plan.dances.size());
+  tbb::parallel_for(std::size_t{0}, plan.dances.size(), [&](std::size_t i) {
+    const synth::DancePlan& dance_plan = plan.dances[i];
+    const synth::SongPlan& song_plan = plan.songs[dance_plan.song];
+    synth::DanceSpec spec;
+    spec.style = song_plan.style;
+    spec.beat_times = song_beats[dance_plan.song].times;
+    spec.beats_per_bar = song_beats[dance_plan.song].beats_per_bar;
+    spec.seconds = song_plan.spec.seconds;
+    spec.basic = dance_plan.basic;
+    spec.dancer = dance_plan.dancer;
+    spec.seed = dance_plan.seed;
+    const synth::Dance dance = synth::SynthesizeDance(spec, settings.dance);
+    const storage::SmplPickle pickle =
+        storage::SmplFromMotion(dance.motion, dance.dancer.smpl_scaling);
+    storage::WriteSmplPickle((folder / "motions" / (dance_plan.name + ".pkl")).string(), pickle);
+    for (const synth::PlacedMove& m : dance.moves) moves[i].emplace_back(m.name);
+    frames[i] = dance.motion.FrameCount();
+    scalings[i] = static_cast<float>(dance.dancer.smpl_scaling);  // as stored in the pickle
+    progress.Advance(++done);
+  });
+  progress.End();
+
+  // Splits by music, as AIST++'s cross-modal splits; the ignore list is empty (no capture
+  // failures in synthetic motion).
+  std::vector<std::string> split_names[3];
+  for (const synth::DancePlan& d : plan.dances) {
+    split_names[static_cast<int>(plan.songs[d.song].split)].push_back(d.name);
+  }
+  for (int s = 0; s < 3; ++s) {
+    std::sort(split_names[s].begin(), split_names[s].end());
+    std::string text;
+    for (const std::string& name : split_names[s]) text += name + "\n";
+    const std::string file =
+        std::string("crossmodal_") + synth::SplitName(static_cast<synth::Split>(s)) + ".txt";
+    storage::WriteFileAtomically((folder / "splits" / file).string(), text);
+  }
+  storage::WriteFileAtomically((folder / "ignore_list.txt").string(), "");
+
+  // The manifest, last: its presence means the corpus is complete.
+  json styles = json::array();
+  for (const synth::MusicStyle& s : synth::MusicStyles()) {
+    styles.push_back(
+        {{"genre", std::string(s.genre)},
+         {"name", std::string(s.name)},
+         {"music", std::string(s.music)},
+         {"meter", s.beats_per_bar},
+         {"tempo_bpm", std::to_string(static_cast<int>(s.tempo_base)) + " + " +
+                           std::to_string(static_cast<int>(s.tempo_step)) + " * digit"}});
+  }
+  json music = json::array();
+  std::set<std::string> current;
+  for (std::size_t i = 0; i < plan.songs.size(); ++i) {
+    const synth::SongPlan& s = plan.songs[i];
+    const synth::MusicStyle& style = synth::MusicStyles()[s.style];
+    const std::string wav = "music/" + s.music_id + ".wav";
+    const std::string beats = "music/" + s.music_id + ".beats.json";
+    current.insert(wav), current.insert(beats);
+    music.push_back({{"id", s.music_id},
+                     {"genre", std::string(style.genre)},
+                     {"style", std::string(style.name)},
+                     {"bpm", s.spec.bpm},
+                     {"meter", style.beats_per_bar},
+                     {"key", synth::KeyName(s.spec.tonic, style.minor)},
+                     {"first_beat_seconds", Round3(s.spec.first_beat_s)},
+                     {"beat_count", song_beats[i].times.size()},
+                     {"split", synth::SplitName(s.split)},
+                     {"file", wav},
+                     {"beats", beats}});
+  }
+  json sequences = json::array();
+  for (std::size_t i = 0; i < plan.dances.size(); ++i) {
+    const synth::DancePlan& d = plan.dances[i];
+    const std::string file = "motions/" + d.name + ".pkl";
+    current.insert(file);
+    char dancer[8];
+    std::snprintf(dancer, sizeof(dancer), "d%02d", d.dancer);
+    sequences.push_back({{"name", d.name},
+                         {"music_id", plan.songs[d.song].music_id},
+                         {"dancer", dancer},
+                         {"setting", d.basic ? "sBM" : "sFM"},
+                         {"split", synth::SplitName(plan.songs[d.song].split)},
+                         {"frames", frames[i]},
+                         {"fps", settings.dance.fps},
+                         {"smpl_scaling", scalings[i]},
+                         {"file", file},
+                         {"moves", moves[i]}});
+  }
+  for (const std::string& stale : previous) {
+    if (current.count(stale)) continue;
+    if (fs::remove(folder / stale, ec)) ++summary.removed_stale;
+  }
+  const json manifest = {
+      {"format", "choreo synthetic corpus"},
+      {"version", 1},
+      {"seed", settings.plan.seed},
+      {"songs", summary.songs},
+      {"dances_per_song", settings.plan.dances_per_song},
+      {"seconds", settings.plan.seconds},
+      {"sample_rate", settings.music.sample_rate},
+      {"fps", settings.dance.fps},
+      {"floor_height_m", settings.dance.floor_height},
+      {"beats_format", "music/<music id>.beats.json: beat_times and downbeat_times in seconds"},
+      {"styles", styles},
+      {"music", music},
+      {"sequences", sequences}};
+  storage::WriteFileAtomically((folder / kManifest).string(), manifest.dump(1) + "\n");
+
+  for (const std::string& name : current) summary.bytes += FileSize(folder / name);
+  summary.bytes += FileSize(folder / kManifest);
+  summary.music_seconds = summary.songs * settings.plan.seconds;
+  for (int f : frames) summary.dance_seconds += f / settings.dance.fps;
+  return summary;
+}
+
+}  // namespace choreo::indexer

@@ -57,21 +57,21 @@ class Resampler {
     path_ = path;
   }
 
-  // Feeds `count` samples (nullptr to flush) and appends the output to `out`.
+  // Feeds `count` samples (nullptr to flush) and appends the output to `out`. Output goes
+  // through a small buffer, so `out` grows only by what soxr produced (its reserve holds).
   void Process(const float* in, std::size_t count, std::vector<float>& out) {
     std::size_t consumed = 0;
     for (;;) {
-      const std::size_t room =
-          static_cast<std::size_t>(std::ceil((count - consumed) * ratio_)) + 256;
-      const std::size_t before = out.size();
-      out.resize(before + room);
+      const std::size_t remaining = count - consumed;
+      const std::size_t room = static_cast<std::size_t>(std::ceil(remaining * ratio_)) + 256;
+      if (buffer_.size() < room) buffer_.resize(room);
       std::size_t used = 0;
       std::size_t done = 0;
       const soxr_error_t error =
-          soxr_process(resampler_.get(), in ? in + consumed : nullptr, in ? count - consumed : 0,
-                       &used, out.data() + before, room, &done);
+          soxr_process(resampler_.get(), in ? in + consumed : nullptr, in ? remaining : 0, &used,
+                       buffer_.data(), room, &done);
       if (error != nullptr) throw Error(ErrorKind::kInternal, path_ + ": soxr: " + error);
-      out.resize(before + done);
+      out.insert(out.end(), buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(done));
       consumed += used;
       if (in != nullptr && consumed >= count && done < room) return;
       if (in == nullptr && done == 0) return;
@@ -82,6 +82,7 @@ class Resampler {
   std::unique_ptr<soxr, SoxrDeleter> resampler_;
   double ratio_ = 1.0;
   std::string path_;
+  std::vector<float> buffer_;
 };
 
 }  // namespace
@@ -91,7 +92,8 @@ DecodedAudio LoadAudio(const std::string& path, double target_rate) {
   Require(std::filesystem::exists(path, ec), ErrorKind::kNotFound, path + ": no such file");
   Require(!std::filesystem::is_directory(path, ec), ErrorKind::kFormat,
           path + ": is a folder, not an audio file");
-  Require(target_rate >= 1000 && target_rate <= 768000, ErrorKind::kInvalidInput,
+  Require(target_rate <= 0 || (target_rate >= 1000 && target_rate <= 768000),
+          ErrorKind::kInvalidInput,
           path + ": target sample rate " + std::to_string(target_rate) + " Hz is out of range");
   SF_INFO info{};
   std::unique_ptr<SNDFILE, SndfileCloser> file(sf_open(path.c_str(), SFM_READ, &info));
@@ -106,8 +108,9 @@ DecodedAudio LoadAudio(const std::string& path, double target_rate) {
   DecodedAudio decoded;
   decoded.source_sample_rate = info.samplerate;
   decoded.source_channels = info.channels;
-  decoded.sample_rate = target_rate;
   const double source_rate = info.samplerate;
+  if (target_rate <= 0) target_rate = source_rate;
+  decoded.sample_rate = target_rate;
   const bool resample = source_rate != target_rate;
   const int channels = info.channels;
   if (info.frames > 0 && info.frames < (sf_count_t{1} << 40)) {
@@ -158,7 +161,6 @@ DecodedAudio LoadAudio(const std::string& path, double target_rate) {
     resampler->Process(nullptr, 0, decoded.samples);
     decoded.samples.resize(ResampledLength(total_frames, source_rate, target_rate), 0.0f);
   }
-  decoded.samples.shrink_to_fit();
   return decoded;
 }
 

@@ -10,14 +10,17 @@
 namespace choreo::storage {
 
 struct DecodedAudio {
-  double sample_rate = 0.0;      // of `samples`
+  double sample_rate = 0.0;  // of `samples`
   double source_sample_rate = 0.0;
   int source_channels = 0;
   std::size_t source_frames = 0;  // sample frames decoded from the file
-  std::vector<float> samples;    // mono
+  std::vector<float> samples;     // mono
 };
 
-// Decodes `path` and resamples to `target_rate` Hz. Errors name the file.
+// Decodes `path` and resamples to `target_rate` Hz (<= 0: keep the file's rate). Errors name the
+// file: kNotFound (missing), kFormat (not audio libsndfile can decode, corrupt, unsupported
+// rate), kInvalidInput (no samples, NaN/Inf samples). Streams in chunks: memory is the output
+// plus ~1 MB. Rates from 1 kHz to 768 kHz are accepted.
 DecodedAudio LoadAudio(const std::string& path, double target_rate);
 
 // LoadAudio at the analysis rate, then audio::AnalyzeSamples.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <string>
 
@@ -22,8 +23,28 @@
 namespace choreo::audio {
 namespace {
 
+// CPU time of the calling thread (Analyze is single-threaded), so stage times do not count the
+// time other processes hold the core.
+class Stopwatch {
+ public:
+  // Seconds since the last Lap (or construction).
+  double Lap() {
+    const double now = Now();
+    const double seconds = now - last_;
+    last_ = now;
+    return seconds;
+  }
+
+ private:
+  static double Now() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  }
+  double last_ = Now();
+};
+
 constexpr int kNfft = 2048;
-constexpr int kBlockFrames = 64;
 
 void ValidateInput(const float* samples, std::size_t count, const AnalysisSettings& settings) {
   Require(settings.fps > 0 && std::isfinite(settings.fps), ErrorKind::kInvalidInput,
@@ -41,40 +62,13 @@ void ValidateInput(const float* samples, std::size_t count, const AnalysisSettin
   }
 }
 
-// Mel power spectrogram (128, T) and the tuning estimate's pitch candidates, in one STFT pass.
-void SpectralPass(const float* samples, std::size_t count, double sr, int frames,
-                  std::vector<float>& mel_power, TuningEstimator& tuning) {
-  const Stft stft(StftSettings{kNfft, kHopLength, true});
-  const MelFilterbank mel(sr, kNfft);
-  const int bins = stft.bins();
-  std::vector<float> magnitudes(static_cast<std::size_t>(bins) * kBlockFrames);
-  std::vector<float> power(static_cast<std::size_t>(bins) * kBlockFrames);
-  std::vector<float> block_mel(static_cast<std::size_t>(kMelBands) * kBlockFrames);
-  mel_power.assign(static_cast<std::size_t>(kMelBands) * frames, 0.0f);
-  for (int t0 = 0; t0 < frames; t0 += kBlockFrames) {
-    const int n = std::min(kBlockFrames, frames - t0);
-    stft.Magnitudes(samples, count, t0, n, magnitudes.data());
-    tuning.Add(magnitudes.data(), n);
-    // Power, transposed to bin-major for the mel product (padding frames are zero).
-    std::fill(power.begin(), power.end(), 0.0f);
-    for (int f = 0; f < n; ++f) {
-      const float* m = magnitudes.data() + static_cast<std::size_t>(f) * bins;
-      for (int k = 0; k < bins; ++k)
-        power[static_cast<std::size_t>(k) * kBlockFrames + f] = m[k] * m[k];
-    }
-    mel.Apply(power.data(), kBlockFrames, block_mel.data());
-    for (int i = 0; i < kMelBands; ++i) {
-      std::copy(block_mel.begin() + static_cast<std::ptrdiff_t>(i) * kBlockFrames,
-                block_mel.begin() + static_cast<std::ptrdiff_t>(i) * kBlockFrames + n,
-                mel_power.begin() + static_cast<std::ptrdiff_t>(i) * frames + t0);
-    }
-  }
-}
-
 }  // namespace
 
 AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSettings& settings,
-                       bool keep_melspec) {
+                       bool keep_melspec, AnalysisTimings* timings) {
+  AnalysisTimings ignored;
+  AnalysisTimings& time = timings ? *timings : ignored;
+  Stopwatch watch;
   ValidateInput(samples, count, settings);
   const double sr = AnalysisSampleRate(settings.fps);
   AnalysisResult result;
@@ -86,11 +80,14 @@ AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSe
   // Spectral features.
   std::vector<float> mel_db;
   TuningEstimator tuning(sr, kNfft);
-  SpectralPass(samples, count, sr, frames, mel_db, tuning);
+  mel_db = MelPowerSpectrogram(samples, count, sr, kNfft, kHopLength, MelSettings{},
+                               [&](const float* magnitudes, int n) { tuning.Add(magnitudes, n); });
+  time.spectrogram = watch.Lap();
   PowerToDb(mel_db.data(), mel_db.size());
   const Mfcc mfcc(kMelBands, MfccSettings{kMfccCount});
   result.mfcc.resize(static_cast<std::size_t>(kMfccCount) * frames);
   mfcc.Apply(mel_db.data(), frames, frames, result.mfcc.data(), frames);
+  time.mfcc = watch.Lap();
   result.onset_env = OnsetStrength(mel_db.data(), kMelBands, frames);
   if (keep_melspec) result.melspec_db = std::move(mel_db);
   mel_db = std::vector<float>();
@@ -98,11 +95,13 @@ AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSe
   // Rhythm.
   const float* env = result.onset_env.data();
   result.onset_peaks = OnsetDetect(env, frames, PeakPickSettings::OnsetDefaults(sr, kHopLength));
+  time.onset = watch.Lap();
   const std::vector<double> tempogram =
       MeanTempogram(env, frames, TempogramWindow(sr, kHopLength, TempoSettings{}.ac_size));
   TempoSettings tempo_settings;
   tempo_settings.start_bpm = settings.start_bpm;
   result.tempo_bpm = TempoFromTempogram(tempogram, sr, kHopLength, tempo_settings);
+  time.tempo = watch.Lap();
   BeatTrackSettings beat_settings;
   beat_settings.tempo.start_bpm = result.tempo_bpm;
   BeatTrackResult beats = BeatTrack(env, frames, sr, kHopLength, beat_settings, &tempogram);
@@ -112,6 +111,7 @@ AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSe
   BeatTrackResult beats_default = BeatTrack(env, frames, sr, kHopLength, beat_settings, &tempogram);
   result.beats_default = std::move(beats_default.frames);
   result.beats_default_tempo_bpm = beats_default.tempo_bpm;
+  time.beats = watch.Lap();
   if (result.beats_default.empty()) {
     log::Warn((settings.source_name.empty() ? std::string("audio") : settings.source_name) +
               ": no onsets (silent?), so no beats");
@@ -119,6 +119,7 @@ AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSe
 
   // Harmony: tuning, CQT, chroma CENS.
   result.estimated_tuning = tuning.Estimate();
+  time.tuning = watch.Lap();
   const ConstantQ cqt(sr, result.estimated_tuning);
   const ChromaCensSettings chroma_settings;
   result.chroma_cens.assign(static_cast<std::size_t>(chroma_settings.n_chroma) * frames, 0.0f);
@@ -127,7 +128,9 @@ AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSe
   cqt.Magnitudes(samples, count, [&](int first_row, int rows, int n, const float* data) {
     AccumulateChroma(data, first_row, rows, n, chroma_settings, result.chroma_cens.data());
   });
+  time.cqt = watch.Lap();
   ChromaToCens(result.chroma_cens.data(), frames, chroma_settings);
+  time.cens = watch.Lap();
   return result;
 }
 

@@ -44,10 +44,22 @@ struct AnalysisResult {
   double beats_default_tempo_bpm = 0.0;     // 0 for silence
 };
 
+// CPU time of each stage of Analyze on the calling thread, in seconds (bench/audio_bench.cpp).
+struct AnalysisTimings {
+  double spectrogram = 0;  // STFT, mel filter bank and piptrack candidates, one pass
+  double mfcc = 0;         // power_to_db and the DCT
+  double onset = 0;        // onset envelope and peak picking
+  double tempo = 0;        // tempogram and tempo
+  double beats = 0;        // both beat tracks
+  double tuning = 0;       // the tuning estimate from the candidates
+  double cqt = 0;          // CQT (filters, octave halving, responses) folded to chroma
+  double cens = 0;         // chroma CENS
+};
+
 // The whole chain. Errors: Error(kInvalidInput) for no samples, NaN/Inf samples or settings out
 // of range. Silence gives empty beat lists and a warning.
 AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSettings& settings,
-                       bool keep_melspec = false);
+                       bool keep_melspec = false, AnalysisTimings* timings = nullptr);
 
 // The paper's per-frame matrix and beats from a full analysis: beat_frames = beats_default.
 MusicFeatures ToMusicFeatures(const AnalysisResult& analysis, double fps);

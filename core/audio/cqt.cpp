@@ -2,19 +2,42 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
+#include <map>
+#include <mutex>
 #include <string>
+#include <tuple>
 
+#include "core/audio/fft.h"
 #include "core/audio/octave_halving.h"
 #include "core/audio/stft.h"
 #include "core/audio/window.h"
 #include "core/error.h"
 
 namespace choreo::audio {
+
+// One octave's sparse filters in structure-of-arrays form: row r has entries
+// offset[r] .. offset[r+1]-1, each a bin (relative to bin_lo) and a complex64 weight.
+struct ConstantQ::Basis {
+  struct Octave {
+    int first_row = 0;
+    int rows = 0;
+    int n_fft = 0;
+    int hop = 0;
+    int bin_lo = 0;  // first FFT bin any row uses
+    int bin_count = 0;
+    std::vector<int> offset;
+    std::vector<int> bin;
+    std::vector<float> re;
+    std::vector<float> im;
+    std::vector<double> inv_sqrt_length;  // 1 / sqrt(L_k), L_k at the original rate
+  };
+  std::vector<Octave> octaves;
+};
+
 namespace {
 
-// In-place radix-2 complex FFT in double, for building the filter bases (power-of-2 sizes only).
-void FftInPlace(std::vector<std::complex<double>>& a) {
+// In-place radix-2 complex FFT in double with a twiddle table (power-of-2 sizes), for the bases.
+void FftInPlace(std::vector<std::complex<double>>& a, const std::vector<std::complex<double>>& w) {
   const std::size_t n = a.size();
   for (std::size_t i = 1, j = 0; i < n; ++i) {
     std::size_t bit = n >> 1;
@@ -23,12 +46,11 @@ void FftInPlace(std::vector<std::complex<double>>& a) {
     if (i < j) std::swap(a[i], a[j]);
   }
   for (std::size_t len = 2; len <= n; len <<= 1) {
-    const double angle = -2.0 * M_PI / static_cast<double>(len);
+    const std::size_t stride = n / len;
     for (std::size_t i = 0; i < n; i += len) {
       for (std::size_t k = 0; k < len / 2; ++k) {
-        const std::complex<double> w(std::cos(angle * k), std::sin(angle * k));
         const std::complex<double> u = a[i + k];
-        const std::complex<double> v = a[i + k + len / 2] * w;
+        const std::complex<double> v = a[i + k + len / 2] * w[k * stride];
         a[i + k] = u + v;
         a[i + k + len / 2] = u - v;
       }
@@ -36,27 +58,54 @@ void FftInPlace(std::vector<std::complex<double>>& a) {
   }
 }
 
+using BasisKey = std::tuple<double, double, double, int, int, double, double, int>;
+
+std::shared_ptr<const ConstantQ::Basis> BuildBasis(double sample_rate, double fmin,
+                                                   const CqtSettings& settings);
+
 }  // namespace
 
 ConstantQ::ConstantQ(double sample_rate, double tuning, const CqtSettings& settings)
     : settings_(settings), sample_rate_(sample_rate) {
   const int bpo = settings.bins_per_octave;
-  const int n_bins = settings.n_bins;
-  Require(bpo >= 1 && n_bins >= 2 && settings.fmin > 0 && settings.filter_scale > 0 &&
-              settings.sparsity >= 0 && settings.sparsity < 1 && settings.hop >= 1,
+  Require(bpo >= 1 && settings.n_bins >= 2 && settings.fmin > 0 && settings.filter_scale > 0 &&
+              settings.sparsity >= 0 && settings.sparsity < 1 && settings.hop >= 1 &&
+              sample_rate > 0,
           ErrorKind::kInvalidInput, "invalid CQT settings");
   fmin_ = settings.fmin * std::pow(2.0, tuning / bpo);
+  static std::mutex mutex;
+  static std::map<BasisKey, std::shared_ptr<const Basis>> cache;
+  const BasisKey key{sample_rate,       fmin_,       settings.fmin,
+                     settings.n_bins,   bpo,         settings.filter_scale,
+                     settings.sparsity, settings.hop};
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = cache.find(key);
+    if (it != cache.end()) {
+      basis_ = it->second;
+      return;
+    }
+  }
+  std::shared_ptr<const Basis> basis = BuildBasis(sample_rate, fmin_, settings);
+  std::lock_guard<std::mutex> lock(mutex);
+  if (cache.size() >= 1024) cache.clear();  // bound the cache; entries are ~40 KB
+  basis_ = cache.emplace(key, std::move(basis)).first->second;
+}
+
+namespace {
+
+std::shared_ptr<const ConstantQ::Basis> BuildBasis(double sample_rate, double fmin,
+                                                   const CqtSettings& settings) {
+  const int bpo = settings.bins_per_octave;
+  const int n_bins = settings.n_bins;
   const int n_octaves = (n_bins + bpo - 1) / bpo;
   Require(settings.hop % (1 << (n_octaves - 1)) == 0, ErrorKind::kInvalidInput,
           "CQT hop " + std::to_string(settings.hop) + " must be divisible by 2^" +
               std::to_string(n_octaves - 1));
-
   // Frequencies (2^o * 2^(b/bpo)) * fmin and their relative bandwidths alpha_k.
   std::vector<double> freqs(n_bins);
   for (int k = 0; k < n_bins; ++k) {
-    const int o = k / bpo;
-    const int b = k % bpo;
-    freqs[k] = (std::pow(2.0, o) * std::pow(2.0, static_cast<double>(b) / bpo)) * fmin_;
+    freqs[k] = (std::pow(2.0, k / bpo) * std::pow(2.0, static_cast<double>(k % bpo) / bpo)) * fmin;
   }
   std::vector<double> logf(n_bins);
   for (int k = 0; k < n_bins; ++k) logf[k] = std::log2(freqs[k]);
@@ -71,25 +120,27 @@ ConstantQ::ConstantQ(double sample_rate, double tuning, const CqtSettings& setti
       local_bpo = 2.0 / (logf[k + 1] - logf[k - 1]);
     }
     const double r = std::pow(2.0, 2.0 / local_bpo);
-    const double alpha = (r - 1) / (r + 1);
-    q[k] = settings.filter_scale / alpha;
+    q[k] = settings.filter_scale / ((r - 1) / (r + 1));
   }
-  // The Hann window's equivalent noise bandwidth, tabulated by librosa.
+  // The Hann window's equivalent noise bandwidth, as librosa tabulates it.
   constexpr double kHannBandwidth = 1.50018310546875;
   double cutoff = 0.0;
   for (int k = 0; k < n_bins; ++k) {
     cutoff = std::max(cutoff, freqs[k] * (1 + 0.5 * kHannBandwidth / q[k]));
   }
   Require(cutoff <= sample_rate / 2, ErrorKind::kInvalidInput,
-          "CQT top filter (" + std::to_string(cutoff) + " Hz) exceeds the Nyquist frequency");
+          "CQT top filter reaches " + std::to_string(cutoff) + " Hz, above the Nyquist frequency " +
+              std::to_string(sample_rate / 2) + " Hz");
 
+  auto basis = std::make_shared<ConstantQ::Basis>();
   double sr = sample_rate;
   int hop = settings.hop;
   for (int i = 0; i < n_octaves; ++i) {
-    Octave oct;
+    ConstantQ::Basis::Octave oct;
     const int hi = n_bins - bpo * i;  // one past the octave's last row
     const int lo = std::max(0, hi - bpo);
     oct.first_row = lo;
+    oct.rows = hi - lo;
     oct.hop = hop;
     std::vector<double> lengths(hi - lo);
     double max_len = 0.0;
@@ -99,12 +150,15 @@ ConstantQ::ConstantQ(double sample_rate, double tuning, const CqtSettings& setti
     }
     const int n_fft = 1 << static_cast<int>(std::ceil(std::log2(max_len)));
     oct.n_fft = n_fft;
+    std::vector<std::complex<double>> twiddle(n_fft / 2);
+    for (int k = 0; k < n_fft / 2; ++k) twiddle[k] = std::polar(1.0, -2.0 * M_PI * k / n_fft);
     const float rate_scale = static_cast<float>(std::sqrt(sample_rate / sr));
+    std::vector<std::vector<std::pair<int, std::complex<float>>>> rows;
     for (int k = lo; k < hi; ++k) {
       const double len = lengths[k - lo];
       // Time-domain filter on n = floor(-len/2) .. floor(len/2) - 1, periodic Hann, L1 norm.
-      const long long n_first = static_cast<long long>(std::floor(-len / 2));
-      const long long n_end = static_cast<long long>(std::floor(len / 2));
+      const auto n_first = static_cast<long long>(std::floor(-len / 2));
+      const auto n_end = static_cast<long long>(std::floor(len / 2));
       const int count = static_cast<int>(n_end - n_first);
       const std::vector<double> hann = PeriodicHann(count);
       std::vector<std::complex<double>> sig(count);
@@ -120,16 +174,18 @@ ConstantQ::ConstantQ(double sample_rate, double tuning, const CqtSettings& setti
       const double renorm = len / static_cast<double>(n_fft);
       for (int j = 0; j < count; ++j) {
         const std::complex<float> c64(sig[j] / l1);
-        const std::complex<double> scaled = std::complex<double>(c64) * renorm;
-        padded[left + j] = std::complex<double>(std::complex<float>(scaled));
+        padded[left + j] =
+            std::complex<double>(std::complex<float>(std::complex<double>(c64) * renorm));
       }
-      FftInPlace(padded);
+      FftInPlace(padded, twiddle);
       const int half = n_fft / 2 + 1;
       // Sparsify: drop the smallest entries that together hold < sparsity of the L1 mass.
       std::vector<double> mags(half);
-      for (int j = 0; j < half; ++j) mags[j] = std::abs(padded[j]);
       double norm = 0.0;
-      for (double m : mags) norm += m;
+      for (int j = 0; j < half; ++j) {
+        mags[j] = std::abs(padded[j]);
+        norm += mags[j];
+      }
       std::vector<double> sorted = mags;
       std::sort(sorted.begin(), sorted.end());
       double cumulative = 0.0;
@@ -142,30 +198,54 @@ ConstantQ::ConstantQ(double sample_rate, double tuning, const CqtSettings& setti
         }
       }
       const double keep_from = sorted[threshold_index];
-      SparseRow row;
+      std::vector<std::pair<int, std::complex<float>>> row;
       for (int j = 0; j < half; ++j) {
         if (mags[j] >= keep_from) {
           const std::complex<float> v(padded[j]);
-          row.bins.push_back(j);
-          row.values.emplace_back(v.real() * rate_scale, v.imag() * rate_scale);
+          row.emplace_back(j, std::complex<float>(v.real() * rate_scale, v.imag() * rate_scale));
         }
       }
-      oct.rows.push_back(std::move(row));
-      // Scale of the final response: the filter length at the original rate.
+      rows.push_back(std::move(row));
       oct.inv_sqrt_length.push_back(1.0 / std::sqrt(q[k] * sample_rate / freqs[k]));
     }
-    octaves_.push_back(std::move(oct));
+    int bin_lo = n_fft;
+    int bin_hi = -1;
+    for (const auto& row : rows) {
+      for (const auto& entry : row) {
+        bin_lo = std::min(bin_lo, entry.first);
+        bin_hi = std::max(bin_hi, entry.first);
+      }
+    }
+    oct.bin_lo = bin_lo;
+    oct.bin_count = bin_hi - bin_lo + 1;
+    for (const auto& row : rows) {
+      oct.offset.push_back(static_cast<int>(oct.bin.size()));
+      for (const auto& entry : row) {
+        oct.bin.push_back(entry.first - bin_lo);
+        oct.re.push_back(entry.second.real());
+        oct.im.push_back(entry.second.imag());
+      }
+    }
+    oct.offset.push_back(static_cast<int>(oct.bin.size()));
+    basis->octaves.push_back(std::move(oct));
     if (hop % 2 == 0) {
       hop /= 2;
       sr /= 2.0;
     }
   }
+  return basis;
+}
+
+}  // namespace
+
+int ConstantQ::octaves() const {
+  return static_cast<int>(basis_->octaves.size());
 }
 
 int ConstantQ::Frames(std::size_t n) const {
-  int frames = FrameCount(n, octaves_[0].hop);
+  int frames = FrameCount(n, basis_->octaves[0].hop);
   std::size_t len = n;
-  for (const Octave& oct : octaves_) {
+  for (const Basis::Octave& oct : basis_->octaves) {
     frames = std::min(frames, FrameCount(len, oct.hop));
     len = (len + 1) / 2;
   }
@@ -174,49 +254,62 @@ int ConstantQ::Frames(std::size_t n) const {
 
 void ConstantQ::Magnitudes(const float* samples, std::size_t n, const OctaveSink& sink) const {
   const int frames = Frames(n);
+  constexpr int kBlock = 32;
   std::vector<float> current;
   const float* y = samples;
   std::size_t len = n;
-  constexpr int kBlock = 32;
-  for (std::size_t i = 0; i < octaves_.size(); ++i) {
-    const Octave& oct = octaves_[i];
-    StftSettings stft_settings;
-    stft_settings.n_fft = oct.n_fft;
-    stft_settings.hop = oct.hop;
-    stft_settings.hann_window = false;
-    const Stft stft(stft_settings);
+  std::vector<float> out;
+  std::vector<float> xr, xi;  // the block's used bins, bin-major: [bin][frame]
+  AlignedVector<std::complex<float>> spectra;
+  const std::size_t octave_count = basis_->octaves.size();
+  for (std::size_t i = 0; i < octave_count; ++i) {
+    const Basis::Octave& oct = basis_->octaves[i];
+    const Stft stft(StftSettings{oct.n_fft, oct.hop, false});
     const int bins = stft.bins();
-    const int rows = static_cast<int>(oct.rows.size());
-    std::vector<float> out(static_cast<std::size_t>(rows) * frames);
-    AlignedVector<std::complex<float>> spectra(static_cast<std::size_t>(bins) * kBlock);
+    spectra.resize(static_cast<std::size_t>(bins) * kBlock);
+    xr.assign(static_cast<std::size_t>(oct.bin_count) * kBlock, 0.0f);
+    xi.assign(static_cast<std::size_t>(oct.bin_count) * kBlock, 0.0f);
+    out.resize(static_cast<std::size_t>(oct.rows) * frames);
     for (int t0 = 0; t0 < frames; t0 += kBlock) {
       const int count = std::min(kBlock, frames - t0);
       stft.Spectra(y, len, t0, count, spectra.data());
-      for (int r = 0; r < rows; ++r) {
-        const SparseRow& row = oct.rows[r];
-        const std::size_t entries = row.bins.size();
-        for (int f = 0; f < count; ++f) {
-          const std::complex<float>* x = spectra.data() + static_cast<std::size_t>(f) * bins;
-          float re = 0.0f;
-          float im = 0.0f;
-          for (std::size_t e = 0; e < entries; ++e) {
-            const std::complex<float> a = row.values[e];
-            const std::complex<float> b = x[row.bins[e]];
-            const float pr = a.real() * b.real() - a.imag() * b.imag();
-            const float pi = a.real() * b.imag() + a.imag() * b.real();
-            re += pr;
-            im += pi;
+      for (int f = 0; f < count; ++f) {
+        const std::complex<float>* x =
+            spectra.data() + static_cast<std::size_t>(f) * bins + oct.bin_lo;
+        for (int j = 0; j < oct.bin_count; ++j) {
+          xr[static_cast<std::size_t>(j) * kBlock + f] = x[j].real();
+          xi[static_cast<std::size_t>(j) * kBlock + f] = x[j].imag();
+        }
+      }
+      for (int r = 0; r < oct.rows; ++r) {
+        // Sparse row times the block, complex64 products summed in bin order (scipy's CSR).
+        float acc_re[kBlock] = {};
+        float acc_im[kBlock] = {};
+        for (int e = oct.offset[r]; e < oct.offset[r + 1]; ++e) {
+          const float ar = oct.re[e];
+          const float ai = oct.im[e];
+          const float* br = xr.data() + static_cast<std::size_t>(oct.bin[e]) * kBlock;
+          const float* bi = xi.data() + static_cast<std::size_t>(oct.bin[e]) * kBlock;
+#pragma omp simd
+          for (int f = 0; f < kBlock; ++f) {
+            const float pr = ar * br[f] - ai * bi[f];
+            const float pi = ar * bi[f] + ai * br[f];
+            acc_re[f] = acc_re[f] + pr;
+            acc_im[f] = acc_im[f] + pi;
           }
-          const double s = oct.inv_sqrt_length[r];
-          const double sre = static_cast<float>(re * s);
-          const double sim = static_cast<float>(im * s);
-          out[static_cast<std::size_t>(r) * frames + t0 + f] =
-              static_cast<float>(std::sqrt(sre * sre + sim * sim));
+        }
+        // Scale by 1/sqrt(L_k) in double, round to complex64, then |.| as numpy does.
+        const double s = oct.inv_sqrt_length[r];
+        float* dst = out.data() + static_cast<std::size_t>(r) * frames + t0;
+        for (int f = 0; f < count; ++f) {
+          const double sre = static_cast<float>(acc_re[f] * s);
+          const double sim = static_cast<float>(acc_im[f] * s);
+          dst[f] = static_cast<float>(std::sqrt(sre * sre + sim * sim));
         }
       }
     }
-    sink(oct.first_row, rows, frames, out.data());
-    if (i + 1 < octaves_.size()) {
+    sink(oct.first_row, oct.rows, frames, out.data());
+    if (i + 1 < octave_count) {
       std::vector<float> next = HalveSampleRate(y, len);
       current.swap(next);
       y = current.data();

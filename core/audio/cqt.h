@@ -1,12 +1,14 @@
 // Constant-Q transform magnitudes, as librosa.cqt (0.10.2, REFERENCE.md section 2.10): octave by
 // octave from the top, each octave's 36 filters applied as a sparse FFT-domain basis to a
 // rectangular-window STFT, and the signal halved in rate (octave_halving.h) between octaves.
-// Only one octave's signal and responses are alive at a time, so memory stays ~N/2 floats.
+// Only one octave's signal and responses are alive at a time, so memory stays ~N/2 floats. The
+// filter bases are built once per (rate, tuning, settings) and cached for the process.
 #pragma once
 
 #include <complex>
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace choreo::audio {
@@ -26,7 +28,7 @@ class ConstantQ {
  public:
   // `tuning` in fractions of a bin (librosa estimate_tuning), shifts fmin by 2^(tuning/bpo).
   ConstantQ(double sample_rate, double tuning, const CqtSettings& settings = {});
-  int octaves() const { return static_cast<int>(octaves_.size()); }
+  int octaves() const;
   int bins() const { return settings_.n_bins; }
   // Columns of the CQT of n samples: the fewest frames over the octaves (1 + n / hop).
   int Frames(std::size_t n) const;
@@ -40,22 +42,13 @@ class ConstantQ {
 
   double tuned_fmin() const { return fmin_; }
 
+  struct Basis;  // the sparse filters of every octave (cqt.cpp)
+
  private:
-  struct SparseRow {
-    std::vector<int> bins;
-    std::vector<std::complex<float>> values;
-  };
-  struct Octave {
-    int first_row = 0;
-    int n_fft = 0;
-    int hop = 0;
-    std::vector<SparseRow> rows;
-    std::vector<double> inv_sqrt_length;  // 1 / sqrt(L_k) at the original rate
-  };
   CqtSettings settings_;
   double sample_rate_;
   double fmin_;
-  std::vector<Octave> octaves_;
+  std::shared_ptr<const Basis> basis_;  // shared by every ConstantQ of the same rate and tuning
 };
 
 }  // namespace choreo::audio

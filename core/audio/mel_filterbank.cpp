@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/audio/stft.h"
 #include "core/error.h"
 
 namespace choreo::audio {
@@ -110,6 +111,38 @@ void MelFilterbank::Apply(const float* power, int block, float* mel) const {
       }
     }
   }
+}
+
+std::vector<float> MelPowerSpectrogram(const float* samples, std::size_t count, double sample_rate,
+                                       int n_fft, int hop, const MelSettings& settings,
+                                       const MagnitudeSink& on_magnitudes) {
+  constexpr int kBlock = 64;
+  const Stft stft(StftSettings{n_fft, hop, true});
+  const MelFilterbank mel(sample_rate, n_fft, settings);
+  const int frames = FrameCount(count, hop);
+  const int bins = stft.bins();
+  const int mels = mel.mels();
+  std::vector<float> magnitudes(static_cast<std::size_t>(bins) * kBlock);
+  std::vector<float> power(static_cast<std::size_t>(bins) * kBlock);
+  std::vector<float> block_mel(static_cast<std::size_t>(mels) * kBlock);
+  std::vector<float> out(static_cast<std::size_t>(mels) * frames);
+  for (int t0 = 0; t0 < frames; t0 += kBlock) {
+    const int n = std::min(kBlock, frames - t0);
+    stft.Magnitudes(samples, count, t0, n, magnitudes.data());
+    if (on_magnitudes) on_magnitudes(magnitudes.data(), n);
+    // Power |X|^2 in float (numpy squares the complex64 magnitude), transposed to bin-major.
+    std::fill(power.begin(), power.end(), 0.0f);
+    for (int f = 0; f < n; ++f) {
+      const float* m = magnitudes.data() + static_cast<std::size_t>(f) * bins;
+      for (int k = 0; k < bins; ++k) power[static_cast<std::size_t>(k) * kBlock + f] = m[k] * m[k];
+    }
+    mel.Apply(power.data(), kBlock, block_mel.data());
+    for (int i = 0; i < mels; ++i) {
+      const float* src = block_mel.data() + static_cast<std::size_t>(i) * kBlock;
+      std::copy(src, src + n, out.begin() + static_cast<std::ptrdiff_t>(i) * frames + t0);
+    }
+  }
+  return out;
 }
 
 }  // namespace choreo::audio

@@ -3,6 +3,8 @@
 // filter is a run of consecutive FFT bins.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <vector>
 
 namespace choreo::audio {
@@ -34,5 +36,15 @@ class MelFilterbank {
   std::vector<int> length_;     // per filter
   std::vector<float> weights_;
 };
+
+// librosa.feature.melspectrogram(y, sr, n_fft, hop, power 2): (n_mels, T) row-major, T = 1 + N /
+// hop, computed in blocks of frames so the STFT is never held whole. `on_magnitudes`, if set,
+// also receives every block of STFT magnitudes (frame-major, n_fft/2 + 1 per frame), e.g. for
+// the tuning estimate, in frame order.
+using MagnitudeSink = std::function<void(const float* magnitudes, int frames)>;
+std::vector<float> MelPowerSpectrogram(const float* samples, std::size_t count, double sample_rate,
+                                       int n_fft = 2048, int hop = 512,
+                                       const MelSettings& settings = {},
+                                       const MagnitudeSink& on_magnitudes = {});
 
 }  // namespace choreo::audio

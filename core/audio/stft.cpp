@@ -36,7 +36,13 @@ void Stft::Spectra(const float* samples, std::size_t n, int first, int count,
     const long long start = static_cast<long long>(first + f) * settings_.hop - half;
     if (start >= 0 && start + n_fft <= total) {
       const float* src = samples + start;
-      for (int i = 0; i < n_fft; ++i) frame[i] = static_cast<float>(src[i] * window_[i]);
+      if (settings_.hann_window) {
+        const double* w = window_.data();
+#pragma omp simd
+        for (int i = 0; i < n_fft; ++i) frame[i] = static_cast<float>(src[i] * w[i]);
+      } else {
+        std::copy(src, src + n_fft, frame.begin());
+      }
     } else {
       for (int i = 0; i < n_fft; ++i) {
         const long long j = start + i;

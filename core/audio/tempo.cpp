@@ -49,27 +49,38 @@ std::vector<double> MeanTempogram(const float* env, int frames, int win_length) 
   const std::vector<double> window = PeriodicHann(w);
 
   // Linear autocorrelation by FFT: any size >= 2w - 1 is exact; a power of two is fastest.
+  // The mean of the normalised columns is linear in their power spectra, so it needs one
+  // inverse FFT in all: mean = IFFT(sum_t |U_t|^2 / a_t[0]) / T, with a_t[0] = sum_m u_t[m]^2
+  // (librosa divides by the column max, which is the lag-0 value).
   int n_fft = 1;
   while (n_fft < 2 * w - 1) n_fft *= 2;
-  RealFft fft(n_fft);
+  const RealFft fft(n_fft);
   AlignedVector<float> column(static_cast<std::size_t>(n_fft), 0.0f);
   AlignedVector<std::complex<float>> spectrum(static_cast<std::size_t>(fft.bins()));
-  AlignedVector<float> autocorr(static_cast<std::size_t>(n_fft));
+  std::vector<double> power_sum(static_cast<std::size_t>(fft.bins()), 0.0);
   for (int t = 0; t < frames; ++t) {
     const float* src = padded.data() + t;
-    bool any = false;
+    double energy = 0.0;
     for (int m = 0; m < w; ++m) {
-      column[m] = static_cast<float>(src[m] * window[m]);
-      any = any || column[m] != 0.0f;
+      const double u = src[m] * window[m];
+      column[m] = static_cast<float>(u);
+      energy += u * u;
     }
-    if (!any) continue;  // an all-zero column stays zero
+    if (energy < std::numeric_limits<double>::min()) continue;  // an all-zero column stays 0
     fft.Forward(column.data(), spectrum.data());
-    for (auto& c : spectrum) c = std::complex<float>(std::norm(c), 0.0f);
-    fft.Inverse(spectrum.data(), autocorr.data());
-    double peak = 0.0;
-    for (int l = 0; l < w; ++l) peak = std::max(peak, std::abs(static_cast<double>(autocorr[l])));
-    if (peak < std::numeric_limits<double>::min()) continue;
-    for (int l = 0; l < w; ++l) mean[l] += autocorr[l] / peak;
+    const double inv = 1.0 / energy;
+    for (int k = 0; k < fft.bins(); ++k) power_sum[k] += std::norm(spectrum[k]) * inv;
+  }
+  // Inverse real DFT of the (real, even) summed power spectrum, in double, lags 0..w-1.
+  std::vector<double> cos_table(static_cast<std::size_t>(n_fft));
+  for (int i = 0; i < n_fft; ++i) cos_table[i] = std::cos(2.0 * M_PI * i / n_fft);
+  const int half = n_fft / 2;
+  for (int l = 0; l < w; ++l) {
+    double acc = power_sum[0] + power_sum[half] * ((l % 2) ? -1.0 : 1.0);
+    for (int k = 1; k < half; ++k) {
+      acc += 2.0 * power_sum[k] * cos_table[(static_cast<long long>(k) * l) % n_fft];
+    }
+    mean[l] = acc / n_fft;
   }
   for (double& v : mean) v /= frames;
   return mean;

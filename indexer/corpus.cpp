@@ -1,0 +1,313 @@
+#include "indexer/corpus.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+#include "storage/file_util.h"
+
+namespace choreo::indexer {
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string>& AudioExtensions() {
+  static const std::vector<std::string> extensions = {"wav", "flac", "mp3", "ogg", "opus"};
+  return extensions;
+}
+
+bool IsAudioFile(const fs::path& path) {
+  const std::string ext = storage::LowerExtension(path.string());
+  const auto& all = AudioExtensions();
+  return std::find(all.begin(), all.end(), ext) != all.end();
+}
+
+std::string Trim(const std::string& s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+  return s.substr(b, e - b);
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+// Names listed one per line (blank lines and # comments skipped).
+std::set<std::string> NameList(const std::string& path) {
+  std::set<std::string> names;
+  for (const std::string& line : Lines(storage::ReadFile(path))) {
+    const std::string name = Trim(line);
+    if (!name.empty() && name[0] != '#') names.insert(name);
+  }
+  return names;
+}
+
+// `path` relative to `root` when it lies inside it, else as given.
+std::string Display(const fs::path& path, const fs::path& root) {
+  if (root.empty()) return path.string();
+  const fs::path relative = path.lexically_normal().lexically_relative(root.lexically_normal());
+  if (relative.empty() || *relative.begin() == "..") return path.string();
+  return relative.string();
+}
+
+// Sorts music by id and tracks by name, renumbering the tracks' music indices.
+void SortCorpus(Corpus* corpus) {
+  std::vector<int> order(corpus->music.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return corpus->music[a].id < corpus->music[b].id; });
+  std::vector<int> new_index(order.size());
+  std::vector<MusicSource> music;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    new_index[std::size_t(order[i])] = int(i);
+    music.push_back(corpus->music[std::size_t(order[i])]);
+  }
+  corpus->music = std::move(music);
+  for (TrackSource& t : corpus->tracks) t.music = new_index[std::size_t(t.music)];
+  std::sort(corpus->tracks.begin(), corpus->tracks.end(),
+            [](const TrackSource& a, const TrackSource& b) { return a.name < b.name; });
+}
+
+Corpus DiscoverAist(const CorpusOptions& options) {
+  const fs::path root(options.corpus);
+  Require(fs::is_directory(root), ErrorKind::kNotFound, options.corpus + ": no such corpus folder");
+  const fs::path motions = root / "motions";
+  Require(fs::is_directory(motions), ErrorKind::kNotFound,
+          motions.string() +
+              ": no such folder (an AIST++ corpus keeps its motions there; for another layout "
+              "pass --manifest FILE.csv)");
+  const fs::path music_folder =
+      options.music_folder.empty() ? root / "music" : fs::path(options.music_folder);
+  Require(fs::is_directory(music_folder), ErrorKind::kNotFound,
+          music_folder.string() + ": no such music folder" +
+              (options.music_folder.empty() ? " (pass --music DIR)" : ""));
+
+  Corpus corpus;
+  corpus.layout = "aist++";
+  std::set<std::string> ignore, split;
+  const fs::path ignore_file = root / "ignore_list.txt";
+  if (fs::is_regular_file(ignore_file)) ignore = NameList(ignore_file.string());
+  const bool use_split = options.split != "all";
+  if (use_split) {
+    const fs::path split_file = root / "splits" / ("crossmodal_" + options.split + ".txt");
+    Require(fs::is_regular_file(split_file), ErrorKind::kNotFound,
+            split_file.string() + ": no such split file (needed by --split " + options.split + ")");
+    split = NameList(split_file.string());
+  }
+
+  std::vector<fs::path> motion_files;
+  for (const auto& entry : fs::directory_iterator(motions)) {
+    if (entry.is_regular_file() && storage::LowerExtension(entry.path().string()) == "pkl") {
+      motion_files.push_back(entry.path());
+    }
+  }
+  std::sort(motion_files.begin(), motion_files.end());
+  Require(!motion_files.empty(), ErrorKind::kInvalidInput,
+          motions.string() + ": no motion files (*.pkl) to index");
+
+  std::set<std::string> wanted_music;  // every id a motion names, before filtering
+  std::map<std::string, int> music_index;
+  for (const fs::path& file : motion_files) {
+    const std::string name = file.stem().string();
+    const std::string display = Display(file, root);
+    const std::string id = AistMusicId(name);
+    if (id.empty()) {
+      corpus.problems.push_back({display,
+                                 "not an AIST++ sequence name (gXX_sXX_cXX_dXX_mXXN_chXX), "
+                                 "so its music is unknown; skipped"});
+      continue;
+    }
+    wanted_music.insert(id);
+    if (ignore.count(name)) {
+      ++corpus.ignored;
+      continue;
+    }
+    if (use_split && !split.count(name)) {
+      ++corpus.outside_split;
+      continue;
+    }
+    auto found = music_index.find(id);
+    if (found == music_index.end()) {
+      fs::path audio;
+      for (const std::string& ext : AudioExtensions()) {
+        const fs::path candidate = music_folder / (id + "." + ext);
+        if (fs::is_regular_file(candidate)) {
+          audio = candidate;
+          break;
+        }
+      }
+      if (audio.empty()) {
+        corpus.problems.push_back(
+            {display,
+             "motion without music: no " + (music_folder / (id + ".wav")).string() + "; skipped"});
+        continue;
+      }
+      found = music_index.emplace(id, int(corpus.music.size())).first;
+      corpus.music.push_back({id, id.substr(1, 2), audio.string(), Display(audio, root)});
+    }
+    corpus.tracks.push_back({name, file.string(), display, found->second});
+  }
+
+  std::vector<fs::path> audio_files;
+  for (const auto& entry : fs::directory_iterator(music_folder)) {
+    if (entry.is_regular_file() && IsAudioFile(entry.path())) audio_files.push_back(entry.path());
+  }
+  std::sort(audio_files.begin(), audio_files.end());
+  for (const fs::path& audio : audio_files) {
+    if (!wanted_music.count(audio.stem().string())) {
+      corpus.problems.push_back({Display(audio, root), "music without a motion: no sequence in " +
+                                                           motions.string() + " uses " +
+                                                           audio.stem().string() + "; skipped"});
+    }
+  }
+  SortCorpus(&corpus);
+  return corpus;
+}
+
+Corpus ReadManifest(const CorpusOptions& options) {
+  const fs::path manifest(options.manifest);
+  const fs::path base = options.corpus.empty() ? manifest.parent_path() : fs::path(options.corpus);
+  Require(base.empty() || fs::is_directory(base), ErrorKind::kNotFound,
+          base.string() + ": no such corpus folder");
+  const std::vector<std::string> lines = Lines(storage::ReadFile(options.manifest));
+  Corpus corpus;
+  corpus.layout = "manifest";
+  std::map<std::string, int> music_by_path;  // canonical path -> index
+  std::map<std::string, int> name_line;
+  std::set<std::string> music_ids;
+  bool first = true;
+  for (std::size_t n = 0; n < lines.size(); ++n) {
+    const std::string subject = manifest.string() + ":" + std::to_string(n + 1);
+    const std::string line = Trim(lines[n]);
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> fields;
+    const bool parsed = SplitCsvLine(line, &fields);
+    for (std::string& f : fields) f = Trim(f);
+    if (first) {
+      first = false;
+      std::string head = fields.empty() ? "" : fields[0];
+      std::transform(head.begin(), head.end(), head.begin(),
+                     [](unsigned char c) { return char(std::tolower(c)); });
+      if (head == "motion" || head == "motion_file") continue;  // header line
+    }
+    if (!parsed || fields.size() < 2 || fields.size() > 4 ||
+        (fields[0].empty() && fields[1].empty())) {
+      corpus.problems.push_back(
+          {subject, "bad line (expected motion,music[,name[,genre]]): " + line});
+      continue;
+    }
+    if (fields[0].empty()) {
+      corpus.problems.push_back({subject, "music without a motion: " + fields[1] + "; skipped"});
+      continue;
+    }
+    if (fields[1].empty()) {
+      corpus.problems.push_back({subject, "motion without music: " + fields[0] + "; skipped"});
+      continue;
+    }
+    const fs::path motion =
+        fs::path(fields[0]).is_absolute() ? fs::path(fields[0]) : base / fields[0];
+    const fs::path music =
+        fs::path(fields[1]).is_absolute() ? fs::path(fields[1]) : base / fields[1];
+    if (!fs::is_regular_file(motion)) {
+      corpus.problems.push_back({subject, motion.string() + ": no such motion file; skipped"});
+      continue;
+    }
+    if (!fs::is_regular_file(music)) {
+      corpus.problems.push_back({subject, music.string() + ": no such music file; skipped"});
+      continue;
+    }
+    const std::string name =
+        fields.size() > 2 && !fields[2].empty() ? fields[2] : motion.stem().string();
+    const auto [at, inserted] = name_line.emplace(name, int(n + 1));
+    if (!inserted) {
+      corpus.problems.push_back({subject, "duplicate track name " + name + " (first on line " +
+                                              std::to_string(at->second) + "); skipped"});
+      continue;
+    }
+    const std::string key = fs::weakly_canonical(music).string();
+    auto found = music_by_path.find(key);
+    if (found == music_by_path.end()) {
+      std::string id = music.stem().string();
+      for (int suffix = 2; music_ids.count(id); ++suffix)
+        id = music.stem().string() + "_" + std::to_string(suffix);
+      music_ids.insert(id);
+      found = music_by_path.emplace(key, int(corpus.music.size())).first;
+      corpus.music.push_back({id, "", music.string(), Display(music, base)});
+    }
+    MusicSource& source = corpus.music[std::size_t(found->second)];
+    if (source.genre.empty() && fields.size() > 3) source.genre = fields[3];
+    corpus.tracks.push_back({name, motion.string(), Display(motion, base), found->second});
+  }
+  SortCorpus(&corpus);
+  return corpus;
+}
+
+}  // namespace
+
+std::string AistMusicId(const std::string& sequence_name) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream in(sequence_name);
+  while (std::getline(in, field, '_')) fields.push_back(field);
+  if (fields.size() < 5) return "";
+  const std::string& id = fields[4];
+  const bool ok = id.size() == 4 && id[0] == 'm' &&
+                  std::isupper(static_cast<unsigned char>(id[1])) &&
+                  std::isupper(static_cast<unsigned char>(id[2])) &&
+                  std::isdigit(static_cast<unsigned char>(id[3]));
+  return ok ? id : "";
+}
+
+bool SplitCsvLine(const std::string& line, std::vector<std::string>* fields) {
+  fields->clear();
+  std::string current;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        current += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        current += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields->push_back(current);
+      current.clear();
+    } else {
+      current += c;
+    }
+  }
+  fields->push_back(current);
+  return !quoted;
+}
+
+Corpus DiscoverCorpus(const CorpusOptions& options) {
+  Require(options.split == "all" || options.split == "train" || options.split == "val" ||
+              options.split == "test",
+          ErrorKind::kUsage, "--split must be train, val, test or all, not " + options.split);
+  if (!options.manifest.empty()) {
+    Require(options.split == "all", ErrorKind::kUsage,
+            "--split applies to the AIST++ layout, not to a manifest");
+    return ReadManifest(options);
+  }
+  return DiscoverAist(options);
+}
+
+}  // namespace choreo::indexer

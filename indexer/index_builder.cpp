@@ -1,0 +1,393 @@
+#include "indexer/index_builder.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+
+#include "choreo/build_info.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "indexer/build_cache.h"
+#include "indexer/output_folder.h"
+#include "indexer/segments.h"
+#include "indexer/source_scan.h"
+#include "indexer/tempo_hints.h"
+#include "indexer/track_builder.h"
+#include "storage/checksum.h"
+#include "storage/database_schema.h"
+#include "storage/shard_writer.h"
+
+namespace choreo::indexer {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kFps = 60.0;  // AIST++ motion rate; music is analysed at the same rate
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void ValidateSettings(const IndexSettings& s) {
+  Require(!s.output.empty(), ErrorKind::kUsage, "an output folder is required (-o DB)");
+  Require(s.codebook.clusters >= 2 && s.codebook.clusters <= 65535, ErrorKind::kUsage,
+          "--clusters must be in 2..65535");
+  Require(s.codebook.pca_dim >= 1 && s.codebook.pca_dim <= audio::kMusicFeatureDim,
+          ErrorKind::kUsage, "--pca must be in 1.." + std::to_string(audio::kMusicFeatureDim));
+  Require(s.codebook.max_iterations >= 1, ErrorKind::kUsage, "--iterations must be at least 1");
+  Require(s.pdf_epsilon > 0 && std::isfinite(s.pdf_epsilon), ErrorKind::kUsage,
+          "the PDF epsilon must be positive");
+  Require(s.shard_frames >= 1, ErrorKind::kUsage, "--shard-frames must be at least 1");
+  Require(s.gzip_level >= 0 && s.gzip_level <= 9, ErrorKind::kUsage, "--gzip must be in 0..9");
+}
+
+// Throws under --strict when there is any problem.
+void EnforceStrict(const IndexSettings& settings, const Problems& problems) {
+  if (!settings.strict || problems.empty()) return;
+  std::string message = std::to_string(problems.size()) + " problem" +
+                        (problems.size() == 1 ? "" : "s") + " with the corpus (--strict):";
+  for (const Problem& p : problems) message += "\n  " + p.ToString();
+  throw Error(ErrorKind::kInvalidInput, message);
+}
+
+nlohmann::json SettingsJson(const IndexSettings& s, const Corpus& corpus) {
+  return {{"choreo_version", CHOREO_VERSION_STRING},
+          {"fps", kFps},
+          {"hop", 512},
+          {"sample_rate", audio::AnalysisSampleRate(kFps)},
+          {"feature_dim", audio::kMusicFeatureDim},
+          {"features", "onset_strength(1) mfcc(20) chroma_cens(12) onset_peak(1)"},
+          {"pca_dim", s.codebook.pca_dim},
+          {"clusters", s.codebook.clusters},
+          {"seed", s.codebook.seed},
+          {"max_iterations", s.codebook.max_iterations},
+          {"sample_limit", s.codebook.sample_limit},
+          {"pdf_epsilon", s.pdf_epsilon},
+          {"aist_tempo_hints", s.aist_tempo_hints},
+          {"default_start_bpm", audio::AnalysisSettings{}.start_bpm},
+          {"segments", "beat to beat; a segment's last frame is the next one's first"},
+          {"segment_histogram_frames", "[first_frame, last_frame)"},
+          {"quaternion_order", "w x y z"},
+          {"shard_frames", s.shard_frames},
+          {"gzip_level", s.gzip_level},
+          {"corpus",
+           {{"layout", corpus.layout},
+            {"folder", s.corpus.corpus},
+            {"manifest", s.corpus.manifest},
+            {"music_folder", s.corpus.music_folder},
+            {"split", s.corpus.split}}}};
+}
+
+audio::AnalysisSettings AnalysisFor(const MusicSource& music, const IndexSettings& settings) {
+  audio::AnalysisSettings analysis;
+  analysis.fps = kFps;
+  if (settings.aist_tempo_hints) {
+    if (const auto bpm = AistStartBpm(music.id)) {
+      analysis.start_bpm = *bpm;
+    } else {
+      log::Warn(music.display + ": --aist-tempo-hints: " + music.id +
+                " is not an AIST++ music id; using the default start tempo");
+    }
+  }
+  return analysis;
+}
+
+// One music piece that made it into the database.
+struct IndexedMusic {
+  int source = 0;  // index into Corpus::music
+  const audio::MusicFeatures* features = nullptr;
+  std::string checksum;
+  std::vector<int> tracks;  // global track indices
+  std::vector<std::uint16_t> labels;
+};
+
+struct ShardPlan {
+  int index = 0;
+  std::size_t first = 0, count = 0;  // range of planned tracks
+  std::string build_key;
+};
+
+std::string BuildKey(const std::string& identity, const ShardPlan& plan,
+                     const std::vector<PlannedTrack>& tracks) {
+  storage::Xxh64 hash;
+  const auto add = [&](const std::string& text) {
+    hash.Update(text.data(), text.size());
+    hash.Update("\n", 1);
+  };
+  add(identity);
+  add("shard " + std::to_string(plan.index));
+  for (std::size_t i = plan.first; i < plan.first + plan.count; ++i) {
+    const PlannedTrack& t = tracks[i];
+    add(t.name + "|" + t.display + "|" + t.checksum + "|" + std::to_string(t.index) + "|" +
+        std::to_string(t.music) + "|" + std::to_string(t.frame_count) + "|" +
+        std::to_string(t.first_segment));
+    std::string beats;
+    for (int b : t.beats) beats += std::to_string(b) + ",";
+    add(beats);
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash.Digest()));
+  return text;
+}
+
+}  // namespace
+
+IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress) {
+  ValidateSettings(settings);
+  const Clock::time_point start = Clock::now();
+  IndexSummary summary;
+
+  // Discovery, before anything is written.
+  Corpus corpus = DiscoverCorpus(settings.corpus);
+  summary.layout = corpus.layout;
+  summary.ignored = corpus.ignored;
+  summary.outside_split = corpus.outside_split;
+  Problems problems = corpus.problems;
+  EnforceStrict(settings, problems);
+  Require(!corpus.tracks.empty(), ErrorKind::kInvalidInput,
+          "nothing to index in " +
+              (corpus.layout == "manifest" ? settings.corpus.manifest : settings.corpus.corpus) +
+              (problems.empty() ? std::string()
+                                : " (" + std::to_string(problems.size()) +
+                                      " problems, first: " + problems[0].ToString() + ")"));
+
+  OutputFolder output(settings.output);
+  const BuildCache cache(output.CacheFolder(), settings.use_cache);
+
+  // Pass 1: every distinct music file and every motion file, in parallel, longest jobs first.
+  const std::size_t music_jobs = corpus.music.size(), jobs = music_jobs + corpus.tracks.size();
+  std::vector<MusicScan> music_scans(music_jobs);
+  std::vector<MotionScan> motion_scans(corpus.tracks.size());
+  std::atomic<std::size_t> done{0};
+  progress.Begin("read & analyse", jobs);
+  tbb::parallel_for(std::size_t{0}, jobs, [&](std::size_t job) {
+    if (job < music_jobs) {
+      const MusicSource& music = corpus.music[job];
+      music_scans[job] = ScanMusic(music, AnalysisFor(music, settings), cache);
+    } else {
+      motion_scans[job - music_jobs] = ScanMotion(corpus.tracks[job - music_jobs], kFps, cache);
+    }
+    progress.Advance(++done);
+  });
+  progress.End();
+
+  // Alignment; problems in a fixed order (music first, then tracks), whatever the threads did.
+  for (const MusicScan& scan : music_scans) {
+    if (scan.ok) {
+      ++(scan.cached ? summary.music_cached : summary.music_analysed);
+    } else {
+      problems.push_back(scan.problem);
+    }
+  }
+  std::vector<PlannedTrack> planned;
+  std::vector<int> music_map(music_jobs, -1);  // corpus music -> database music
+  std::vector<IndexedMusic> music;
+  for (std::size_t i = 0; i < corpus.tracks.size(); ++i) {
+    const TrackSource& source = corpus.tracks[i];
+    const MotionScan& scan = motion_scans[i];
+    if (!scan.ok) {
+      problems.push_back(scan.problem);
+      continue;
+    }
+    ++(scan.cached ? summary.motions_cached : summary.motions_read);
+    const MusicScan& music_scan = music_scans[std::size_t(source.music)];
+    if (!music_scan.ok) {
+      problems.push_back({source.display, "skipped: its music " +
+                                              corpus.music[std::size_t(source.music)].display +
+                                              " could not be used"});
+      continue;
+    }
+    const audio::MusicFeatures& features = music_scan.features;
+    PlannedTrack t;
+    t.name = source.name;
+    t.path = source.path;
+    t.display = source.display;
+    t.checksum = scan.checksum;
+    t.frame_count = std::min(scan.summary.frames, features.frame_count);
+    if (std::abs(scan.summary.frames - features.frame_count) > kFps) {
+      ++summary.trimmed;
+      log::Warn(source.display + ": motion has " + std::to_string(scan.summary.frames) +
+                " frames, its music " + std::to_string(features.frame_count) + " (" +
+                corpus.music[std::size_t(source.music)].display + "); both trimmed to " +
+                std::to_string(t.frame_count));
+    }
+    t.beats = BeatsInside(features.beat_frames, t.frame_count);
+    if (t.beats.size() < 2) {
+      problems.push_back({source.display, "fewer than two beats of its music fall within its " +
+                                              std::to_string(t.frame_count) + " frames; skipped"});
+      continue;
+    }
+    int& m = music_map[std::size_t(source.music)];
+    if (m < 0) {
+      m = int(music.size());
+      music.push_back({source.music, &features, music_scan.checksum, {}, {}});
+    }
+    t.music = m;
+    t.index = int(planned.size());
+    music[std::size_t(m)].tracks.push_back(t.index);
+    planned.push_back(std::move(t));
+  }
+  EnforceStrict(settings, problems);
+  Require(!planned.empty(), ErrorKind::kInvalidInput,
+          "nothing could be indexed: every track had a problem (" +
+              std::to_string(problems.size()) +
+              ", first: " + (problems.empty() ? std::string("?") : problems[0].ToString()) + ")");
+  summary.pass1_seconds = Since(start);
+
+  // Codebook on the frames of every indexed music piece, in music order.
+  const Clock::time_point codebook_start = Clock::now();
+  progress.Begin("fit codebook", 1);
+  std::vector<float> all_frames;
+  for (const IndexedMusic& m : music) {
+    all_frames.insert(all_frames.end(), m.features->frames.begin(), m.features->frames.end());
+  }
+  const std::size_t frame_total = all_frames.size() / audio::kMusicFeatureDim;
+  Require(frame_total >= std::size_t(settings.codebook.clusters), ErrorKind::kInvalidInput,
+          "the corpus has " + std::to_string(frame_total) + " music frames, too few for " +
+              std::to_string(settings.codebook.clusters) + " clusters (lower --clusters)");
+  const stats::Codebook codebook = stats::FitCodebook(
+      all_frames.data(), frame_total, audio::kMusicFeatureDim, settings.codebook, &summary.fit);
+  all_frames = {};
+  const int k = codebook.clusters;
+  tbb::parallel_for(std::size_t{0}, music.size(), [&](std::size_t i) {
+    IndexedMusic& m = music[i];
+    m.labels.resize(std::size_t(m.features->frame_count));
+    stats::LabelFrames(codebook, m.features->frames.data(), m.labels.size(), m.labels.data());
+  });
+  progress.Advance(1);
+  progress.End();
+  summary.codebook_seconds = Since(codebook_start);
+
+  // The music table and the shard plan (segment numbering is known from the beats).
+  const nlohmann::json settings_json = SettingsJson(settings, corpus);
+  storage::ManifestContent manifest;
+  manifest.settings = settings_json;
+  manifest.codebook = codebook;
+  std::string identity = "choreo-dance-database schema " +
+                         std::to_string(storage::kDatabaseSchemaVersion) + "\n" +
+                         settings_json.dump() + "\n";
+  {
+    storage::Xxh64 hash;
+    for (const std::vector<float>* v : {&codebook.feature_mean, &codebook.feature_scale,
+                                        &codebook.components, &codebook.centroids}) {
+      hash.Update(v->data(), v->size() * sizeof(float));
+    }
+    identity += "codebook " + std::to_string(hash.Digest()) + "\n";
+  }
+  for (const IndexedMusic& m : music) {
+    const MusicSource& source = corpus.music[std::size_t(m.source)];
+    storage::MusicRecord record;
+    record.id = source.id;
+    record.genre = source.genre;
+    record.source = source.display;
+    record.frame_count = m.features->frame_count;
+    record.tempo_bpm = m.features->tempo_bpm;
+    record.pdf = stats::LabelPdf(m.labels.data(), m.labels.size(), k, settings.pdf_epsilon);
+    record.tracks = m.tracks;
+    manifest.music.push_back(std::move(record));
+    identity += source.id + "|" + m.checksum + "\n";
+  }
+  int segment = 0;
+  std::vector<ShardPlan> shards;
+  std::int64_t shard_frames = 0;
+  for (std::size_t i = 0; i < planned.size(); ++i) {
+    planned[i].first_segment = segment;
+    segment += planned[i].segment_count();
+    if (shards.empty() || (shard_frames + planned[i].frame_count > settings.shard_frames &&
+                           shards.back().count > 0)) {
+      shards.push_back({int(shards.size()), i, 0, {}});
+      shard_frames = 0;
+    }
+    ++shards.back().count;
+    shard_frames += planned[i].frame_count;
+  }
+  for (ShardPlan& plan : shards) plan.build_key = BuildKey(identity, plan, planned);
+
+  // Pass 2: shards in order through a pipeline; tracks of a shard in parallel; one writer.
+  const Clock::time_point pass2_start = Clock::now();
+  output.RemoveManifest();
+  output.RemoveShardsFrom(int(shards.size()));
+  manifest.shards.resize(shards.size());
+  std::atomic<std::size_t> tracks_done{0};
+  progress.Begin("write shards", planned.size());
+  struct Work {
+    const ShardPlan* plan = nullptr;
+    std::optional<storage::ShardRecord> finished;
+    storage::ShardContent content;
+  };
+  std::vector<Work> work_items(shards.size());
+  std::size_t next = 0;
+  storage::ShardWriteOptions write_options;
+  write_options.gzip_level = settings.gzip_level;
+  tbb::parallel_pipeline(
+      2, tbb::make_filter<void, Work*>(tbb::filter_mode::serial_in_order,
+                                       [&](tbb::flow_control& fc) -> Work* {
+                                         if (next == shards.size()) {
+                                           fc.stop();
+                                           return nullptr;
+                                         }
+                                         Work* work = &work_items[next];
+                                         work->plan = &shards[next++];
+                                         return work;
+                                       }) &
+             tbb::make_filter<Work*, Work*>(
+                 tbb::filter_mode::parallel,
+                 [&](Work* work) {
+                   const ShardPlan& plan = *work->plan;
+                   work->finished =
+                       storage::FinishedShard(settings.output, plan.index, plan.build_key);
+                   if (work->finished) return work;
+                   storage::ShardContent& c = work->content;
+                   c.index = plan.index;
+                   c.first_track = planned[plan.first].index;
+                   c.first_segment = planned[plan.first].first_segment;
+                   c.clusters = k;
+                   c.fps = kFps;
+                   c.build_key = plan.build_key;
+                   c.tracks.resize(plan.count);
+                   tbb::parallel_for(std::size_t{0}, plan.count, [&](std::size_t i) {
+                     const PlannedTrack& t = planned[plan.first + i];
+                     c.tracks[i] = BuildShardTrack(t, music[std::size_t(t.music)].labels, k,
+                                                   settings.pdf_epsilon, kFps);
+                   });
+                   return work;
+                 }) &
+             tbb::make_filter<Work*, void>(tbb::filter_mode::serial_in_order, [&](Work* work) {
+               const ShardPlan& plan = *work->plan;
+               if (work->finished) {
+                 manifest.shards[std::size_t(plan.index)] = *work->finished;
+                 ++summary.shards_reused;
+               } else {
+                 manifest.shards[std::size_t(plan.index)] =
+                     storage::WriteShard(settings.output, work->content, write_options);
+                 work->content = {};  // the frames are on disk: free them
+               }
+               progress.Advance(tracks_done += plan.count);
+             }));
+  progress.End();
+  storage::WriteManifest(settings.output, manifest);
+  summary.pass2_seconds = Since(pass2_start);
+
+  summary.tracks = int(planned.size());
+  summary.music = int(music.size());
+  summary.segments = segment;
+  summary.shards = int(shards.size());
+  for (const storage::ShardRecord& s : manifest.shards) {
+    summary.frames += s.frames;
+    summary.database_bytes += s.bytes;
+  }
+  summary.database_bytes +=
+      fs::file_size(fs::path(settings.output) / storage::schema::kManifestFile);
+  summary.motion_hours = double(summary.frames) / kFps / 3600.0;
+  summary.problems = std::move(problems);
+  return summary;
+}
+
+}  // namespace choreo::indexer

@@ -214,9 +214,9 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
     if (std::abs(scan.summary.frames - features.frame_count) > kFps) {
       ++summary.trimmed;
       log::Warn(source.display + ": motion has " + std::to_string(scan.summary.frames) +
-                " frames, its music " + std::to_string(features.frame_count) + " (" +
-                corpus.music[std::size_t(source.music)].display + "); both trimmed to " +
-                std::to_string(t.frame_count));
+                " frames, its music " + corpus.music[std::size_t(source.music)].display + " " +
+                std::to_string(features.frame_count) + "; indexing the first " +
+                std::to_string(t.frame_count) + " frames of both");
     }
     t.beats = BeatsInside(features.beat_frames, t.frame_count);
     if (t.beats.size() < 2) {

@@ -1,3 +1,3 @@
 choreo_library(choreo_storage)
-target_link_libraries(choreo_storage ${CHOREO_LIBRARY_SCOPE} choreo_core PkgConfig::HDF5 PkgConfig::SNDFILE PkgConfig::SOXR PkgConfig::CAIRO
+target_link_libraries(choreo_storage ${CHOREO_LIBRARY_SCOPE} choreo_core PkgConfig::HDF5 PkgConfig::SNDFILE PkgConfig::SOXR PkgConfig::CAIRO PkgConfig::ZLIB
                                             nlohmann_json::nlohmann_json)

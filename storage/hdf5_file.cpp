@@ -323,6 +323,26 @@ bool H5File::HasAttribute(const std::string& object, const std::string& name) co
 
 namespace {
 
+herr_t CollectAttributeName(hid_t, const char* name, const H5A_info_t*, void* names) {
+  static_cast<std::vector<std::string>*>(names)->push_back(name);
+  return 0;
+}
+
+}  // namespace
+
+std::vector<std::string> H5File::AttributeNames(const std::string& object) const {
+  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  Require(Exists(object), ErrorKind::kFormat, Where(object) + ": no such object");
+  std::vector<std::string> names;
+  hsize_t index = 0;
+  Require(H5Aiterate_by_name(id_, object.c_str(), H5_INDEX_NAME, H5_ITER_INC, &index,
+                             CollectAttributeName, &names, H5P_DEFAULT) >= 0,
+          ErrorKind::kFormat, Where(object) + ": unreadable attributes");
+  return names;
+}
+
+namespace {
+
 template <typename T>
 void WriteScalarAttribute(hid_t file, const std::string& object, const std::string& name,
                           hid_t file_type, hid_t mem_type, const T* value, const std::string& where) {

@@ -67,6 +67,8 @@ class H5File {
 
   // Attributes of the group or dataset `object` ("/" for the file).
   bool HasAttribute(const std::string& object, const std::string& name) const;
+  // Names of the attributes of `object`, in name order.
+  std::vector<std::string> AttributeNames(const std::string& object) const;
   void SetAttribute(const std::string& object, const std::string& name, double value);
   void SetAttribute(const std::string& object, const std::string& name, std::int64_t value);
   void SetAttribute(const std::string& object, const std::string& name, const std::string& value);

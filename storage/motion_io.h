@@ -5,6 +5,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "core/motion/motion.h"
 
@@ -28,5 +29,20 @@ void WriteMotion(const std::string& path, const motion::Motion& motion,
 
 // True if `path` has an extension ReadMotion understands.
 bool IsMotionFile(const std::string& path);
+
+// A motion file as read, before ReadMotion's checks, with what the format says beyond the
+// Motion: for `choreo info`, which reports problems instead of refusing the file.
+struct MotionFileDetails {
+  std::string format;          // "AIST++ SMPL pickle", "SMPL NPZ", "BVH", "choreo motion HDF5"
+  motion::Motion motion;       // not validated; quaternions as stored
+  bool fps_from_file = false;  // false: the frame rate was assumed (options.fps, or 60)
+  // Bone length of each joint (index 0 unused) implied by the file: BVH offsets (in metres after
+  // the unit scale), or the mean over frames of the stored FK joints (.h5). Empty if the format
+  // has no skeleton (pkl, npz).
+  std::vector<double> bone_lengths;
+  std::vector<std::string> notes;                 // e.g. "no smpl_scaling: smpl_trans is metres"
+  std::map<std::string, std::string> attributes;  // provenance (.h5)
+};
+MotionFileDetails InspectMotionFile(const std::string& path, const MotionReadOptions& options = {});
 
 }  // namespace choreo::storage

@@ -136,10 +136,14 @@ NumpyArray DecodeNumpyArray(const NumpyDtype& dtype, const std::vector<std::int6
   NumpyArray array;
   array.dtype = dtype;
   array.shape = shape;
-  Require(count.has_value() && *count * dtype.item_size == raw.size(), ErrorKind::kFormat,
-          what + ": array " + array.Describe() + " needs " +
-              (count ? std::to_string(*count * dtype.item_size) : std::string("more")) +
-              " bytes of data, found " + std::to_string(raw.size()));
+  if (!count || *count * dtype.item_size != raw.size()) {
+    // Say how much the shape needs, unless even that overflows.
+    const auto needed = ElementCount(shape, ~std::uint64_t{0} / 8);
+    throw Error(ErrorKind::kFormat, what + ": array " + array.Describe() + " needs " +
+                                        (needed ? std::to_string(*needed * dtype.item_size)
+                                                : std::string("over 2^64")) +
+                                        " bytes of data, found " + std::to_string(raw.size()));
+  }
   array.values.resize(*count);
   const auto* bytes = reinterpret_cast<const unsigned char*>(raw.data());
   const std::size_t n = *count;

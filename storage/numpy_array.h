@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -34,6 +35,14 @@ struct NumpyArray {
   std::size_t size() const { return values.size(); }
   // "(576, 72) float32"
   std::string Describe() const;
+};
+
+// The contents of a pickled dict or an .npz archive: numeric arrays by key.
+struct NumpyDict {
+  // Numeric entries: arrays, and numbers (Python float/int/bool, numpy scalars) as 0-d arrays.
+  std::map<std::string, NumpyArray> arrays;
+  // Keys whose values are something else (strings, None, lists, ...): present but not numeric.
+  std::vector<std::string> other_keys;
 };
 
 // Number of elements of `shape`, or nullopt if a dimension is negative or the product exceeds

@@ -78,7 +78,7 @@ class Machine {
  public:
   Machine(std::string_view input, const std::string& name) : input_(input), name_(name) {}
 
-  NumpyPickleDict Run() {
+  NumpyDict Run() {
     while (true) {
       Require(pos_ < input_.size(), ErrorKind::kFormat,
               name_ + ": pickle ends before its STOP opcode (truncated file?)");
@@ -480,11 +480,11 @@ class Machine {
     target.built = true;
   }
 
-  NumpyPickleDict Result(Id top) {
+  NumpyDict Result(Id top) {
     const Object& dict = At(top);
     Check(dict.kind == Kind::kDict,
           std::string("the pickled object is a ") + KindName(dict.kind) + ", not a dict");
-    NumpyPickleDict result;
+    NumpyDict result;
     for (std::size_t i = 0; i + 1 < dict.items.size(); i += 2) {
       const Object& key = At(dict.items[i]);
       Object& value = At(dict.items[i + 1]);
@@ -524,7 +524,7 @@ class Machine {
 
 }  // namespace
 
-NumpyPickleDict ParseNumpyPickle(std::string_view bytes, const std::string& name_for_errors) {
+NumpyDict ParseNumpyPickle(std::string_view bytes, const std::string& name_for_errors) {
   return Machine(bytes, name_for_errors).Run();
 }
 

@@ -10,7 +10,6 @@
 // crash it or exhaust memory.
 #pragma once
 
-#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -19,14 +18,7 @@
 
 namespace choreo::storage {
 
-struct NumpyPickleDict {
-  // Numeric entries: arrays, and numbers (Python float/int/bool, numpy scalars) as 0-d arrays.
-  std::map<std::string, NumpyArray> arrays;
-  // Keys whose values are something else (strings, None, lists, ...): present but not numeric.
-  std::vector<std::string> other_keys;
-};
-
 // Parses a pickle whose top-level object is a dict with str keys.
-NumpyPickleDict ParseNumpyPickle(std::string_view bytes, const std::string& name_for_errors);
+NumpyDict ParseNumpyPickle(std::string_view bytes, const std::string& name_for_errors);
 
 }  // namespace choreo::storage

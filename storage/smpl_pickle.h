@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/motion/motion.h"
+#include "storage/numpy_array.h"
 
 namespace choreo::storage {
 
@@ -17,12 +18,18 @@ struct SmplPickle {
   std::vector<double> trans;      // frames * 3, as stored
   std::optional<double> scaling;  // smpl_scaling, absent in some third-party files
   std::optional<double> loss;     // smpl_loss, if present
+  std::optional<double> fps;      // "fps" or "mocap_framerate", if present (not in AIST++ files)
 };
 
 // Reads a numpy pickle (protocol 2 to 5) with the keys above; float32 or float64, C order.
 // Anything outside that subset is an Error(kFormat) naming the file, never a crash.
 SmplPickle ReadSmplPickle(const std::string& path);
 SmplPickle ParseSmplPickle(const std::string& bytes, const std::string& name_for_errors);
+
+// The SMPL arrays of a numpy dict (a pickle's or an NPZ's): smpl_poses as (N,72) or (N,24,3),
+// smpl_trans (N,3), optional smpl_scaling and smpl_loss (one number each) and fps. Errors name
+// `name_for_errors` and the key.
+SmplPickle SmplFromNumpy(const NumpyDict& dict, const std::string& name_for_errors);
 
 // Writes the AIST++ layout exactly: protocol 4, float32 arrays, smpl_scaling (1,), smpl_loss.
 // Loadable by Python's pickle with numpy. Written atomically.

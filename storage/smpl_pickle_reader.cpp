@@ -1,6 +1,6 @@
-// The AIST++ pickle reader: a numpy pickle dict (storage/numpy_pickle.h) interpreted as SMPL
-// motion. Accepts smpl_poses as (N,72) or (N,24,3) and smpl_scaling as a number or a 1-element
-// array; everything else about the layout is checked and reported by key.
+// The AIST++ pickle reader: a numpy dict (from storage/numpy_pickle.h or storage/npz.h)
+// interpreted as SMPL motion. Accepts smpl_poses as (N,72) or (N,24,3) and smpl_scaling as a number
+// or a 1-element array; everything else about the layout is checked and reported by key.
 #include <cmath>
 
 #include "core/error.h"
@@ -14,8 +14,7 @@ namespace {
 // A pickle larger than this is not a motion file (AIST++'s longest is a few MB).
 constexpr std::uint64_t kMaxPickleBytes = std::uint64_t{4} << 30;
 
-const NumpyArray& Required(const NumpyPickleDict& dict, const std::string& key,
-                           const std::string& name) {
+const NumpyArray& Required(const NumpyDict& dict, const std::string& key, const std::string& name) {
   const auto it = dict.arrays.find(key);
   if (it == dict.arrays.end()) {
     for (const std::string& other : dict.other_keys) {
@@ -31,7 +30,7 @@ const NumpyArray& Required(const NumpyPickleDict& dict, const std::string& key,
   return it->second;
 }
 
-std::optional<double> OptionalNumber(const NumpyPickleDict& dict, const std::string& key,
+std::optional<double> OptionalNumber(const NumpyDict& dict, const std::string& key,
                                      const std::string& name) {
   const auto it = dict.arrays.find(key);
   if (it == dict.arrays.end()) return std::nullopt;
@@ -42,9 +41,8 @@ std::optional<double> OptionalNumber(const NumpyPickleDict& dict, const std::str
 
 }  // namespace
 
-SmplPickle ParseSmplPickle(const std::string& bytes, const std::string& name_for_errors) {
+SmplPickle SmplFromNumpy(const NumpyDict& dict, const std::string& name_for_errors) {
   const std::string& name = name_for_errors;
-  const NumpyPickleDict dict = ParseNumpyPickle(bytes, name);
   const NumpyArray& poses = Required(dict, "smpl_poses", name);
   const NumpyArray& trans = Required(dict, "smpl_trans", name);
 
@@ -67,12 +65,22 @@ SmplPickle ParseSmplPickle(const std::string& bytes, const std::string& name_for
   pickle.trans = trans.values;
   pickle.scaling = OptionalNumber(dict, "smpl_scaling", name);
   pickle.loss = OptionalNumber(dict, "smpl_loss", name);
+  pickle.fps = OptionalNumber(dict, "fps", name);
+  if (!pickle.fps) pickle.fps = OptionalNumber(dict, "mocap_framerate", name);
+  if (pickle.fps) {
+    Require(std::isfinite(*pickle.fps) && *pickle.fps > 0, ErrorKind::kInvalidInput,
+            name + ": frame rate must be positive, got " + std::to_string(*pickle.fps));
+  }
   if (pickle.scaling) {
     Require(
         std::isfinite(*pickle.scaling) && *pickle.scaling > 0, ErrorKind::kInvalidInput,
         name + ": smpl_scaling must be a positive number, got " + std::to_string(*pickle.scaling));
   }
   return pickle;
+}
+
+SmplPickle ParseSmplPickle(const std::string& bytes, const std::string& name_for_errors) {
+  return SmplFromNumpy(ParseNumpyPickle(bytes, name_for_errors), name_for_errors);
 }
 
 SmplPickle ReadSmplPickle(const std::string& path) {

@@ -1,5 +1,8 @@
 #include "core/motion/skeleton.h"
 
+#include <cctype>
+#include <string>
+
 namespace choreo::motion {
 
 const std::array<std::string_view, kJointCount>& JointNames() {
@@ -8,6 +11,15 @@ const std::array<std::string_view, kJointCount>& JointNames() {
       "spine",  "lankle",      "rankle",      "chest",  "ltoes",     "rtoes",
       "neck",   "linshoulder", "rinshoulder", "head",   "lshoulder", "rshoulder",
       "lelbow", "relbow",      "lwrist",      "rwrist", "lhand",     "rhand"};
+  return names;
+}
+
+const std::array<std::string_view, kJointCount>& SmplJointNames() {
+  static const std::array<std::string_view, kJointCount> names = {
+      "Pelvis",  "L_Hip",    "R_Hip",    "Spine1",  "L_Knee",     "R_Knee",
+      "Spine2",  "L_Ankle",  "R_Ankle",  "Spine3",  "L_Foot",     "R_Foot",
+      "Neck",    "L_Collar", "R_Collar", "Head",    "L_Shoulder", "R_Shoulder",
+      "L_Elbow", "R_Elbow",  "L_Wrist",  "R_Wrist", "L_Hand",     "R_Hand"};
   return names;
 }
 
@@ -55,6 +67,19 @@ int FindJoint(std::string_view name) {
   const auto& names = JointNames();
   for (int j = 0; j < kJointCount; ++j) {
     if (names[j] == name) return j;
+  }
+  return -1;
+}
+
+int FindJointAnyName(std::string_view name) {
+  const auto lower = [](std::string_view text) {
+    std::string out(text);
+    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+  };
+  const std::string wanted = lower(name);
+  for (int j = 0; j < kJointCount; ++j) {
+    if (lower(JointNames()[j]) == wanted || lower(SmplJointNames()[j]) == wanted) return j;
   }
   return -1;
 }

@@ -40,6 +40,8 @@ enum Joint : int {
 
 // Joint names as AIST++ manual.py spells them (root, lhip, rhip, belly, ...).
 const std::array<std::string_view, kJointCount>& JointNames();
+// The SMPL model's own joint names (Pelvis, L_Hip, R_Hip, Spine1, ...), as BVH files use them.
+const std::array<std::string_view, kJointCount>& SmplJointNames();
 // Parent of each joint; -1 for the root. Parents always precede their children.
 const std::array<int, kJointCount>& JointParents();
 // Rest offset of each joint from its parent, metres, y up. Offset of the root is zero.
@@ -48,5 +50,7 @@ const std::array<Eigen::Vector3d, kJointCount>& RestOffsets();
 double BoneLength(int joint);
 // Index of `name` in JointNames(), or -1.
 int FindJoint(std::string_view name);
+// Index of `name` in JointNames() or SmplJointNames(), ignoring case, or -1.
+int FindJointAnyName(std::string_view name);
 
 }  // namespace choreo::motion

@@ -32,6 +32,54 @@ TEST(MotionIo, ReadsRealPicklesAsRootAndQuaternionsMatchingTheReferences) {
   }
 }
 
+// The largest rotation difference of any joint in any frame, radians.
+double WorstRotation(const motion::Motion& a, const motion::Motion& b) {
+  EXPECT_EQ(a.FrameCount(), b.FrameCount());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.local_rotations.size(); ++i) {
+    worst = std::max(worst, a.local_rotations[i].angularDistance(b.local_rotations[i]));
+  }
+  return worst;
+}
+
+TEST(MotionIo, RealPicklesRoundTripThroughBvhNpzAndH5) {
+  CHOREO_REQUIRE_SHARED();
+  const std::string dir = testing::ScratchDir();
+  for (const testing::ReferenceMotion& m : testing::ReferenceMotions()) {
+    SCOPED_TRACE(m.stem);
+    const motion::Motion original = ReadMotion(m.pickle_path);
+    for (const std::string via : {"bvh", "npz", "h5"}) {
+      const std::string middle = dir + "/" + m.stem + "." + via;
+      WriteMotion(middle, ReadMotion(m.pickle_path));
+      const std::string back = dir + "/" + m.stem + "_" + via + ".pkl";
+      WriteMotion(back, ReadMotion(middle));
+      const motion::Motion result = ReadMotion(back);
+      EXPECT_LT(WorstRotation(original, result), 1e-4) << via;
+      double root = 0;
+      for (int f = 0; f < original.FrameCount(); ++f) {
+        root = std::max(root, (original.root_positions[f] - result.root_positions[f]).norm());
+      }
+      EXPECT_LT(root, 1e-5) << via;
+    }
+  }
+}
+
+TEST(MotionIo, InspectReportsWhatTheFormatSays) {
+  CHOREO_REQUIRE_SHARED();
+  const MotionFileDetails softcat = InspectMotionFile(testing::ReferenceMotions()[4].pickle_path);
+  EXPECT_EQ(softcat.format, "AIST++ SMPL pickle");
+  EXPECT_FALSE(softcat.fps_from_file);
+  EXPECT_TRUE(softcat.bone_lengths.empty());
+  ASSERT_EQ(softcat.notes.size(), 1u);
+  EXPECT_NE(softcat.notes[0].find("smpl_scaling"), std::string::npos);
+  const std::string path = testing::ScratchDir() + "/x.bvh";
+  WriteMotion(path, ReadMotion(testing::ReferenceMotions()[0].pickle_path));
+  const MotionFileDetails bvh = InspectMotionFile(path);
+  EXPECT_EQ(bvh.format, "BVH");
+  ASSERT_EQ(bvh.bone_lengths.size(), 24u);
+  for (int j = 1; j < 24; ++j) EXPECT_NEAR(bvh.bone_lengths[j], motion::BoneLength(j), 1e-7);
+}
+
 TEST(MotionIo, AssumedFrameRateComesFromTheOptions) {
   CHOREO_REQUIRE_SHARED();
   MotionReadOptions options;

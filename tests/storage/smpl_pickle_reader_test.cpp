@@ -13,10 +13,8 @@
 namespace choreo::storage {
 namespace {
 
-// Runs a Python snippet with numpy (argv[1] = `dir`); fails the test if Python fails.
 void RunPython(const std::string& dir, const std::string& script) {
-  const auto result =
-      testing::RunShell("/usr/bin/python3 -c \"$(cat <<'PY'\n" + script + "PY\n)\" " + dir);
+  const auto result = testing::RunPython(script, {dir});
   ASSERT_EQ(result.exit_code, 0) << result.out << result.err;
 }
 

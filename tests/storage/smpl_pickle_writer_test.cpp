@@ -34,8 +34,7 @@ TEST(SmplPickleWriter, LoadsInPythonWithTheAistKeysShapesAndDtypes) {
       "assert np.allclose(d['smpl_poses'].ravel(), np.sin(0.1 * i), atol=1e-6)\n"
       "assert abs(float(d['smpl_scaling'][0]) - 93.5) < 1e-6 and d['smpl_loss'] == 2.25\n"
       "print('ok')\n";
-  const auto result = testing::RunShell("/usr/bin/python3 -c \"$(cat <<'PY'\n" + script +
-                                        "PY\n)\" " + path);
+  const auto result = testing::RunPython(script, {path});
   EXPECT_EQ(result.exit_code, 0) << result.out << result.err;
   EXPECT_EQ(result.out, "ok\n");
 }

@@ -80,4 +80,10 @@ RunResult RunChoreo(const std::vector<std::string>& args) {
   return RunShell(command);
 }
 
+RunResult RunPython(const std::string& script, const std::vector<std::string>& args) {
+  std::string line = "/usr/bin/python3 -c \"$(cat <<'CHOREO_PY'\n" + script + "\nCHOREO_PY\n)\"";
+  for (const std::string& arg : args) line += " " + Quote(arg);
+  return RunShell(line);
+}
+
 }  // namespace choreo::testing

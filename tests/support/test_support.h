@@ -26,6 +26,8 @@ struct RunResult {
 RunResult RunChoreo(const std::vector<std::string>& args);
 // Runs a shell command line (through /bin/sh) and captures its exit code and output.
 RunResult RunShell(const std::string& command_line);
+// Runs a Python script with /usr/bin/python3 (which has numpy and h5py): sys.argv[1:] = args.
+RunResult RunPython(const std::string& script, const std::vector<std::string>& args = {});
 
 }  // namespace choreo::testing
 

@@ -266,13 +266,14 @@ class Parser {
         }
       }
     }
-    double file_length = 0, our_length = 0;
-    for (int j = 1; j < kJointCount; ++j) {
-      file_length += out.offsets[j].norm();
-      our_length += motion::BoneLength(j);
-    }
-    if (file_length <= 0) NotSmpl("every bone has length zero");
-    out.unit_scale = file_length / our_length;
+    // The unit: the median ratio of the file's bone lengths to choreo's, so that a few bones of
+    // another length do not rescale the rest (centimetre files give 100).
+    std::vector<double> ratios;
+    for (int j = 1; j < kJointCount; ++j)
+      ratios.push_back(out.offsets[j].norm() / motion::BoneLength(j));
+    std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+    out.unit_scale = ratios[ratios.size() / 2];
+    if (!(out.unit_scale > 0)) NotSmpl("most bones have length zero");
     if (std::abs(out.unit_scale - 1.0) < 1e-3) out.unit_scale = 1.0;  // our own files: exact
 
     motion::Motion& m = out.motion;

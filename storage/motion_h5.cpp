@@ -69,6 +69,7 @@ MotionH5 ReadMotionH5(const std::string& path) {
   }
   if (file.Exists("/joints")) out.joints = ReadShaped(file, "/joints", {frames, kJointCount, 3});
   for (const std::string& name : file.AttributeNames("/")) {
+    if (Reserved(name)) continue;
     try {
       out.attributes[name] = file.AttributeString("/", name);
     } catch (const Error&) {

@@ -22,7 +22,7 @@ inline constexpr int kMotionH5Version = 1;
 struct MotionH5 {
   motion::Motion motion;                          // quaternions as stored (not normalised)
   std::vector<double> joints;                     // N x 24 x 3 as stored; empty if absent
-  std::map<std::string, std::string> attributes;  // the string attributes of "/"
+  std::map<std::string, std::string> attributes;  // provenance: "/" attributes not the format's
 };
 
 // Throws kNotFound, kFormat (not HDF5, missing datasets, wrong shapes) or kSchemaMismatch (a

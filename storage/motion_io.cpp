@@ -1,6 +1,7 @@
 // ReadMotion / WriteMotion: the format follows the file's extension.
 #include "storage/motion_io.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -31,19 +32,24 @@ void FromSmpl(const SmplPickle& smpl, const MotionReadOptions& options, MotionFi
   if (!smpl.scaling) out->notes.push_back("no smpl_scaling: smpl_trans is taken as metres");
 }
 
-// Mean bone lengths of stored joint positions (frames x 24 x 3).
+// Mean bone lengths of stored joint positions (frames x 24 x 3), over the frames that are finite.
 std::vector<double> MeanBoneLengths(const std::vector<double>& joints, int frames) {
   std::vector<double> lengths(motion::kJointCount, 0.0);
-  if (frames == 0) return {};
+  int used = 0;
   for (int f = 0; f < frames; ++f) {
     const double* p = &joints[std::size_t(f) * motion::kJointCount * 3];
+    if (!std::all_of(p, p + motion::kJointCount * 3, [](double v) { return std::isfinite(v); })) {
+      continue;
+    }
+    ++used;
     for (int j = 1; j < motion::kJointCount; ++j) {
       const int parent = motion::JointParents()[j];
       lengths[j] += std::hypot(p[3 * j] - p[3 * parent], p[3 * j + 1] - p[3 * parent + 1],
                                p[3 * j + 2] - p[3 * parent + 2]);
     }
   }
-  for (double& l : lengths) l /= frames;
+  if (used == 0) return {};
+  for (double& l : lengths) l /= used;
   return lengths;
 }
 

@@ -30,7 +30,7 @@ TEST(MotionH5, RoundTripWithJointsAndProvenance) {
   EXPECT_EQ(back.joints, motion::ForwardKinematics(m).xyz);
   EXPECT_EQ(back.attributes.at("source"), "gBR_x.pkl");
   EXPECT_EQ(back.attributes.at("beats"), "[1, 2, 3]");
-  EXPECT_EQ(back.attributes.at("format"), "choreo motion");
+  EXPECT_EQ(back.attributes.size(), 2u);  // the format's own attributes are not provenance
 }
 
 TEST(MotionH5, IsDeterministicAndReadableByH5py) {

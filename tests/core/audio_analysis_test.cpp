@@ -8,7 +8,7 @@
 #include <random>
 
 #include "core/error.h"
-#include "tests/core/audio_reference.h"
+#include "tests/support/audio_reference.h"
 #include "tests/support/test_support.h"
 
 namespace choreo::audio {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/audio/tempo.h"
-#include "tests/core/audio_reference.h"
+#include "tests/support/audio_reference.h"
 #include "tests/support/test_support.h"
 
 namespace choreo::audio {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/audio/cqt.h"
-#include "tests/core/audio_reference.h"
+#include "tests/support/audio_reference.h"
 #include "tests/support/test_support.h"
 
 namespace choreo::audio {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "tests/core/audio_reference.h"
+#include "tests/support/audio_reference.h"
 #include "tests/support/test_support.h"
 
 namespace choreo::audio {

@@ -4,7 +4,7 @@
 
 #include <limits>
 
-#include "tests/core/audio_reference.h"
+#include "tests/support/audio_reference.h"
 #include "tests/support/test_support.h"
 
 namespace choreo::audio {

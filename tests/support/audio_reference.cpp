@@ -1,4 +1,4 @@
-#include "tests/core/audio_reference.h"
+#include "tests/support/audio_reference.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,0 +1,84 @@
+// choreo analyze: the command line, its outputs and its errors.
+#include <gtest/gtest.h>
+#include <sndfile.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "storage/hdf5_file.h"
+#include "tests/support/test_support.h"
+
+namespace choreo {
+namespace {
+
+using testing::RunChoreo;
+
+// 8 s of clicks every 0.5 s (120 BPM) at 44.1 kHz stereo.
+std::string WriteClicks(const std::string& dir) {
+  const std::string path = dir + "/clicks.wav";
+  SF_INFO info{};
+  info.samplerate = 44100;
+  info.channels = 2;
+  info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+  SNDFILE* f = sf_open(path.c_str(), SFM_WRITE, &info);
+  std::vector<float> y(2 * 44100 * 8, 0.0f);
+  for (double t = 0.5; t < 8; t += 0.5) {
+    const auto start = static_cast<std::size_t>(t * 44100);
+    for (std::size_t i = 0; i < 441; ++i) {
+      const float v = static_cast<float>(0.5 * std::sin(2 * M_PI * 1000.0 * i / 44100));
+      y[2 * (start + i)] = v;
+      y[2 * (start + i) + 1] = v;
+    }
+  }
+  sf_writef_float(f, y.data(), 44100 * 8);
+  sf_close(f);
+  return path;
+}
+
+TEST(CliAnalyze, WritesTheHdf5AndPrintsASummary) {
+  const std::string dir = testing::ScratchDir();
+  const std::string wav = WriteClicks(dir);
+  const auto result = RunChoreo({"analyze", wav, "-o", dir + "/clicks.h5"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("8.00 s"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("120.00 BPM"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("beats"), std::string::npos) << result.out;
+  const auto file = storage::H5File::OpenReadOnly(dir + "/clicks.h5");
+  EXPECT_EQ(file.Shape("mfcc"), (storage::Dims{20, 1 + 8 * 30720 / 512}));
+  EXPECT_EQ(file.Read<double>("tempo").at(0), 120.0);
+  EXPECT_GE(file.Shape("beats_default").at(0), 14u);
+}
+
+TEST(CliAnalyze, JsonHasTempoAndBeatTimesAndFps30Works) {
+  const std::string dir = testing::ScratchDir();
+  const std::string wav = WriteClicks(dir);
+  const auto result = RunChoreo({"analyze", wav, "--json", "--fps", "30", "--start-bpm", "120"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json json = nlohmann::json::parse(result.out);
+  EXPECT_EQ(json["tempo_bpm"].get<double>(), 120.0);
+  EXPECT_EQ(json["fps"].get<double>(), 30.0);
+  const auto times = json["beat_times"].get<std::vector<double>>();
+  ASSERT_GE(times.size(), 14u);
+  for (std::size_t i = 0; i + 1 < times.size(); ++i)
+    EXPECT_NEAR(times[i + 1] - times[i], 0.5, 0.04);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/clicks.h5"));  // no -o: nothing written
+}
+
+TEST(CliAnalyze, UsageAndInputErrorsHaveTheirExitCodes) {
+  const std::string dir = testing::ScratchDir();
+  const std::string wav = WriteClicks(dir);
+  EXPECT_EQ(RunChoreo({"analyze", "--help"}).exit_code, 0);
+  EXPECT_EQ(RunChoreo({"analyze"}).exit_code, 2);
+  const auto bad_fps = RunChoreo({"analyze", wav, "--fps", "45"});
+  EXPECT_EQ(bad_fps.exit_code, 2);
+  EXPECT_NE(bad_fps.err.find("--fps"), std::string::npos) << bad_fps.err;
+  EXPECT_EQ(RunChoreo({"analyze", wav, "--start-bpm", "-3"}).exit_code, 2);
+  const auto missing = RunChoreo({"analyze", dir + "/nope.flac", "-o", dir + "/nope.h5"});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("nope.flac"), std::string::npos) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/nope.h5"));
+}
+
+}  // namespace
+}  // namespace choreo

@@ -1,0 +1,300 @@
+#include "storage/audio_file.h"
+
+#include <gtest/gtest.h>
+#include <sndfile.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "core/audio/analysis.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "tests/support/audio_reference.h"
+#include "tests/support/test_support.h"
+
+namespace choreo::storage {
+namespace {
+
+// Writes interleaved float frames with libsndfile in `format`; false if this libsndfile cannot.
+bool WriteAudio(const std::string& path, int format, int rate, int channels,
+                const std::vector<float>& interleaved) {
+  SF_INFO info{};
+  info.samplerate = rate;
+  info.channels = channels;
+  info.format = format;
+  if (!sf_format_check(&info)) return false;
+  SNDFILE* file = sf_open(path.c_str(), SFM_WRITE, &info);
+  if (file == nullptr) return false;
+  const sf_count_t frames = static_cast<sf_count_t>(interleaved.size() / channels);
+  const sf_count_t written = sf_writef_float(file, interleaved.data(), frames);
+  sf_close(file);
+  return written == frames;
+}
+
+// Stereo 440 Hz: left amplitude 0.5, right 0.25, so the channel mean has amplitude 0.375.
+std::vector<float> StereoSine(int rate, double seconds) {
+  const auto frames = static_cast<std::size_t>(rate * seconds);
+  std::vector<float> y(frames * 2);
+  for (std::size_t i = 0; i < frames; ++i) {
+    const double s = std::sin(2 * M_PI * 440.0 * i / rate);
+    y[2 * i] = static_cast<float>(0.5 * s);
+    y[2 * i + 1] = static_cast<float>(0.25 * s);
+  }
+  return y;
+}
+
+// Amplitude of the 440 Hz component of mono samples (projection on sin and cos), from 0.25 s
+// in to 0.25 s before the end (away from codec and resampler edges).
+double Amplitude440(const std::vector<float>& y, double rate) {
+  const auto from = static_cast<std::size_t>(0.25 * rate);
+  const std::size_t to = y.size() - from;
+  double s = 0, c = 0;
+  for (std::size_t i = from; i < to; ++i) {
+    s += y[i] * std::sin(2 * M_PI * 440.0 * i / rate);
+    c += y[i] * std::cos(2 * M_PI * 440.0 * i / rate);
+  }
+  return 2 * std::hypot(s, c) / static_cast<double>(to - from);
+}
+
+ErrorKind KindOf(const std::function<void()>& fn, std::string* message = nullptr) {
+  try {
+    fn();
+  } catch (const Error& e) {
+    if (message) *message = e.what();
+    return e.kind();
+  }
+  return ErrorKind::kInternal;
+}
+
+TEST(AudioFile, DecodesEveryFormatMixesToMonoAndResamples) {
+  const std::string dir = testing::ScratchDir();
+  struct Case {
+    const char* name;
+    int format;
+    int rate;
+    bool lossy;
+  };
+  const Case cases[] = {
+      {"pcm16.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 44100, false},
+      {"float.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 48000, false},
+      {"pcm24.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_24, 44100, false},
+      {"vorbis.ogg", SF_FORMAT_OGG | SF_FORMAT_VORBIS, 44100, true},
+      {"opus.opus", SF_FORMAT_OGG | SF_FORMAT_OPUS, 48000, true},
+      {"layer3.mp3", SF_FORMAT_MPEG | SF_FORMAT_MPEG_LAYER_III, 44100, true},
+  };
+  for (const Case& c : cases) {
+    const std::string path = dir + "/" + c.name;
+    const std::vector<float> input = StereoSine(c.rate, 2.0);
+    ASSERT_TRUE(WriteAudio(path, c.format, c.rate, 2, input))
+        << c.name << ": libsndfile cannot write it";
+    const DecodedAudio decoded = LoadAudio(path, 30720);
+    EXPECT_EQ(decoded.source_sample_rate, c.rate) << c.name;
+    EXPECT_EQ(decoded.source_channels, 2) << c.name;
+    EXPECT_EQ(decoded.sample_rate, 30720) << c.name;
+    const std::size_t frames = input.size() / 2;
+    if (!c.lossy) {
+      EXPECT_EQ(decoded.source_frames, frames) << c.name;
+      // ceil(n * 30720 / rate), as the reference pipeline (resample_poly) has it.
+      EXPECT_EQ(decoded.samples.size(), (frames * 30720 + c.rate - 1) / c.rate) << c.name;
+    } else {
+      // Codecs add priming/padding; the duration stays within 0.1 s.
+      EXPECT_NEAR(decoded.samples.size() / 30720.0, 2.0, 0.1) << c.name;
+    }
+    EXPECT_NEAR(Amplitude440(decoded.samples, 30720), 0.375, c.lossy ? 0.02 : 1e-3) << c.name;
+  }
+}
+
+TEST(AudioFile, NoResamplingAtTheAnalysisRateAndAnyRateFrom8To192kHz) {
+  const std::string dir = testing::ScratchDir();
+  std::vector<float> mono(30720);
+  std::mt19937_64 rng(11);
+  for (float& v : mono) v = static_cast<float>((rng() % 20001) / 20000.0 - 0.5);
+  ASSERT_TRUE(WriteAudio(dir + "/native.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 30720, 1, mono));
+  const DecodedAudio native = LoadAudio(dir + "/native.wav", 30720);
+  EXPECT_EQ(native.samples, mono);  // bit-identical: no resampler on the path
+  const DecodedAudio kept = LoadAudio(dir + "/native.wav", 0);
+  EXPECT_EQ(kept.sample_rate, 30720);
+
+  for (int rate : {8000, 16000, 22050, 96000, 192000}) {
+    const std::string path = dir + "/rate" + std::to_string(rate) + ".wav";
+    std::vector<float> sine(static_cast<std::size_t>(rate) * 2);
+    for (std::size_t i = 0; i < sine.size(); ++i)
+      sine[i] = static_cast<float>(0.5 * std::sin(2 * M_PI * 440.0 * i / rate));
+    ASSERT_TRUE(WriteAudio(path, SF_FORMAT_WAV | SF_FORMAT_FLOAT, rate, 1, sine));
+    for (double target : {30720.0, 15360.0}) {
+      const DecodedAudio d = LoadAudio(path, target);
+      EXPECT_EQ(d.samples.size(), static_cast<std::size_t>(2 * target)) << rate;
+      EXPECT_NEAR(Amplitude440(d.samples, target), 0.5, 2e-3) << rate << " -> " << target;
+    }
+  }
+  // Three channels: the mean.
+  std::vector<float> three(3 * 20000);
+  for (std::size_t i = 0; i < 20000; ++i) {
+    three[3 * i] = 0.3f;
+    three[3 * i + 1] = -0.6f;
+    three[3 * i + 2] = 0.9f;
+  }
+  ASSERT_TRUE(WriteAudio(dir + "/three.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 30720, 3, three));
+  const DecodedAudio mean = LoadAudio(dir + "/three.wav", 30720);
+  ASSERT_EQ(mean.samples.size(), 20000u);
+  EXPECT_NEAR(mean.samples[1000], 0.2f, 1e-7);
+}
+
+TEST(AudioFile, BadInputGetsAClearErrorNamingTheFile) {
+  const std::string dir = testing::ScratchDir();
+  std::string message;
+  EXPECT_EQ(KindOf([&] { LoadAudio(dir + "/missing.wav", 30720); }, &message),
+            ErrorKind::kNotFound);
+  EXPECT_NE(message.find("missing.wav"), std::string::npos) << message;
+
+  std::mt19937_64 rng(5);
+  std::string garbage(20000, '\0');
+  for (char& c : garbage) c = static_cast<char>(rng());
+  std::ofstream(dir + "/corrupt.wav", std::ios::binary) << garbage;
+  EXPECT_EQ(KindOf([&] { LoadAudio(dir + "/corrupt.wav", 30720); }, &message), ErrorKind::kFormat);
+  EXPECT_NE(message.find("corrupt.wav"), std::string::npos) << message;
+
+  std::ofstream(dir + "/notes.flac") << "these are not audio samples\n";
+  EXPECT_EQ(KindOf([&] { LoadAudio(dir + "/notes.flac", 30720); }, &message), ErrorKind::kFormat);
+  EXPECT_NE(message.find("notes.flac"), std::string::npos) << message;
+
+  EXPECT_EQ(KindOf([&] { LoadAudio(dir, 30720); }), ErrorKind::kFormat);  // a folder
+
+  ASSERT_TRUE(WriteAudio(dir + "/empty.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 44100, 2, {}));
+  EXPECT_EQ(KindOf([&] { LoadAudio(dir + "/empty.wav", 30720); }, &message),
+            ErrorKind::kInvalidInput);
+  EXPECT_NE(message.find("no audio samples"), std::string::npos) << message;
+
+  for (float bad :
+       {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+    std::vector<float> y(44100, 0.1f);
+    y[22050] = bad;
+    ASSERT_TRUE(WriteAudio(dir + "/bad.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 44100, 1, y));
+    EXPECT_EQ(KindOf([&] { AnalyzeAudioFile(dir + "/bad.wav"); }, &message),
+              ErrorKind::kInvalidInput);
+    EXPECT_NE(message.find("bad.wav"), std::string::npos) << message;
+    EXPECT_NE(message.find("0.500 s"), std::string::npos) << message;
+  }
+  EXPECT_EQ(KindOf([&] { LoadAudio(dir + "/bad.wav", 50); }), ErrorKind::kInvalidInput);
+}
+
+TEST(AudioFile, SilenceHasNoBeatsAndAWarningShortFilesAreDefined) {
+  const std::string dir = testing::ScratchDir();
+  ASSERT_TRUE(WriteAudio(dir + "/silence.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 44100, 2,
+                         std::vector<float>(2 * 44100 * 3, 0.0f)));
+  log::SetLevel(log::Level::kWarning);
+  ::testing::internal::CaptureStderr();
+  const audio::MusicFeatures silent = AnalyzeAudioFile(dir + "/silence.flac");
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_TRUE(silent.beat_frames.empty());
+  EXPECT_EQ(silent.tempo_bpm, 0.0);
+  EXPECT_EQ(silent.frame_count, 1 + 3 * 30720 / 512);
+  EXPECT_NE(err.find("silence.flac"), std::string::npos) << err;
+  EXPECT_NE(err.find("no beats"), std::string::npos) << err;
+
+  // 500 samples: shorter than one 2048-sample analysis frame.
+  std::vector<float> tiny(500);
+  for (std::size_t i = 0; i < tiny.size(); ++i) tiny[i] = static_cast<float>(std::sin(i * 0.3));
+  ASSERT_TRUE(WriteAudio(dir + "/tiny.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 44100, 1, tiny));
+  const audio::MusicFeatures t = AnalyzeAudioFile(dir + "/tiny.wav");
+  EXPECT_EQ(t.frame_count, 1);
+  EXPECT_TRUE(t.beat_frames.empty());
+  EXPECT_EQ(t.frames.size(), static_cast<std::size_t>(audio::kMusicFeatureDim));
+}
+
+// The decoder and resampler against the reference pipeline (libsndfile + resample_poly).
+TEST(AudioFile, FromTheAudioFilesTempoAndBeatsAgreeWithTheReferencePipeline) {
+  CHOREO_REQUIRE_SHARED();
+  const std::string music = testing::SharedDir() + "/data/music/";
+  int files = 0;
+  int same_tempo = 0;
+  for (const std::string& path : audio::testing::ReferencePaths()) {
+    const audio::testing::Reference& ref = audio::testing::LoadReference(path);
+    const std::string stem = ref.name.substr(0, ref.name.rfind('.'));
+    std::string source = music + stem + ".wav";
+    if (!std::ifstream(source)) source = music + stem + ".flac";
+    const DecodedAudio decoded = LoadAudio(source, audio::AnalysisSampleRate(ref.fps));
+    audio::AnalysisSettings settings;
+    settings.fps = ref.fps;
+    const audio::AnalysisResult a =
+        audio::Analyze(decoded.samples.data(), decoded.samples.size(), settings);
+    EXPECT_NEAR(a.frame_count, ref.frames, 1) << ref.name;
+    ++files;
+    same_tempo += a.tempo_bpm == ref.tempo;
+    EXPECT_GE(audio::testing::F1(a.beats, ref.beats, 2), 0.95) << ref.name;
+    EXPECT_GE(audio::testing::F1(a.beats_default, ref.beats_default, 2), 0.95) << ref.name;
+  }
+  ASSERT_GE(files, 20);
+  EXPECT_GE(same_tempo * 10, 9 * files);
+}
+
+TEST(AudioFile, ClickTrackBeatsLandOnTheClicksAndMadmomOnItsAnnotations) {
+  CHOREO_REQUIRE_SHARED();
+  const std::string music = testing::SharedDir() + "/data/music/";
+  std::ifstream json_file(music + "click_times.json");
+  ASSERT_TRUE(json_file.good());
+  const nlohmann::json clicks = nlohmann::json::parse(json_file);
+  int tracks = 0;
+  for (const auto& [name, entry] : clicks.items()) {
+    if (!std::ifstream(music + name)) continue;  // the json lists more variants than shipped
+    ++tracks;
+    for (double fps : {60.0, 30.0}) {
+      audio::AnalysisSettings settings;
+      settings.fps = fps;
+      const audio::MusicFeatures f = AnalyzeAudioFile(music + name, settings);
+      std::vector<double> times = entry["click_times_s"].get<std::vector<double>>();
+      ASSERT_GE(f.beat_frames.size(), times.size() * 9 / 10) << name;
+      // Every beat but the last lands within one frame of the frame a click falls in. The last
+      // one is librosa's end-of-sequence choice (REFERENCE.md 2.8 step 7), which can sit a few
+      // frames early: the reference files have it too (e.g. 1178 for click_128bpm at 60 fps).
+      std::size_t matched = 0;
+      for (std::size_t i = 0; i < f.beat_frames.size(); ++i) {
+        const int b = f.beat_frames[i];
+        double nearest = 1e9;
+        for (double t : times) nearest = std::min(nearest, std::abs(b - std::round(t * fps)));
+        if (i + 1 < f.beat_frames.size()) {
+          EXPECT_LE(nearest, 1.0) << name << " at " << fps << " fps, beat frame " << b;
+        }
+        matched += nearest <= 1.0;
+      }
+      EXPECT_GE(matched, times.size() * 9 / 10) << name;
+    }
+  }
+  EXPECT_GE(tracks, 4);
+
+  std::ifstream beats_file(music + "madmom_sample.beats");
+  std::vector<double> annotations;
+  std::string line;
+  while (std::getline(beats_file, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    annotations.push_back(std::stod(line));
+  }
+  ASSERT_EQ(annotations.size(), 4u);
+  // The annotations are 88 BPM apart; librosa's tracker (and so this one, exactly) locks onto
+  // 116/120 BPM for this 2.8 s clip at any start BPM from 80 to 120, so only the first and last
+  // annotations get a beat within 2 frames. The beats are librosa's own: compare them with the
+  // reference pipeline's, and check those two annotations.
+  for (const char* ref_name : {"madmom_sample.fps60", "madmom_sample.fps30"}) {
+    const audio::testing::Reference& ref =
+        audio::testing::LoadReference(testing::SharedDir() + "/refs/librosa/" + ref_name + ".h5");
+    audio::AnalysisSettings settings;
+    settings.fps = ref.fps;
+    const audio::MusicFeatures f = AnalyzeAudioFile(music + "madmom_sample.wav", settings);
+    EXPECT_EQ(std::vector<std::int64_t>(f.beat_frames.begin(), f.beat_frames.end()),
+              ref.beats_default)
+        << ref_name;
+    for (double t : {annotations.front(), annotations.back()}) {
+      double nearest = 1e9;
+      for (int b : f.beat_frames)
+        nearest = std::min(nearest, std::abs(b - std::round(t * ref.fps)));
+      EXPECT_LE(nearest, 2.0) << "annotation " << t << " s, " << ref_name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace choreo::storage

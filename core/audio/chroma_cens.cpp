@@ -1,4 +1,5 @@
 #include "core/audio/chroma_cens.h"
+#include "core/audio/simd.h"
 
 #include <cmath>
 #include <limits>
@@ -17,6 +18,11 @@ int ChromaOfRow(int k, const ChromaCensSettings& s) {
   return ((within + per_chroma / 2) / per_chroma) % s.n_chroma;
 }
 
+CHOREO_SIMD_CLONES
+void AddKernel(const float* src, int count, float* dst) {
+  for (int t = 0; t < count; ++t) dst[t] += src[t];
+}
+
 }  // namespace
 
 void AccumulateChroma(const float* cqt_rows, int first_row, int rows, int frames,
@@ -27,10 +33,8 @@ void AccumulateChroma(const float* cqt_rows, int first_row, int rows, int frames
           "chroma needs an odd number of CQT bins per chroma (bins_per_octave / n_chroma)");
   for (int r = 0; r < rows; ++r) {
     const int c = ChromaOfRow(first_row + r, s);
-    float* dst = chroma + static_cast<std::size_t>(c) * frames;
-    const float* src = cqt_rows + static_cast<std::size_t>(r) * frames;
-#pragma omp simd
-    for (int t = 0; t < frames; ++t) dst[t] += src[t];
+    AddKernel(cqt_rows + static_cast<std::size_t>(r) * frames, frames,
+              chroma + static_cast<std::size_t>(c) * frames);
   }
 }
 

@@ -1,4 +1,5 @@
 #include "core/audio/cqt.h"
+#include "core/audio/simd.h"
 
 #include <algorithm>
 #include <cmath>
@@ -55,6 +56,42 @@ void FftInPlace(std::vector<std::complex<double>>& a, const std::vector<std::com
         a[i + k + len / 2] = u - v;
       }
     }
+  }
+}
+
+constexpr int kCqtBlock = 32;
+
+// One sparse row times a block of spectra (bin-major re/im): complex64 products summed in bin
+// order, as scipy's CSR product.
+CHOREO_SIMD_CLONES
+void SparseRowKernel(const int* bin, const float* are, const float* aim, int begin, int end,
+                     const float* xr, const float* xi, float* acc_re, float* acc_im) {
+  for (int f = 0; f < kCqtBlock; ++f) {
+    acc_re[f] = 0.0f;
+    acc_im[f] = 0.0f;
+  }
+  for (int e = begin; e < end; ++e) {
+    const float ar = are[e];
+    const float ai = aim[e];
+    const float* br = xr + static_cast<std::size_t>(bin[e]) * kCqtBlock;
+    const float* bi = xi + static_cast<std::size_t>(bin[e]) * kCqtBlock;
+    for (int f = 0; f < kCqtBlock; ++f) {
+      const float pr = ar * br[f] - ai * bi[f];
+      const float pi = ar * bi[f] + ai * br[f];
+      acc_re[f] = acc_re[f] + pr;
+      acc_im[f] = acc_im[f] + pi;
+    }
+  }
+}
+
+// Scale by 1/sqrt(L_k) in double, round to complex64, then |.| as numpy does.
+CHOREO_SIMD_CLONES
+void ScaledMagnitudeKernel(const float* acc_re, const float* acc_im, double s, int count,
+                           float* dst) {
+  for (int f = 0; f < count; ++f) {
+    const double sre = static_cast<float>(acc_re[f] * s);
+    const double sim = static_cast<float>(acc_im[f] * s);
+    dst[f] = static_cast<float>(std::sqrt(sre * sre + sim * sim));
   }
 }
 
@@ -254,7 +291,7 @@ int ConstantQ::Frames(std::size_t n) const {
 
 void ConstantQ::Magnitudes(const float* samples, std::size_t n, const OctaveSink& sink) const {
   const int frames = Frames(n);
-  constexpr int kBlock = 32;
+  constexpr int kBlock = kCqtBlock;
   std::vector<float> current;
   const float* y = samples;
   std::size_t len = n;
@@ -282,30 +319,12 @@ void ConstantQ::Magnitudes(const float* samples, std::size_t n, const OctaveSink
         }
       }
       for (int r = 0; r < oct.rows; ++r) {
-        // Sparse row times the block, complex64 products summed in bin order (scipy's CSR).
-        float acc_re[kBlock] = {};
-        float acc_im[kBlock] = {};
-        for (int e = oct.offset[r]; e < oct.offset[r + 1]; ++e) {
-          const float ar = oct.re[e];
-          const float ai = oct.im[e];
-          const float* br = xr.data() + static_cast<std::size_t>(oct.bin[e]) * kBlock;
-          const float* bi = xi.data() + static_cast<std::size_t>(oct.bin[e]) * kBlock;
-#pragma omp simd
-          for (int f = 0; f < kBlock; ++f) {
-            const float pr = ar * br[f] - ai * bi[f];
-            const float pi = ar * bi[f] + ai * br[f];
-            acc_re[f] = acc_re[f] + pr;
-            acc_im[f] = acc_im[f] + pi;
-          }
-        }
-        // Scale by 1/sqrt(L_k) in double, round to complex64, then |.| as numpy does.
-        const double s = oct.inv_sqrt_length[r];
-        float* dst = out.data() + static_cast<std::size_t>(r) * frames + t0;
-        for (int f = 0; f < count; ++f) {
-          const double sre = static_cast<float>(acc_re[f] * s);
-          const double sim = static_cast<float>(acc_im[f] * s);
-          dst[f] = static_cast<float>(std::sqrt(sre * sre + sim * sim));
-        }
+        float acc_re[kBlock];
+        float acc_im[kBlock];
+        SparseRowKernel(oct.bin.data(), oct.re.data(), oct.im.data(), oct.offset[r],
+                        oct.offset[r + 1], xr.data(), xi.data(), acc_re, acc_im);
+        ScaledMagnitudeKernel(acc_re, acc_im, oct.inv_sqrt_length[r], count,
+                              out.data() + static_cast<std::size_t>(r) * frames + t0);
       }
     }
     sink(oct.first_row, oct.rows, frames, out.data());

@@ -1,4 +1,5 @@
 #include "core/audio/mel_filterbank.h"
+#include "core/audio/simd.h"
 
 #include <algorithm>
 #include <cmath>
@@ -26,6 +27,20 @@ double HzToMel(double hz) {
 double MelToHz(double mel) {
   if (mel >= kSlaneyBreakMel) return kSlaneyBreakHz * std::exp(LogStep() * (mel - kSlaneyBreakMel));
   return kSlaneyLinearStep * mel;
+}
+
+// out[f] += w[j] * power[(first + j) * block + f] for a filter's run of bins, in increasing j.
+CHOREO_SIMD_CLONES
+void FilterKernel(const float* w, int count, const float* power, int block, float* out) {
+  for (int f = 0; f < block; ++f) out[f] = 0.0f;
+  for (int j = 0; j < count; ++j) {
+    const float weight = w[j];
+    const float* p = power + static_cast<std::size_t>(j) * block;
+    for (int f = 0; f < block; ++f) {
+      const float product = weight * p[f];
+      out[f] = out[f] + product;
+    }
+  }
 }
 
 }  // namespace
@@ -98,18 +113,9 @@ float MelFilterbank::Weight(int mel, int bin) const {
 
 void MelFilterbank::Apply(const float* power, int block, float* mel) const {
   for (int i = 0; i < mels(); ++i) {
-    float* out = mel + static_cast<std::size_t>(i) * block;
-    std::fill(out, out + block, 0.0f);
-    const float* w = weights_.data() + offset_[i];
-    for (int j = 0; j < length_[i]; ++j) {
-      const float weight = w[j];
-      const float* p = power + static_cast<std::size_t>(first_bin_[i] + j) * block;
-#pragma omp simd
-      for (int f = 0; f < block; ++f) {
-        const float product = weight * p[f];
-        out[f] = out[f] + product;
-      }
-    }
+    FilterKernel(weights_.data() + offset_[i], length_[i],
+                 power + static_cast<std::size_t>(first_bin_[i]) * block, block,
+                 mel + static_cast<std::size_t>(i) * block);
   }
 }
 

@@ -1,4 +1,5 @@
 #include "core/audio/mfcc.h"
+#include "core/audio/simd.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,6 +8,15 @@
 #include "core/error.h"
 
 namespace choreo::audio {
+namespace {
+
+// acc[f] += c * src[f] over a block of frames, in double.
+CHOREO_SIMD_CLONES
+void AccumulateKernel(double c, const float* src, int count, double* acc) {
+  for (int f = 0; f < count; ++f) acc[f] += c * src[f];
+}
+
+}  // namespace
 
 Mfcc::Mfcc(int n_mels, const MfccSettings& settings) : n_mels_(n_mels), n_mfcc_(settings.n_mfcc) {
   Require(n_mfcc_ >= 1 && n_mfcc_ <= n_mels, ErrorKind::kInvalidInput,
@@ -31,9 +41,7 @@ void Mfcc::Apply(const float* mel_db, int frames, int stride, float* out, int ou
       const double* row = basis_.data() + static_cast<std::size_t>(q) * n_mels_;
       for (int n = 0; n < n_mels_; ++n) {
         const double c = row[n];
-        const float* src = mel_db + static_cast<std::size_t>(n) * stride + t0;
-#pragma omp simd
-        for (int f = 0; f < count; ++f) acc[f] += c * src[f];
+        AccumulateKernel(c, mel_db + static_cast<std::size_t>(n) * stride + t0, count, acc);
       }
       float* dst = out + static_cast<std::size_t>(q) * out_stride + t0;
       for (int f = 0; f < count; ++f) dst[f] = static_cast<float>(acc[f]);

@@ -1,4 +1,5 @@
 #include "core/audio/onset_strength.h"
+#include "core/audio/simd.h"
 
 #include <algorithm>
 #include <cstddef>
@@ -7,6 +8,14 @@
 #include "core/error.h"
 
 namespace choreo::audio {
+namespace {
+
+CHOREO_SIMD_CLONES
+void PositiveDifferenceKernel(const float* row, int lag, int count, float* out) {
+  for (int j = 0; j < count; ++j) out[j] += std::max(0.0f, row[j + lag] - row[j]);
+}
+
+}  // namespace
 
 std::vector<float> OnsetStrength(const float* mel_db, int bands, int frames,
                                  const OnsetStrengthSettings& settings) {
@@ -23,11 +32,7 @@ std::vector<float> OnsetStrength(const float* mel_db, int bands, int frames,
   if (settings.aggregate == OnsetAggregate::kMean) {
     // A float running sum over bands b = 0, 1, ... (numpy's reduction order), then / bands.
     for (int b = 0; b < bands; ++b) {
-      const float* row = mel_db + static_cast<std::size_t>(b) * frames;
-#pragma omp simd
-      for (int j = 0; j < count; ++j) {
-        out[j] += std::max(0.0f, row[j + lag] - row[j]);
-      }
+      PositiveDifferenceKernel(mel_db + static_cast<std::size_t>(b) * frames, lag, count, out);
     }
     const float n = static_cast<float>(bands);
     for (int j = 0; j < count; ++j) out[j] /= n;

@@ -1,4 +1,5 @@
 #include "core/audio/stft.h"
+#include "core/audio/simd.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +9,24 @@
 #include "core/error.h"
 
 namespace choreo::audio {
+namespace {
+
+CHOREO_SIMD_CLONES
+void WindowKernel(const float* src, const double* w, int n, float* dst) {
+  for (int i = 0; i < n; ++i) dst[i] = static_cast<float>(src[i] * w[i]);
+}
+
+// |re + i im| rounded to float, computed in double as numpy's complex64 abs (hypot).
+CHOREO_SIMD_CLONES
+void MagnitudeKernel(const float* re_im, std::size_t cells, float* dst) {
+  for (std::size_t i = 0; i < cells; ++i) {
+    const double re = re_im[2 * i];
+    const double im = re_im[2 * i + 1];
+    dst[i] = static_cast<float>(std::sqrt(re * re + im * im));
+  }
+}
+
+}  // namespace
 
 void StftSettings::Validate() const {
   Require(n_fft >= 16 && n_fft <= 65536 && n_fft % 2 == 0, ErrorKind::kInvalidInput,
@@ -37,9 +56,7 @@ void Stft::Spectra(const float* samples, std::size_t n, int first, int count,
     if (start >= 0 && start + n_fft <= total) {
       const float* src = samples + start;
       if (settings_.hann_window) {
-        const double* w = window_.data();
-#pragma omp simd
-        for (int i = 0; i < n_fft; ++i) frame[i] = static_cast<float>(src[i] * w[i]);
+        WindowKernel(src, window_.data(), n_fft, frame.data());
       } else {
         std::copy(src, src + n_fft, frame.begin());
       }
@@ -63,13 +80,7 @@ void Stft::Magnitudes(const float* samples, std::size_t n, int first, int count,
     Spectra(samples, n, first + done, chunk, spectra.data());
     const float* re_im = reinterpret_cast<const float*>(spectra.data());
     float* dst = out + static_cast<std::size_t>(done) * b;
-    const std::size_t cells = static_cast<std::size_t>(chunk) * b;
-#pragma omp simd
-    for (std::size_t i = 0; i < cells; ++i) {
-      const double re = re_im[2 * i];
-      const double im = re_im[2 * i + 1];
-      dst[i] = static_cast<float>(std::sqrt(re * re + im * im));
-    }
+    MagnitudeKernel(re_im, static_cast<std::size_t>(chunk) * b, dst);
   }
 }
 

@@ -1,4 +1,5 @@
 #include "core/audio/tempo.h"
+#include "core/audio/simd.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +12,32 @@
 #include "core/error.h"
 
 namespace choreo::audio {
+namespace {
+
+// sum[k] += |X_k|^2 * scale, in double.
+CHOREO_SIMD_CLONES
+void AddPowerKernel(const float* re_im, int bins, double scale, double* sum) {
+  for (int k = 0; k < bins; ++k) {
+    const double re = re_im[2 * k];
+    const double im = re_im[2 * k + 1];
+    sum[k] += (re * re + im * im) * scale;
+  }
+}
+
+// column = float(src * window) and the window's energy sum (src * window)^2 in double, summed in
+// four interleaved partial sums (a fixed order).
+CHOREO_SIMD_CLONES
+double WindowKernel(const float* src, const double* window, int w, float* column) {
+  double partial[4] = {0, 0, 0, 0};
+  for (int m = 0; m < w; ++m) {
+    const double u = src[m] * window[m];
+    column[m] = static_cast<float>(u);
+    partial[m & 3] += u * u;
+  }
+  return (partial[0] + partial[1]) + (partial[2] + partial[3]);
+}
+
+}  // namespace
 
 void TempoSettings::Validate() const {
   Require(start_bpm > 0 && std::isfinite(start_bpm), ErrorKind::kInvalidInput,
@@ -59,26 +86,24 @@ std::vector<double> MeanTempogram(const float* env, int frames, int win_length) 
   AlignedVector<std::complex<float>> spectrum(static_cast<std::size_t>(fft.bins()));
   std::vector<double> power_sum(static_cast<std::size_t>(fft.bins()), 0.0);
   for (int t = 0; t < frames; ++t) {
-    const float* src = padded.data() + t;
-    double energy = 0.0;
-    for (int m = 0; m < w; ++m) {
-      const double u = src[m] * window[m];
-      column[m] = static_cast<float>(u);
-      energy += u * u;
-    }
+    const double energy = WindowKernel(padded.data() + t, window.data(), w, column.data());
     if (energy < std::numeric_limits<double>::min()) continue;  // an all-zero column stays 0
     fft.Forward(column.data(), spectrum.data());
     const double inv = 1.0 / energy;
-    for (int k = 0; k < fft.bins(); ++k) power_sum[k] += std::norm(spectrum[k]) * inv;
+    AddPowerKernel(reinterpret_cast<const float*>(spectrum.data()), fft.bins(), inv,
+                   power_sum.data());
   }
   // Inverse real DFT of the (real, even) summed power spectrum, in double, lags 0..w-1.
   std::vector<double> cos_table(static_cast<std::size_t>(n_fft));
   for (int i = 0; i < n_fft; ++i) cos_table[i] = std::cos(2.0 * M_PI * i / n_fft);
   const int half = n_fft / 2;
+  const std::size_t mask = static_cast<std::size_t>(n_fft) - 1;  // n_fft is a power of two
   for (int l = 0; l < w; ++l) {
     double acc = power_sum[0] + power_sum[half] * ((l % 2) ? -1.0 : 1.0);
+    std::size_t index = 0;
     for (int k = 1; k < half; ++k) {
-      acc += 2.0 * power_sum[k] * cos_table[(static_cast<long long>(k) * l) % n_fft];
+      index = (index + static_cast<std::size_t>(l)) & mask;  // k * l mod n_fft
+      acc += 2.0 * power_sum[k] * cos_table[index];
     }
     mean[l] = acc / n_fft;
   }

@@ -426,7 +426,13 @@ Eigen::Vector2d MoveContext::Home(Side side, double heading_deg) const {
 }
 
 void MoveContext::Key(int beat, const Pose& pose, double sharpness, double groove) {
-  Pose p = Clamped(frame_.mirrored ? Mirrored(pose) : pose);
+  Pose styled = pose;
+  for (Arm* arm : {&styled.left, &styled.right}) {
+    arm->raise += style_.arm_bias.raise;
+    arm->forward += style_.arm_bias.forward;
+    arm->elbow += style_.arm_bias.elbow;
+  }
+  Pose p = Clamped(frame_.mirrored ? Mirrored(styled) : styled);
   p.heading += frame_.heading_deg;
   const PoseChannels channels = ToChannels(p);
   const double b = Beat(beat);

@@ -13,6 +13,11 @@
 
 namespace choreo::synth {
 
+// Degrees added to an Arm's raise, forward and elbow.
+struct ArmBias {
+  double raise = 0.0, forward = 0.0, elbow = 0.0;
+};
+
 struct DanceStyle {
   std::string_view genre;     // "gBR"
   double stance_width = 0.3;  // metres between the ankles
@@ -21,6 +26,7 @@ struct DanceStyle {
   double groove = 0.02;       // extra sink on every beat (negative: rise on the beat)
   double lean_deg = 0.0;      // resting forward lean of the torso
   Arm arm;                    // resting arm carriage (mirrored for the right arm)
+  ArmBias arm_bias;           // added to both arms of every pose: the style's way of holding them
   double energy = 1.0;        // scales every move's amplitudes
   double sharpness = 1.0;     // easing exponent into the beat: 1 smooth, 2-3 hits
   std::vector<std::pair<std::string_view, double>> moves;  // vocabulary (name, weight)

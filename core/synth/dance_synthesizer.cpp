@@ -61,11 +61,7 @@ Choreography Choreograph(const DanceSpec& spec, const Dancer& dancer, int beats_
   frame.heading_deg = random.Uniform(-15.0, 15.0);
   {
     MoveContext start(c.tracks, frame, style, dancer, 0, random);
-    const Pose neutral = start.Neutral();
-    Pose p = Clamped(neutral);
-    p.heading += frame.heading_deg;
-    const PoseChannels channels = ToChannels(p);
-    for (int i = 0; i < kPoseChannels; ++i) c.tracks.pose[i].Add(0.0, channels[i]);
+    start.Key(0, start.Neutral());
     for (Side side : {Side::kLeft, Side::kRight}) {
       FootKey key;
       const Eigen::Vector2d home = start.Home(side);
@@ -76,7 +72,6 @@ Choreography Choreograph(const DanceSpec& spec, const Dancer& dancer, int beats_
       c.tracks.feet[static_cast<int>(side)].Add(key);
     }
     c.tracks.hop.Add(0.0, 0.0);
-    c.tracks.groove.Add(0.0, 0.0);
   }
 
   std::vector<double> weights;

@@ -106,8 +106,8 @@ MusicStyle MiddleHipHop() {
 
 MusicStyle LaHipHop() {
   MusicStyle s;
-  s.genre = "gLH", s.code = "LH", s.name = "LA hip-hop", s.music = "g-funk";
-  s.swing = 0.08, s.minor = true;
+  s.genre = "gLH", s.code = "LH", s.name = "LA hip-hop", s.music = "west-coast";
+  s.swing = 0.08;
   s.drums.kick = "X.....X...X.....";
   s.drums.snare = "....X.......X...";
   s.drums.clap = "....x.......x...";
@@ -117,10 +117,10 @@ MusicStyle LaHipHop() {
   s.kit.hat_cutoff_hz = 8000, s.kit.hat_decay_s = 0.03, s.kit.hat_gain = 0.18;
   s.bass_line = "R-----5-R---3-5-";
   s.bass = MakeTimbre(Wave::kSine, 300, 0.9, 0.8, 0.5);
-  s.progression = {{{0, ChordQuality::kMinor7},
-                    {5, ChordQuality::kDominant7},
-                    {0, ChordQuality::kMinor7},
-                    {5, ChordQuality::kDominant7}}};
+  s.progression = {{{0, ChordQuality::kMajor7},
+                    {2, ChordQuality::kMinor7},
+                    {4, ChordQuality::kMinor7},
+                    {5, ChordQuality::kMajor7}}};
   s.chord_rhythm = "x---------------";
   s.chords = MakeTimbre(Wave::kPad, 1800, 1.0, 0.8, 0.12);
   s.chords.attack_s = 0.15, s.chords.detune_cents = 12;

@@ -141,8 +141,8 @@ Song SynthesizeSong(const SongSpec& spec, const MusicSettings& settings) {
       if (style.chord_rhythm[step] == 'x') {
         const double hold = HeldSteps(style.chord_rhythm, step) * step_seconds * 0.9;
         std::vector<int> notes;
-        for (int pc : ChordPitchClasses(spec.tonic, chord)) notes.push_back(PlaceInOctave(pc, 55));
-        if (b_section) notes.push_back(PlaceInOctave(spec.tonic + chord.root, 67));
+        for (int pc : ChordPitchClasses(spec.tonic, chord)) notes.push_back(PlaceInOctave(pc, 60));
+        if (b_section) notes.push_back(PlaceInOctave(spec.tonic + chord.root, 72));
         std::sort(notes.begin(), notes.end());
         const double velocity = vary(0.8);
         for (int note : notes)

@@ -402,17 +402,22 @@ std::int64_t H5File::AttributeInt(const std::string& object, const std::string& 
 }
 
 std::string H5File::AttributeString(const std::string& object, const std::string& name) const {
+  std::vector<std::string> values = AttributeStrings(object, name);
+  Require(values.size() == 1, ErrorKind::kFormat,
+          Where(object) + ": attribute " + name + " is not a single string");
+  return values[0];
+}
+
+std::vector<std::string> H5File::AttributeStrings(const std::string& object,
+                                                  const std::string& name) const {
   std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
   Require(HasAttribute(object, name), ErrorKind::kFormat, Where(object) + ": no attribute " + name);
   Handle attribute(H5Aopen_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
                    H5Aclose);
   Handle type(H5Aget_type(attribute.get()), H5Tclose);
   Handle space(H5Aget_space(attribute.get()), H5Sclose);
-  std::vector<std::string> values =
-      ReadStringData(attribute.get(), type.get(), space.get(), true, Where(object) + " attribute " + name);
-  Require(values.size() == 1, ErrorKind::kFormat,
-          Where(object) + ": attribute " + name + " is not a single string");
-  return values[0];
+  return ReadStringData(attribute.get(), type.get(), space.get(), true,
+                        Where(object) + " attribute " + name);
 }
 
 #define CHOREO_H5_INSTANTIATE(T)                                                              \

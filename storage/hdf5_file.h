@@ -76,6 +76,8 @@ class H5File {
   double AttributeDouble(const std::string& object, const std::string& name) const;
   std::int64_t AttributeInt(const std::string& object, const std::string& name) const;
   std::string AttributeString(const std::string& object, const std::string& name) const;
+  // A string attribute of any length (e.g. h5py's array of str) as strings.
+  std::vector<std::string> AttributeStrings(const std::string& object, const std::string& name) const;
   // A numeric attribute of any length (e.g. an array attribute) as doubles.
   std::vector<double> AttributeDoubles(const std::string& object, const std::string& name) const;
 

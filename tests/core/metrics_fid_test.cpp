@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/error.h"
 #include "core/metrics/feature_normalization.h"
@@ -130,6 +131,16 @@ TEST(Fid, TraceSqrtProductOfCommutingMatrices) {
   // what the clamped method can be off by.
   s1(2, 2) = 0.0;
   EXPECT_NEAR(TraceSqrtProduct(q * s1 * q.transpose(), q * s2 * q.transpose()), 8.0, 1e-6);
+}
+
+// Against an independent general square root (Eigen's Schur-based sqrt, what scipy's sqrtm does)
+// where the product is well conditioned: more motions than dimensions.
+TEST(Fid, TraceSqrtProductAgreesWithAGeneralMatrixSquareRoot) {
+  const Eigen::MatrixXd s1 = Covariance(RandomRows(40, 8, 11));
+  const Eigen::MatrixXd s2 = Covariance(RandomRows(60, 8, 12, 3.0));
+  const Eigen::MatrixXd root = (s1 * s2).sqrt();
+  EXPECT_NEAR(TraceSqrtProduct(s1, s2), root.trace(), 1e-10 * root.trace());
+  EXPECT_NEAR(TraceSqrtProduct(s2, s1), root.trace(), 1e-10 * root.trace());
 }
 
 TEST(Fid, IsSymmetricAndNonNegativeOnSingularCovariances) {

@@ -4,8 +4,8 @@
 
 #include "choreo/build_info.h"
 #include "core/error.h"
+#include "indexer/motion_source.h"
 #include "storage/audio_file.h"
-#include "storage/motion_io.h"
 
 namespace choreo::indexer {
 
@@ -54,10 +54,8 @@ MotionScan ScanMotion(const TrackSource& track, double fps, const BuildCache& ca
       scan.summary = *cached;
       scan.cached = true;
     } else {
-      storage::MotionReadOptions options;
-      options.fps = fps;
-      const motion::Motion m = storage::ReadMotion(track.path, options);
-      scan.summary = {m.FrameCount(), m.fps};
+      const MotionInfo info = ProbeMotionFile(track.path, fps);
+      scan.summary = {info.frames, info.fps};
       cache.StoreMotion(key, scan.summary);
     }
   } catch (const Error& e) {

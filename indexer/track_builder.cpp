@@ -3,8 +3,8 @@
 #include "core/error.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/stats/codebook.h"
+#include "indexer/motion_source.h"
 #include "indexer/segments.h"
-#include "storage/motion_io.h"
 
 namespace choreo::indexer {
 
@@ -15,9 +15,7 @@ constexpr std::size_t kJointValues = motion::kJointCount * 3;
 storage::ShardTrack BuildShardTrack(const PlannedTrack& track,
                                     const std::vector<std::uint16_t>& music_labels, int clusters,
                                     double pdf_epsilon, double fps) {
-  storage::MotionReadOptions options;
-  options.fps = fps;
-  motion::Motion m = storage::ReadMotion(track.path, options);
+  motion::Motion m = LoadMotionFile(track.path, fps);
   Require(m.FrameCount() >= track.frame_count, ErrorKind::kInvalidInput,
           track.path + ": now has " + std::to_string(m.FrameCount()) + " frames, " +
               std::to_string(track.frame_count) +

@@ -1,5 +1,6 @@
 #include "indexer/index_builder.h"
 
+#include <sys/resource.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
 
@@ -33,6 +34,14 @@ constexpr double kFps = 60.0;  // AIST++ motion rate; music is analysed at the s
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// User + system CPU seconds of this process so far.
+double ProcessCpuSeconds() {
+  struct rusage usage {};
+  ::getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_utime.tv_usec * 1e-6 + usage.ru_stime.tv_sec +
+         usage.ru_stime.tv_usec * 1e-6;
 }
 
 void ValidateSettings(const IndexSettings& s) {
@@ -142,6 +151,7 @@ std::string BuildKey(const std::string& identity, const ShardPlan& plan,
 IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress) {
   ValidateSettings(settings);
   const Clock::time_point start = Clock::now();
+  const double start_cpu = ProcessCpuSeconds();
   IndexSummary summary;
 
   // Discovery, before anything is written.
@@ -240,9 +250,11 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
               std::to_string(problems.size()) +
               ", first: " + (problems.empty() ? std::string("?") : problems[0].ToString()) + ")");
   summary.pass1_seconds = Since(start);
+  summary.pass1_cpu = ProcessCpuSeconds() - start_cpu;
 
   // Codebook on the frames of every indexed music piece, in music order.
   const Clock::time_point codebook_start = Clock::now();
+  const double codebook_cpu = ProcessCpuSeconds();
   progress.Begin("fit codebook", 1);
   std::vector<float> all_frames;
   for (const IndexedMusic& m : music) {
@@ -264,6 +276,7 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
   progress.Advance(1);
   progress.End();
   summary.codebook_seconds = Since(codebook_start);
+  summary.codebook_cpu = ProcessCpuSeconds() - codebook_cpu;
 
   // The music table and the shard plan (segment numbering is known from the beats).
   const nlohmann::json settings_json = SettingsJson(settings, corpus);
@@ -312,6 +325,7 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
 
   // Pass 2: shards in order through a pipeline; tracks of a shard in parallel; one writer.
   const Clock::time_point pass2_start = Clock::now();
+  const double pass2_cpu = ProcessCpuSeconds();
   output.RemoveManifest();
   output.RemoveShardsFrom(int(shards.size()));
   manifest.shards.resize(shards.size());
@@ -374,6 +388,7 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
   progress.End();
   storage::WriteManifest(settings.output, manifest);
   summary.pass2_seconds = Since(pass2_start);
+  summary.pass2_cpu = ProcessCpuSeconds() - pass2_cpu;
 
   summary.tracks = int(planned.size());
   summary.music = int(music.size());

@@ -44,7 +44,10 @@ struct IndexSummary {
   int trimmed = 0;  // tracks whose music and motion lengths differ by more than a second
   int ignored = 0, outside_split = 0;
   stats::CodebookFitReport fit;
-  double pass1_seconds = 0.0, codebook_seconds = 0.0, pass2_seconds = 0.0;
+  double pass1_seconds = 0.0, codebook_seconds = 0.0, pass2_seconds = 0.0;  // wall
+  // CPU seconds of the whole process (all threads) in each phase: what the machine's load does
+  // not distort.
+  double pass1_cpu = 0.0, codebook_cpu = 0.0, pass2_cpu = 0.0;
   Problems problems;
 };
 

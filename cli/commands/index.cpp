@@ -32,12 +32,17 @@ void PrintSummary(const indexer::IndexSettings& settings, const indexer::IndexSu
   std::printf("  %d segments, %d clusters (PCA %d), %d shards, %s\n", s.segments,
               settings.codebook.clusters, settings.codebook.pca_dim, s.shards,
               Bytes(s.database_bytes).c_str());
-  std::printf("  pass 1  %7.2f s  music: %d analysed, %d cached; motions: %d read, %d cached\n",
-              s.pass1_seconds, s.music_analysed, s.music_cached, s.motions_read, s.motions_cached);
-  std::printf("  codebook %6.2f s  %zu frames, %d Lloyd iterations%s\n", s.codebook_seconds,
-              s.fit.frames_used, s.fit.iterations, s.fit.converged ? ", converged" : "");
-  std::printf("  pass 2  %7.2f s  %d shards written, %d kept from an earlier build\n",
-              s.pass2_seconds, s.shards - s.shards_reused, s.shards_reused);
+  std::printf(
+      "  pass 1   %6.2f s (CPU %6.2f s)  music: %d analysed, %d cached; motions: %d read, "
+      "%d cached\n",
+      s.pass1_seconds, s.pass1_cpu, s.music_analysed, s.music_cached, s.motions_read,
+      s.motions_cached);
+  std::printf("  codebook %6.2f s (CPU %6.2f s)  %zu frames, %d Lloyd iterations%s\n",
+              s.codebook_seconds, s.codebook_cpu, s.fit.frames_used, s.fit.iterations,
+              s.fit.converged ? ", converged" : "");
+  std::printf(
+      "  pass 2   %6.2f s (CPU %6.2f s)  %d shards written, %d kept from an earlier build\n",
+      s.pass2_seconds, s.pass2_cpu, s.shards - s.shards_reused, s.shards_reused);
   if (s.ignored > 0) std::printf("  %d sequences skipped by ignore_list.txt\n", s.ignored);
   if (s.outside_split > 0) {
     std::printf("  %d sequences outside --split %s\n", s.outside_split,

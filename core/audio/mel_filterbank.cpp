@@ -137,10 +137,15 @@ std::vector<float> MelPowerSpectrogram(const float* samples, std::size_t count, 
     stft.Magnitudes(samples, count, t0, n, magnitudes.data());
     if (on_magnitudes) on_magnitudes(magnitudes.data(), n);
     // Power |X|^2 in float (numpy squares the complex64 magnitude), transposed to bin-major.
-    std::fill(power.begin(), power.end(), 0.0f);
-    for (int f = 0; f < n; ++f) {
-      const float* m = magnitudes.data() + static_cast<std::size_t>(f) * bins;
-      for (int k = 0; k < bins; ++k) power[static_cast<std::size_t>(k) * kBlock + f] = m[k] * m[k];
+    // In tiles of 16 bins, so both the reads and the writes stay within a few cache lines.
+    if (n < kBlock) std::fill(power.begin(), power.end(), 0.0f);
+    constexpr int kTile = 16;
+    for (int k0 = 0; k0 < bins; k0 += kTile) {
+      const int k1 = std::min(bins, k0 + kTile);
+      for (int f = 0; f < n; ++f) {
+        const float* m = magnitudes.data() + static_cast<std::size_t>(f) * bins;
+        for (int k = k0; k < k1; ++k) power[static_cast<std::size_t>(k) * kBlock + f] = m[k] * m[k];
+      }
     }
     mel.Apply(power.data(), kBlock, block_mel.data());
     for (int i = 0; i < mels; ++i) {

@@ -44,43 +44,44 @@ Stft::Stft(const StftSettings& settings)
   for (int i = 0; i < n; ++i) window_[i] = settings_.hann_window ? hann[i] : 1.0;
 }
 
+void Stft::Frame(const float* samples, std::size_t n, int index, float* frame) const {
+  const int n_fft = settings_.n_fft;
+  const long long total = static_cast<long long>(n);
+  const long long start = static_cast<long long>(index) * settings_.hop - n_fft / 2;
+  if (start >= 0 && start + n_fft <= total) {
+    const float* src = samples + start;
+    if (settings_.hann_window) {
+      WindowKernel(src, window_.data(), n_fft, frame);
+    } else {
+      std::copy(src, src + n_fft, frame);
+    }
+    return;
+  }
+  for (int i = 0; i < n_fft; ++i) {
+    const long long j = start + i;
+    frame[i] = (j >= 0 && j < total) ? static_cast<float>(samples[j] * window_[i]) : 0.0f;
+  }
+}
+
 void Stft::Spectra(const float* samples, std::size_t n, int first, int count,
                    std::complex<float>* out) const {
-  const int n_fft = settings_.n_fft;
-  const long long half = n_fft / 2;
-  AlignedVector<float> frame(static_cast<std::size_t>(n_fft));
+  AlignedVector<float> frame(static_cast<std::size_t>(settings_.n_fft));
   AlignedVector<std::complex<float>> spectrum(static_cast<std::size_t>(bins()));
-  const long long total = static_cast<long long>(n);
   for (int f = 0; f < count; ++f) {
-    const long long start = static_cast<long long>(first + f) * settings_.hop - half;
-    if (start >= 0 && start + n_fft <= total) {
-      const float* src = samples + start;
-      if (settings_.hann_window) {
-        WindowKernel(src, window_.data(), n_fft, frame.data());
-      } else {
-        std::copy(src, src + n_fft, frame.begin());
-      }
-    } else {
-      for (int i = 0; i < n_fft; ++i) {
-        const long long j = start + i;
-        frame[i] = (j >= 0 && j < total) ? static_cast<float>(samples[j] * window_[i]) : 0.0f;
-      }
-    }
+    Frame(samples, n, first + f, frame.data());
     fft_.Forward(frame.data(), spectrum.data());
-    std::complex<float>* dst = out + static_cast<std::size_t>(f) * bins();
-    for (int k = 0; k < bins(); ++k) dst[k] = spectrum[k];
+    std::copy(spectrum.begin(), spectrum.end(), out + static_cast<std::size_t>(f) * bins());
   }
 }
 
 void Stft::Magnitudes(const float* samples, std::size_t n, int first, int count, float* out) const {
-  const int b = bins();
-  AlignedVector<std::complex<float>> spectra(static_cast<std::size_t>(b) * 16);
-  for (int done = 0; done < count; done += 16) {
-    const int chunk = std::min(16, count - done);
-    Spectra(samples, n, first + done, chunk, spectra.data());
-    const float* re_im = reinterpret_cast<const float*>(spectra.data());
-    float* dst = out + static_cast<std::size_t>(done) * b;
-    MagnitudeKernel(re_im, static_cast<std::size_t>(chunk) * b, dst);
+  AlignedVector<float> frame(static_cast<std::size_t>(settings_.n_fft));
+  AlignedVector<std::complex<float>> spectrum(static_cast<std::size_t>(bins()));
+  for (int f = 0; f < count; ++f) {
+    Frame(samples, n, first + f, frame.data());
+    fft_.Forward(frame.data(), spectrum.data());
+    MagnitudeKernel(reinterpret_cast<const float*>(spectrum.data()),
+                    static_cast<std::size_t>(bins()), out + static_cast<std::size_t>(f) * bins());
   }
 }
 

@@ -38,6 +38,9 @@ class Stft {
   void Magnitudes(const float* samples, std::size_t n, int first, int count, float* out) const;
 
  private:
+  // The windowed samples of frame `index` (zero outside [0, n)).
+  void Frame(const float* samples, std::size_t n, int index, float* frame) const;
+
   StftSettings settings_;
   RealFft fft_;
   std::vector<double> window_;  // periodic Hann or ones; sample * window is taken in double

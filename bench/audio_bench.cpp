@@ -9,6 +9,7 @@
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -33,6 +34,14 @@ using choreo::audio::AnalysisTimings;
 
 double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// CPU time of the calling thread: the machine may be shared, and a single-threaded stage's CPU
+// time is what it would take on an idle core.
+double ThreadCpu() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 double Median(std::vector<double> v) {
@@ -88,32 +97,39 @@ int RunTable(const std::string& folder, int runs) {
   }
   const AnalysisSettings settings;  // 60 fps
   const double rate = choreo::audio::AnalysisSampleRate(settings.fps);
-  std::printf("music analysis, 60 fps, one thread, median of %d runs (ms)\n\n", runs);
-  std::printf("%-26s %6s %6s %6s %6s %6s %6s %6s %6s %6s %6s %6s %7s %8s %7s\n", "clip", "decode",
-              "resamp", "spect", "mfcc", "onset", "tempo", "beats", "tuning", "cqt", "cens",
-              "analy", "total", "librosa", "ratio");
+  std::printf(
+      "music analysis, 60 fps, one thread, median of %d runs, ms of thread CPU time\n"
+      "(total = decode + resample + analysis; wall = its wall time on this machine now;\n"
+      " librosa = its warm wall time for the whole feature set from the reference file;\n"
+      " ratio = librosa / analysis)\n\n",
+      runs);
+  std::printf("%-26s %6s %6s %6s %6s %6s %6s %6s %6s %6s %6s %6s %7s %7s %8s %6s\n", "clip",
+              "decode", "resamp", "spect", "mfcc", "onset", "tempo", "beats", "tuning", "cqt",
+              "cens", "analy", "total", "wall", "librosa", "ratio");
   std::vector<double> totals;
   std::vector<double> analyses;
   {
     const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     for (const Clip& clip : clips) {
-      std::vector<double> decode, resample, total, analysis;
+      std::vector<double> decode, resample, total, analysis, wall;
       std::vector<AnalysisTimings> stages;
       for (int r = 0; r < runs; ++r) {
-        auto t0 = Clock::now();
+        const auto w0 = Clock::now();
+        double c0 = ThreadCpu();
         const auto native = choreo::storage::LoadAudio(clip.path, 0.0);  // no resampling
-        decode.push_back(Since(t0));
-        t0 = Clock::now();
+        decode.push_back(ThreadCpu() - c0);
+        c0 = ThreadCpu();
         const auto decoded = choreo::storage::LoadAudio(clip.path, rate);
-        const double load = Since(t0);
+        const double load = ThreadCpu() - c0;
         resample.push_back(std::max(0.0, load - decode.back()));
         AnalysisTimings timings;
-        t0 = Clock::now();
+        c0 = ThreadCpu();
         const auto result = choreo::audio::Analyze(decoded.samples.data(), decoded.samples.size(),
                                                    settings, false, &timings);
-        const double analyse = Since(t0);
+        const double analyse = ThreadCpu() - c0;
         analysis.push_back(analyse);
         total.push_back(load + analyse);
+        wall.push_back(Since(w0));
         stages.push_back(timings);
         if (result.frame_count <= 0 || native.samples.empty()) return 1;
       }

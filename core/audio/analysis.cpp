@@ -119,6 +119,7 @@ AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSe
 
   // Harmony: tuning, CQT, chroma CENS.
   result.estimated_tuning = tuning.Estimate();
+  tuning = TuningEstimator(sr, kNfft);  // frees the pitch candidates before the CQT
   time.tuning = watch.Lap();
   const ConstantQ cqt(sr, result.estimated_tuning);
   const ChromaCensSettings chroma_settings;

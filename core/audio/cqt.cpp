@@ -297,22 +297,22 @@ void ConstantQ::Magnitudes(const float* samples, std::size_t n, const OctaveSink
   std::size_t len = n;
   std::vector<float> out;
   std::vector<float> xr, xi;  // the block's used bins, bin-major: [bin][frame]
-  AlignedVector<std::complex<float>> spectra;
+  AlignedVector<float> frame;
+  AlignedVector<std::complex<float>> spectrum;
   const std::size_t octave_count = basis_->octaves.size();
   for (std::size_t i = 0; i < octave_count; ++i) {
     const Basis::Octave& oct = basis_->octaves[i];
     const Stft stft(StftSettings{oct.n_fft, oct.hop, false});
-    const int bins = stft.bins();
-    spectra.resize(static_cast<std::size_t>(bins) * kBlock);
+    frame.resize(static_cast<std::size_t>(oct.n_fft));
+    spectrum.resize(static_cast<std::size_t>(stft.bins()));
     xr.assign(static_cast<std::size_t>(oct.bin_count) * kBlock, 0.0f);
     xi.assign(static_cast<std::size_t>(oct.bin_count) * kBlock, 0.0f);
     out.resize(static_cast<std::size_t>(oct.rows) * frames);
     for (int t0 = 0; t0 < frames; t0 += kBlock) {
       const int count = std::min(kBlock, frames - t0);
-      stft.Spectra(y, len, t0, count, spectra.data());
       for (int f = 0; f < count; ++f) {
-        const std::complex<float>* x =
-            spectra.data() + static_cast<std::size_t>(f) * bins + oct.bin_lo;
+        stft.Spectrum(y, len, t0 + f, frame.data(), spectrum.data());
+        const std::complex<float>* x = spectrum.data() + oct.bin_lo;
         for (int j = 0; j < oct.bin_count; ++j) {
           xr[static_cast<std::size_t>(j) * kBlock + f] = x[j].real();
           xi[static_cast<std::size_t>(j) * kBlock + f] = x[j].imag();

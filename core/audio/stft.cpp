@@ -63,6 +63,12 @@ void Stft::Frame(const float* samples, std::size_t n, int index, float* frame) c
   }
 }
 
+void Stft::Spectrum(const float* samples, std::size_t n, int index, float* frame,
+                    std::complex<float>* spectrum) const {
+  Frame(samples, n, index, frame);
+  fft_.Forward(frame, spectrum);
+}
+
 void Stft::Spectra(const float* samples, std::size_t n, int first, int count,
                    std::complex<float>* out) const {
   AlignedVector<float> frame(static_cast<std::size_t>(settings_.n_fft));

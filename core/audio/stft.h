@@ -33,6 +33,10 @@ class Stft {
   // out[f * bins() + k]. Samples outside [0, n) are zero.
   void Spectra(const float* samples, std::size_t n, int first, int count,
                std::complex<float>* out) const;
+  // The spectrum of one frame into `spectrum` (bins() values), using `frame` (n_fft floats) as
+  // workspace; both from AlignedVector. No copies: for callers that consume bins in place.
+  void Spectrum(const float* samples, std::size_t n, int index, float* frame,
+                std::complex<float>* spectrum) const;
   // |X| of the same frames, frame-major, rounded to float as numpy's complex64 abs
   // (hypot computed in double).
   void Magnitudes(const float* samples, std::size_t n, int first, int count, float* out) const;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <tbb/parallel_for.h>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -90,6 +91,24 @@ TEST(AudioAnalysis, MusicFeaturesHoldThe34ColumnsAndDefaultBeats) {
   const MusicFeatures again = AnalyzeSamples(y.data(), y.size(), settings);
   EXPECT_EQ(again.frames, f.frames);
   EXPECT_EQ(again.beat_frames, f.beat_frames);
+}
+
+TEST(AudioAnalysis, ConcurrentAnalysesGiveTheSerialResult) {
+  // Several tracks at once (as the indexer runs them): shared FFT plans and CQT bases.
+  const double sr = AnalysisSampleRate(60);
+  std::vector<std::vector<float>> tracks;
+  for (double period : {0.5, 0.45, 0.4, 0.6}) tracks.push_back(ClickTrack(sr, 6.0, period));
+  std::vector<MusicFeatures> serial;
+  for (const auto& y : tracks)
+    serial.push_back(AnalyzeSamples(y.data(), y.size(), AnalysisSettings{}));
+  std::vector<MusicFeatures> parallel(tracks.size());
+  tbb::parallel_for(std::size_t{0}, tracks.size(), [&](std::size_t i) {
+    parallel[i] = AnalyzeSamples(tracks[i].data(), tracks[i].size(), AnalysisSettings{});
+  });
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    EXPECT_EQ(parallel[i].frames, serial[i].frames) << i;
+    EXPECT_EQ(parallel[i].beat_frames, serial[i].beat_frames) << i;
+  }
 }
 
 TEST(AudioAnalysis, StartBpmMovesTheTempoPrior) {

@@ -32,19 +32,24 @@ Mfcc::Mfcc(int n_mels, const MfccSettings& settings) : n_mels_(n_mels), n_mfcc_(
 }
 
 void Mfcc::Apply(const float* mel_db, int frames, int stride, float* out, int out_stride) const {
+  // Per block of frames, every coefficient's accumulator stays in cache while each mel row is
+  // read once; each sum still runs over n = 0, 1, ... in order.
   constexpr int kBlock = 64;
-  double acc[kBlock];
+  std::vector<double> acc(static_cast<std::size_t>(n_mfcc_) * kBlock);
   for (int t0 = 0; t0 < frames; t0 += kBlock) {
     const int count = std::min(kBlock, frames - t0);
-    for (int q = 0; q < n_mfcc_; ++q) {
-      for (int f = 0; f < count; ++f) acc[f] = 0.0;
-      const double* row = basis_.data() + static_cast<std::size_t>(q) * n_mels_;
-      for (int n = 0; n < n_mels_; ++n) {
-        const double c = row[n];
-        AccumulateKernel(c, mel_db + static_cast<std::size_t>(n) * stride + t0, count, acc);
+    std::fill(acc.begin(), acc.end(), 0.0);
+    for (int n = 0; n < n_mels_; ++n) {
+      const float* src = mel_db + static_cast<std::size_t>(n) * stride + t0;
+      for (int q = 0; q < n_mfcc_; ++q) {
+        AccumulateKernel(basis_[static_cast<std::size_t>(q) * n_mels_ + n], src, count,
+                         acc.data() + static_cast<std::size_t>(q) * kBlock);
       }
+    }
+    for (int q = 0; q < n_mfcc_; ++q) {
       float* dst = out + static_cast<std::size_t>(q) * out_stride + t0;
-      for (int f = 0; f < count; ++f) dst[f] = static_cast<float>(acc[f]);
+      const double* a = acc.data() + static_cast<std::size_t>(q) * kBlock;
+      for (int f = 0; f < count; ++f) dst[f] = static_cast<float>(a[f]);
     }
   }
 }

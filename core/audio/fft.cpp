@@ -21,10 +21,24 @@ std::mutex& PlannerMutex() {
   return mutex;
 }
 
-// Plans for each size, made on first use and kept for the life of the process.
+// Plans for each size, made on first use and kept until the process exits.
+struct PlanCache {
+  std::map<int, PlanPair> plans;
+  ~PlanCache() {
+    std::lock_guard<std::mutex> lock(PlannerMutex());
+    for (auto& entry : plans) {
+      fftwf_destroy_plan(entry.second.forward);
+      fftwf_destroy_plan(entry.second.inverse);
+    }
+    fftwf_cleanup();
+  }
+};
+
 const PlanPair& PlansFor(int n) {
-  static std::map<int, PlanPair> plans;
-  std::lock_guard<std::mutex> lock(PlannerMutex());
+  std::mutex& mutex = PlannerMutex();  // constructed first, so destroyed after the cache
+  static PlanCache cache;
+  auto& plans = cache.plans;
+  std::lock_guard<std::mutex> lock(mutex);
   auto it = plans.find(n);
   if (it != plans.end()) return it->second;
   AlignedVector<float> real(static_cast<std::size_t>(n));

@@ -324,6 +324,26 @@ bool H5File::HasAttribute(const std::string& object, const std::string& name) co
 
 namespace {
 
+herr_t CollectAttributeName(hid_t, const char* name, const H5A_info_t*, void* names) {
+  static_cast<std::vector<std::string>*>(names)->push_back(name);
+  return 0;
+}
+
+}  // namespace
+
+std::vector<std::string> H5File::AttributeNames(const std::string& object) const {
+  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  Require(Exists(object), ErrorKind::kFormat, Where(object) + ": no such object");
+  std::vector<std::string> names;
+  hsize_t index = 0;
+  Require(H5Aiterate_by_name(id_, object.c_str(), H5_INDEX_NAME, H5_ITER_INC, &index,
+                             CollectAttributeName, &names, H5P_DEFAULT) >= 0,
+          ErrorKind::kFormat, Where(object) + ": unreadable attributes");
+  return names;
+}
+
+namespace {
+
 template <typename T>
 void WriteScalarAttribute(hid_t file, const std::string& object, const std::string& name,
                           hid_t file_type, hid_t mem_type, const T* value, const std::string& where) {
@@ -403,17 +423,22 @@ std::int64_t H5File::AttributeInt(const std::string& object, const std::string& 
 }
 
 std::string H5File::AttributeString(const std::string& object, const std::string& name) const {
+  std::vector<std::string> values = AttributeStrings(object, name);
+  Require(values.size() == 1, ErrorKind::kFormat,
+          Where(object) + ": attribute " + name + " is not a single string");
+  return values[0];
+}
+
+std::vector<std::string> H5File::AttributeStrings(const std::string& object,
+                                                  const std::string& name) const {
   std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
   Require(HasAttribute(object, name), ErrorKind::kFormat, Where(object) + ": no attribute " + name);
   Handle attribute(H5Aopen_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
                    H5Aclose);
   Handle type(H5Aget_type(attribute.get()), H5Tclose);
   Handle space(H5Aget_space(attribute.get()), H5Sclose);
-  std::vector<std::string> values =
-      ReadStringData(attribute.get(), type.get(), space.get(), true, Where(object) + " attribute " + name);
-  Require(values.size() == 1, ErrorKind::kFormat,
-          Where(object) + ": attribute " + name + " is not a single string");
-  return values[0];
+  return ReadStringData(attribute.get(), type.get(), space.get(), true,
+                        Where(object) + " attribute " + name);
 }
 
 #define CHOREO_H5_INSTANTIATE(T)                                                              \

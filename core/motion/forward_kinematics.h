@@ -8,6 +8,9 @@ namespace choreo::motion {
 
 // Joint positions of every frame of `motion`.
 JointPositions ForwardKinematics(const Motion& motion);
+// The same into `out`, reusing its storage (no allocation when it is already large enough: an
+// hour of motion is 124 MB of positions, and first-touching fresh pages costs more than the FK).
+void ForwardKinematics(const Motion& motion, JointPositions* out);
 
 // Joint positions of one pose: `rotations` holds kJointCount local rotations.
 void ForwardKinematicsPose(const Eigen::Vector3d& root, const Eigen::Quaterniond* rotations,

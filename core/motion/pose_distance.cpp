@@ -3,7 +3,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,27 +10,21 @@
 
 #include "core/error.h"
 #include "core/motion/pose_alignment.h"
+#include "core/motion/pose_distance_kernel.h"
 
 namespace choreo::motion {
 namespace {
 
-using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using RowArray = Eigen::Array<float, 1, Eigen::Dynamic>;
-
 constexpr int kXz = 2 * kJointCount;
-// Rows of `from` per task and columns of `to` per product: the three float blocks of products
-// (3 x 64 x 512 x 4 bytes) stay in the L2 cache.
-constexpr int kRowBlock = 64;
-constexpr int kColumnBlock = 512;
 // Below this fraction of |a|^2 + |b|^2, D^2 is dominated by float round-off: recompute exactly.
 constexpr float kRefineBelow = 1e-3f;
 
-// One side of the kernel in structure-of-arrays form.
+// One side of the kernel in structure-of-arrays form (row-major float matrices).
 struct Prepared {
-  RowMatrix xz;   // count x 48: x'_0..x'_23, z'_0..z'_23 (centred on the pose's centroid)
-  RowMatrix zx;   // count x 48: z'_0..z'_23, -x'_0..-x'_23 (only for `to`: gives S2)
-  RowMatrix y;    // count x 24: y - the joint's mean y over both sides
-  RowArray norm;  // |x'z'|^2 + |y|^2, summed in double
+  std::vector<float> xz;    // count x 48: x'_0..x'_23, z'_0..z'_23 (centred on the pose's centroid)
+  std::vector<float> zx;    // count x 48: z'_0..z'_23, -x'_0..-x'_23 (only for `to`: gives S2)
+  std::vector<float> y;     // count x 24: y - the joint's mean y over both sides
+  std::vector<float> norm;  // |x'z'|^2 + |y|^2, summed in double
 };
 
 // Per-joint mean height over both sides. D_pose is unchanged by one shift of y per joint applied
@@ -50,13 +43,13 @@ std::array<double, kJointCount> MeanHeights(Span<const float> from, Span<const f
 
 Prepared Prepare(Span<const float> poses, const std::array<double, kJointCount>& mean_y,
                  bool with_zx) {
-  const Eigen::Index count = static_cast<Eigen::Index>(poses.size / kPoseFloats);
+  const std::size_t count = poses.size / kPoseFloats;
   Prepared out;
-  out.xz.resize(count, kXz);
-  out.y.resize(count, kJointCount);
+  out.xz.resize(count * kXz);
+  out.y.resize(count * kJointCount);
   out.norm.resize(count);
-  if (with_zx) out.zx.resize(count, kXz);
-  for (Eigen::Index p = 0; p < count; ++p) {
+  if (with_zx) out.zx.resize(count * kXz);
+  for (std::size_t p = 0; p < count; ++p) {
     const float* pose = poses.data + p * kPoseFloats;
     double cx = 0, cz = 0;
     for (int j = 0; j < kJointCount; ++j) cx += pose[3 * j], cz += pose[3 * j + 2];
@@ -66,12 +59,12 @@ Prepared Prepare(Span<const float> poses, const std::array<double, kJointCount>&
       const double x = pose[3 * j] - cx, z = pose[3 * j + 2] - cz;
       const double y = pose[3 * j + 1] - mean_y[j];
       norm += x * x + z * z + y * y;
-      out.xz(p, j) = static_cast<float>(x);
-      out.xz(p, kJointCount + j) = static_cast<float>(z);
-      out.y(p, j) = static_cast<float>(y);
+      out.xz[p * kXz + j] = static_cast<float>(x);
+      out.xz[p * kXz + kJointCount + j] = static_cast<float>(z);
+      out.y[p * kJointCount + j] = static_cast<float>(y);
       if (with_zx) {
-        out.zx(p, j) = static_cast<float>(z);
-        out.zx(p, kJointCount + j) = static_cast<float>(-x);
+        out.zx[p * kXz + j] = static_cast<float>(z);
+        out.zx[p * kXz + kJointCount + j] = static_cast<float>(-x);
       }
     }
     out.norm[p] = static_cast<float>(norm);
@@ -96,7 +89,45 @@ bool Overlaps(const void* a_begin, std::size_t a_bytes, const void* b_begin, std
   return a_bytes && b_bytes && before(a, b + b_bytes) && before(b, a + a_bytes);
 }
 
+PoseKernel Resolve(PoseKernel kernel) {
+  if (kernel != PoseKernel::kAuto) return kernel;
+  if (PoseKernelAvailable(PoseKernel::kAvx512)) return PoseKernel::kAvx512;
+  if (PoseKernelAvailable(PoseKernel::kAvx2)) return PoseKernel::kAvx2;
+  return PoseKernel::kGeneric;
+}
+
+kernel::RowsFunction RowsFor(PoseKernel kernel) {
+  switch (kernel) {
+    case PoseKernel::kAvx512: return kernel::RowsAvx512;
+    case PoseKernel::kAvx2: return kernel::RowsAvx2;
+    default: return kernel::RowsGeneric;
+  }
+}
+
 }  // namespace
+
+bool PoseKernelAvailable(PoseKernel kernel) {
+  switch (kernel) {
+    case PoseKernel::kAuto:
+    case PoseKernel::kGeneric: return true;
+#if defined(__x86_64__) || defined(__i386__)
+    case PoseKernel::kAvx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case PoseKernel::kAvx512:
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+             __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx2") &&
+             __builtin_cpu_supports("fma");
+#endif
+    default: return false;
+  }
+}
+
+const char* PoseKernelName(PoseKernel kernel) {
+  switch (Resolve(kernel)) {
+    case PoseKernel::kAvx512: return "avx512";
+    case PoseKernel::kAvx2: return "avx2";
+    default: return "generic";
+  }
+}
 
 bool PoseDistanceJob::Validate() const {
   if (from.size % kPoseFloats != 0 || to.size % kPoseFloats != 0) return false;
@@ -116,43 +147,35 @@ void PoseDistanceJob::Run() const {
   Require(Validate(), ErrorKind::kInvalidInput,
           "PoseDistanceJob: inputs must be whole poses (24 x 3 finite floats each) and the output "
           "must hold from_count x to_count distances without overlapping them");
-  const auto n_from = static_cast<Eigen::Index>(FromCount());
-  const auto n_to = static_cast<Eigen::Index>(ToCount());
+  Require(PoseKernelAvailable(kernel), ErrorKind::kInvalidInput,
+          std::string("PoseDistanceJob: this CPU lacks the ") + PoseKernelName(kernel) +
+              " instructions");
+  const auto n_from = static_cast<std::ptrdiff_t>(FromCount());
+  const auto n_to = static_cast<std::ptrdiff_t>(ToCount());
   if (n_from == 0 || n_to == 0) return;
   const auto mean_y = MeanHeights(from, to);
   const Prepared a = Prepare(from, mean_y, false);
   const Prepared b = Prepare(to, mean_y, true);
-  const Eigen::Index row_blocks = (n_from + kRowBlock - 1) / kRowBlock;
+  const kernel::Sides sides{a.xz.data(), a.y.data(), a.norm.data(), n_from, b.xz.data(),
+                            b.zx.data(), b.y.data(), b.norm.data(), n_to};
+  const kernel::RowsFunction rows_function = RowsFor(Resolve(kernel));
+  const std::ptrdiff_t row_blocks = (n_from + kernel::kRowBlock - 1) / kernel::kRowBlock;
 
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, row_blocks), [&](const auto& blocks) {
-    RowMatrix s1(kRowBlock, kColumnBlock), s2(kRowBlock, kColumnBlock), s3(kRowBlock, kColumnBlock);
-    for (Eigen::Index block = blocks.begin(); block < blocks.end(); ++block) {
-      const Eigen::Index r0 = block * kRowBlock;
-      const Eigen::Index rows = std::min<Eigen::Index>(kRowBlock, n_from - r0);
-      for (Eigen::Index c0 = 0; c0 < n_to; c0 += kColumnBlock) {
-        const Eigen::Index cols = std::min<Eigen::Index>(kColumnBlock, n_to - c0);
-        const auto a_xz = a.xz.middleRows(r0, rows);
-        const auto a_y = a.y.middleRows(r0, rows);
-        s1.topLeftCorner(rows, cols).noalias() = a_xz * b.xz.middleRows(c0, cols).transpose();
-        s2.topLeftCorner(rows, cols).noalias() = a_xz * b.zx.middleRows(c0, cols).transpose();
-        s3.topLeftCorner(rows, cols).noalias() = a_y * b.y.middleRows(c0, cols).transpose();
-        const auto norm_b = b.norm.segment(c0, cols);
-        for (Eigen::Index i = 0; i < rows; ++i) {
-          const float norm_a = a.norm[r0 + i];
-          float* out = distances.data + (r0 + i) * n_to + c0;
-          Eigen::Map<RowArray> d(out, cols);
-          const auto p1 = s1.row(i).head(cols).array();
-          const auto p2 = s2.row(i).head(cols).array();
-          const auto p3 = s3.row(i).head(cols).array();
-          d = ((norm_b + norm_a) - 2.0f * ((p1.square() + p2.square()).sqrt() + p3))
-                  .max(0.0f)
-                  .sqrt();
-          for (Eigen::Index j = 0; j < cols; ++j) {
-            if (out[j] * out[j] < kRefineBelow * (norm_a + norm_b[j])) {
-              const auto pa = ToDouble(from.data + (r0 + i) * kPoseFloats);
-              const auto pb = ToDouble(to.data + (c0 + j) * kPoseFloats);
-              out[j] = static_cast<float>(PoseDistance(pa.data(), pb.data()));
-            }
+  tbb::parallel_for(tbb::blocked_range<std::ptrdiff_t>(0, row_blocks), [&](const auto& blocks) {
+    std::vector<float> scratch(kernel::kScratchFloats);
+    for (std::ptrdiff_t block = blocks.begin(); block < blocks.end(); ++block) {
+      const std::ptrdiff_t r0 = block * kernel::kRowBlock;
+      const std::ptrdiff_t rows = std::min<std::ptrdiff_t>(kernel::kRowBlock, n_from - r0);
+      float* out = distances.data + r0 * n_to;
+      rows_function(sides, r0, rows, scratch.data(), out);
+      for (std::ptrdiff_t i = 0; i < rows; ++i) {
+        const float norm_a = a.norm[r0 + i];
+        float* row = out + i * n_to;
+        for (std::ptrdiff_t j = 0; j < n_to; ++j) {
+          if (row[j] * row[j] < kRefineBelow * (norm_a + b.norm[j])) {
+            const auto pa = ToDouble(from.data + (r0 + i) * kPoseFloats);
+            const auto pb = ToDouble(to.data + j * kPoseFloats);
+            row[j] = static_cast<float>(PoseDistance(pa.data(), pb.data()));
           }
         }
       }

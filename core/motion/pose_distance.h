@@ -22,16 +22,25 @@ namespace choreo::motion {
 
 inline constexpr int kPoseFloats = kJointCount * 3;  // one pose: 24 joints x xyz
 
+// The instruction set of the float products. kAuto takes the widest the CPU has. Results differ
+// between instruction sets at float round-off (~1e-6 m), never between runs or thread counts.
+enum class PoseKernel { kAuto, kGeneric, kAvx2, kAvx512 };
+bool PoseKernelAvailable(PoseKernel kernel);
+// "generic", "avx2", "avx512"; for kAuto, the name of the kernel it picks.
+const char* PoseKernelName(PoseKernel kernel);
+
 struct PoseDistanceJob {
   Span<const float> from;  // from_count x 24 x 3 joint positions (metres, y up)
   Span<const float> to;    // to_count x 24 x 3
   Span<float> distances;   // from_count x to_count, row-major: [i * to_count + j] = D(from_i, to_j)
+  PoseKernel kernel = PoseKernel::kAuto;
 
   std::size_t FromCount() const { return from.size / kPoseFloats; }
   std::size_t ToCount() const { return to.size / kPoseFloats; }
   // Spans hold whole poses, the output has room for every pair, nothing aliases, values finite.
   bool Validate() const;
-  // Fills `distances`. Throws Error(kInvalidInput) if Validate() fails.
+  // Fills `distances`. Throws Error(kInvalidInput) if Validate() fails or `kernel` is not
+  // available on this CPU.
   void Run() const;
 };
 

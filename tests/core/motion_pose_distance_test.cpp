@@ -21,9 +21,10 @@ std::vector<float> RandomPoses(int count, std::uint64_t seed, bool root_relative
   return PosesForDistance(joints, frames, root_relative);
 }
 
-std::vector<float> RunJob(const std::vector<float>& from, const std::vector<float>& to) {
+std::vector<float> RunJob(const std::vector<float>& from, const std::vector<float>& to,
+                          PoseKernel kernel = PoseKernel::kAuto) {
   std::vector<float> out(from.size() / kPoseFloats * (to.size() / kPoseFloats), -1.0f);
-  PoseDistanceJob job{from, to, out};
+  PoseDistanceJob job{from, to, out, kernel};
   EXPECT_TRUE(job.Validate());
   job.Run();
   return out;
@@ -39,19 +40,24 @@ double Reference(const std::vector<float>& from, std::size_t i, const std::vecto
 }
 
 TEST(MotionPoseDistance, BatchedKernelEqualsTheSinglePairFunction) {
-  // Sizes that leave partial row and column blocks; world and root-relative poses.
-  for (bool root_relative : {true, false}) {
-    const std::vector<float> from = RandomPoses(131, 1, root_relative);
-    const std::vector<float> to = RandomPoses(517, 2, root_relative);
-    const std::vector<float> d = RunJob(from, to);
-    double worst = 0;
-    for (std::size_t i = 0; i < 131; ++i) {
-      for (std::size_t j = 0; j < 517; ++j) {
-        worst = std::max(worst, std::abs(d[i * 517 + j] - Reference(from, i, to, j)));
+  // Sizes that leave partial row and column blocks; world and root-relative poses; every kernel
+  // this CPU can run.
+  for (PoseKernel kernel : {PoseKernel::kGeneric, PoseKernel::kAvx2, PoseKernel::kAvx512}) {
+    if (!PoseKernelAvailable(kernel)) continue;
+    SCOPED_TRACE(PoseKernelName(kernel));
+    for (bool root_relative : {true, false}) {
+      const std::vector<float> from = RandomPoses(131, 1, root_relative);
+      const std::vector<float> to = RandomPoses(517, 2, root_relative);
+      const std::vector<float> d = RunJob(from, to, kernel);
+      double worst = 0;
+      for (std::size_t i = 0; i < 131; ++i) {
+        for (std::size_t j = 0; j < 517; ++j) {
+          worst = std::max(worst, std::abs(d[i * 517 + j] - Reference(from, i, to, j)));
+        }
       }
+      // Float products over 24 joints: ~1e-6 m against distances of ~1 m.
+      EXPECT_LT(worst, 1e-5) << "root_relative " << root_relative;
     }
-    // Float products over 24 joints: ~1e-6 m against distances of ~1 m.
-    EXPECT_LT(worst, 1e-5) << "root_relative " << root_relative;
   }
 }
 
@@ -77,7 +83,7 @@ TEST(MotionPoseDistance, NearIdenticalPosesAreExact) {
   EXPECT_NEAR(d[2], 0.001, 1e-6);
 }
 
-TEST(MotionPoseDistance, ByteIdenticalAtAnyThreadCount) {
+TEST(MotionPoseDistance, ByteIdenticalAtAnyThreadCountAndBufferAlignment) {
   const std::vector<float> from = RandomPoses(300, 4), to = RandomPoses(700, 5);
   std::vector<float> one, two;
   {
@@ -90,6 +96,10 @@ TEST(MotionPoseDistance, ByteIdenticalAtAnyThreadCount) {
   }
   ASSERT_EQ(one.size(), two.size());
   EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)), 0);
+  // An output that starts 1 float past an aligned address: the same bytes.
+  std::vector<float> shifted(one.size() + 1);
+  PoseDistanceJob{from, to, Span<float>(shifted.data() + 1, one.size())}.Run();
+  EXPECT_EQ(std::memcmp(one.data(), shifted.data() + 1, one.size() * sizeof(float)), 0);
 }
 
 TEST(MotionPoseDistance, ValidateRejectsBadSpans) {

@@ -1,0 +1,200 @@
+// bench_motion: forward kinematics and the batched D_pose kernel. Prints a table of medians over
+// several runs: wall time, process CPU time, items per wall second and per CPU second (per
+// core), and the per-core ratio to a baseline measured in the same run.
+//   bench_motion [--runs N] [--quick]
+// Targets (issue 4): FK of an hour of 60 fps motion (216,000 frames) in under a second; the
+// all-pairs D_pose kernel at >= 100 million pose pairs per second per core.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/motion/forward_kinematics.h"
+#include "core/motion/pose_alignment.h"
+#include "core/motion/pose_distance.h"
+#include "core/parallel.h"
+
+namespace {
+
+using namespace choreo;
+using namespace choreo::motion;
+
+double Uniform(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+// The rotation-matrix FK the project started from, as the baseline.
+void MatrixFkPose(const Eigen::Vector3d& root, const Eigen::Quaterniond* rotations, double* out) {
+  const auto& parents = JointParents();
+  const auto& offsets = RestOffsets();
+  Eigen::Matrix3d global[kJointCount];
+  Eigen::Vector3d position[kJointCount];
+  global[0] = rotations[0].toRotationMatrix();
+  position[0] = root;
+  for (int j = 1; j < kJointCount; ++j) {
+    const int p = parents[j];
+    global[j] = global[p] * rotations[j].toRotationMatrix();
+    position[j] = position[p] + global[p] * offsets[j];
+  }
+  for (int j = 0; j < kJointCount; ++j) {
+    for (int k = 0; k < 3; ++k) out[3 * j + k] = position[j][k];
+  }
+}
+
+// A dance-like random motion: joints turn smoothly between random keys, the root wanders.
+Motion RandomMotion(int frames, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Motion m;
+  m.Resize(frames);
+  const auto random_rotation = [&] {
+    Eigen::Vector3d axis(Uniform(rng, -1, 1), Uniform(rng, -1, 1), Uniform(rng, -1, 1));
+    return Eigen::Quaterniond(Eigen::AngleAxisd(Uniform(rng, 0, 1.5), axis.normalized()));
+  };
+  for (int j = 0; j < kJointCount; ++j) {
+    Eigen::Quaterniond from = random_rotation(), to = random_rotation();
+    for (int f = 0; f < frames; ++f) {
+      if (f % 20 == 0 && f > 0) from = to, to = random_rotation();
+      m.Rotation(f, j) = from.slerp((f % 20) / 20.0, to);
+    }
+  }
+  for (int f = 0; f < frames; ++f) {
+    m.root_positions[f] = Eigen::Vector3d(std::sin(f * 1e-3), 0.9, std::cos(f * 1.3e-3));
+  }
+  return m;
+}
+
+double CpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+struct Timing {
+  double wall = 0;  // seconds
+  double cpu = 0;   // CPU seconds of the whole process (all threads)
+};
+
+Timing Measure(const std::function<void()>& work) {
+  const auto start = std::chrono::steady_clock::now();
+  const double cpu = CpuSeconds();
+  work();
+  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+          CpuSeconds() - cpu};
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// Medians of `runs` runs (after one warm-up run), at `threads` (0 = all).
+Timing Time(int runs, int threads, const std::function<void()>& work) {
+  ThreadLimit limit(threads);
+  work();
+  std::vector<double> wall, cpu;
+  for (int r = 0; r < runs; ++r) {
+    const Timing t = Measure(work);
+    wall.push_back(t.wall), cpu.push_back(t.cpu);
+  }
+  return {Median(wall), Median(cpu)};
+}
+
+// One table row. The rate per core is items per CPU second, which a machine shared with other
+// work does not distort the way wall time is; the ratio compares it with the baseline's.
+void Row(const std::string& what, const std::string& size, int threads, const Timing& t,
+         double items, const char* unit, double baseline_per_core) {
+  const double per_core = items / t.cpu;
+  std::printf("%-44s %8s %3s %9.4f %9.4f %11.3e %11.3e %-8s %8.2fx\n", what.c_str(), size.c_str(),
+              threads == 0 ? "all" : std::to_string(threads).c_str(), t.wall, t.cpu, items / t.wall,
+              per_core, unit, per_core / baseline_per_core);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int runs = 7;
+  bool quick = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
+    if (!std::strcmp(argv[i], "--quick")) quick = true;
+  }
+  std::printf("bench_motion: %d hardware threads, %d runs per row (median), D_pose kernel: %s\n",
+              HardwareThreads(), runs, PoseKernelName(PoseKernel::kAuto));
+  std::printf("%-44s %8s %3s %9s %9s %11s %11s %-8s %9s\n", "what", "size", "thr", "wall s",
+              "cpu s", "rate/wall", "rate/core", "unit", "vs base");
+
+  // ---- forward kinematics: an hour of 60 fps motion ----
+  const int frames = quick ? 21600 : 216000;
+  const Motion motion = RandomMotion(frames, 1);
+  JointPositions joints;
+  std::vector<double> scalar_out(std::size_t(frames) * kJointCount * 3);
+  const Timing scalar = Time(runs, 1, [&] {
+    for (int f = 0; f < frames; ++f) {
+      MatrixFkPose(motion.root_positions[f], &motion.local_rotations[std::size_t(f) * kJointCount],
+                   &scalar_out[std::size_t(f) * kJointCount * 3]);
+    }
+  });
+  const double base = frames / scalar.cpu;
+  const std::string size = std::to_string(frames) + "f";
+  Row("FK baseline: rotation matrices per pose", size, 1, scalar, frames, "frames/s", base);
+  for (int threads : {1, 0}) {
+    Row("FK quaternion chain, into a reused buffer", size, threads,
+        Time(runs, threads, [&] { ForwardKinematics(motion, &joints); }), frames, "frames/s", base);
+  }
+  for (int threads : {1, 0}) {
+    Row("FK quaternion chain, new result each call", size, threads,
+        Time(runs, threads, [&] { joints = ForwardKinematics(motion); }), frames, "frames/s", base);
+  }
+  double worst = 0;
+  for (std::size_t i = 0; i < scalar_out.size(); ++i) {
+    worst = std::max(worst, std::abs(scalar_out[i] - joints.xyz[i]));
+  }
+
+  // ---- D_pose: all pairs of C poses ----
+  const JointPositions dance = ForwardKinematics(RandomMotion(5000, 2));
+  std::vector<int> picks(5000);
+  for (int i = 0; i < 5000; ++i) picks[i] = i;
+  const std::vector<float> all_poses = PosesForDistance(dance, picks);
+  // Baseline: the exact double-precision single-pair function over 500 x 500 pairs.
+  std::vector<double> poses_d(all_poses.begin(), all_poses.end());
+  double sink = 0;
+  const int c_base = 500;
+  const Timing single = Time(std::max(1, runs / 2), 1, [&] {
+    for (int i = 0; i < c_base; ++i) {
+      for (int j = 0; j < c_base; ++j) {
+        sink += PoseDistance(&poses_d[std::size_t(i) * kPoseFloats],
+                             &poses_d[std::size_t(j) * kPoseFloats]);
+      }
+    }
+  });
+  const double pair_base = double(c_base) * c_base / single.cpu;
+  Row("D_pose baseline: AlignPoses per pair (double)", "500^2", 1, single, double(c_base) * c_base,
+      "pairs/s", pair_base);
+  std::vector<int> sizes = {500, 1000, 2000, 5000};
+  if (quick) sizes = {500, 1000};
+  for (int c : sizes) {
+    const std::vector<float> poses(all_poses.begin(),
+                                   all_poses.begin() + std::size_t(c) * kPoseFloats);
+    std::vector<float> out(std::size_t(c) * c);
+    const double pairs = double(c) * c;
+    const std::string label = std::to_string(c) + "^2";
+    for (PoseKernel kernel : {PoseKernel::kGeneric, PoseKernel::kAuto}) {
+      if (kernel == PoseKernel::kGeneric && c != 2000 && !quick) continue;
+      const PoseDistanceJob job{poses, poses, out, kernel};
+      const std::string name = std::string("PoseDistanceJob all pairs, ") + PoseKernelName(kernel);
+      for (int threads : {1, 0}) {
+        Row(name, label, threads, Time(runs, threads, [&] { job.Run(); }), pairs, "pairs/s",
+            pair_base);
+      }
+    }
+  }
+  std::printf("FK quaternion chain vs rotation matrices: max |difference| %.3g m; checksum %.6g\n",
+              worst, sink);
+  return 0;
+}

@@ -1,5 +1,8 @@
 choreo_library(choreo_core)
-target_link_libraries(choreo_core ${CHOREO_LIBRARY_SCOPE} Eigen3::Eigen TBB::tbb PkgConfig::FFTW3F)
+target_link_libraries(choreo_core ${CHOREO_LIBRARY_SCOPE} Eigen3::Eigen TBB::tbb PkgConfig::FFTW3F
+                                         PkgConfig::SOXR)  # soxr: the CQT's octave halving
+# sqrt/log without errno, so the audio kernels' loops vectorize (results are unchanged).
+target_compile_options(choreo_core PRIVATE -fno-math-errno)
 # The pose-distance kernel is compiled once per instruction set and chosen at run time
 # (core/motion/pose_distance.cpp), so the binary stays portable. -ffp-contract=off: GCC would fuse
 # a * b + c into an FMA in scalar code but not always in vector code, so an element's value would

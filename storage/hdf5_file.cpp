@@ -52,6 +52,7 @@ hid_t NativeType() {
   else if constexpr (std::is_same_v<T, std::int32_t>) return H5T_NATIVE_INT32;
   else if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
   else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_NATIVE_UINT8;
+  else if constexpr (std::is_same_v<T, std::uint16_t>) return H5T_NATIVE_UINT16;
   else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_NATIVE_UINT32;
   else if constexpr (std::is_same_v<T, std::uint64_t>) return H5T_NATIVE_UINT64;
   else static_assert(sizeof(T) == 0, "unsupported HDF5 element type");
@@ -422,17 +423,22 @@ std::int64_t H5File::AttributeInt(const std::string& object, const std::string& 
 }
 
 std::string H5File::AttributeString(const std::string& object, const std::string& name) const {
+  std::vector<std::string> values = AttributeStrings(object, name);
+  Require(values.size() == 1, ErrorKind::kFormat,
+          Where(object) + ": attribute " + name + " is not a single string");
+  return values[0];
+}
+
+std::vector<std::string> H5File::AttributeStrings(const std::string& object,
+                                                  const std::string& name) const {
   std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
   Require(HasAttribute(object, name), ErrorKind::kFormat, Where(object) + ": no attribute " + name);
   Handle attribute(H5Aopen_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
                    H5Aclose);
   Handle type(H5Aget_type(attribute.get()), H5Tclose);
   Handle space(H5Aget_space(attribute.get()), H5Sclose);
-  std::vector<std::string> values =
-      ReadStringData(attribute.get(), type.get(), space.get(), true, Where(object) + " attribute " + name);
-  Require(values.size() == 1, ErrorKind::kFormat,
-          Where(object) + ": attribute " + name + " is not a single string");
-  return values[0];
+  return ReadStringData(attribute.get(), type.get(), space.get(), true,
+                        Where(object) + " attribute " + name);
 }
 
 #define CHOREO_H5_INSTANTIATE(T)                                                              \
@@ -443,6 +449,7 @@ CHOREO_H5_INSTANTIATE(double)
 CHOREO_H5_INSTANTIATE(std::int32_t)
 CHOREO_H5_INSTANTIATE(std::int64_t)
 CHOREO_H5_INSTANTIATE(std::uint8_t)
+CHOREO_H5_INSTANTIATE(std::uint16_t)
 CHOREO_H5_INSTANTIATE(std::uint32_t)
 CHOREO_H5_INSTANTIATE(std::uint64_t)
 #undef CHOREO_H5_INSTANTIATE

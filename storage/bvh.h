@@ -8,7 +8,7 @@
 // R = Rz(z) Ry(y) Rx(x) applied to column vectors. Euler angles are unwrapped frame to frame (the
 // equivalent solution nearest the previous frame) so curves stay continuous in Blender.
 // Leaf joints get an End Site half their own bone long. Loads in Blender with
-// File > Import > Motion Capture (.bvh), Forward -Z... see docs/motion.md.
+// File > Import > Motion Capture (.bvh) and its defaults (docs/motion.md).
 //
 // The reader takes any BVH of the SMPL skeleton: joint names as choreo/AIST++ (root, lhip, ...) or
 // SMPL (Pelvis, L_Hip, ...) spell them, any case, in any file order; any rotation channel order per

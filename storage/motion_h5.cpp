@@ -53,6 +53,12 @@ MotionH5 ReadMotionH5(const std::string& path) {
   Require(root_shape.size() == 2 && root_shape[1] == 3 && root_shape[0] < (1u << 30),
           ErrorKind::kFormat, path + ": /root_positions must be (frames, 3)");
   const std::uint64_t frames = root_shape[0];
+  // A hostile file can declare huge datasets that hold nothing (unwritten chunks): refuse more
+  // than deflate could have packed into the file's bytes before allocating for them.
+  const std::uint64_t raw_bytes = frames * (3 + kJointCount * 7) * sizeof(double);
+  const std::uint64_t file_bytes = std::filesystem::file_size(path);
+  Require(raw_bytes <= 1032 * file_bytes + (std::uint64_t{1} << 20), ErrorKind::kFormat,
+          path + ": declares " + std::to_string(frames) + " frames, more than the file can hold");
   MotionH5 out;
   const std::vector<double> root = file.Read<double>("/root_positions");
   const std::vector<double> quaternions =

@@ -76,6 +76,22 @@ TEST(MotionH5, RefusesOtherFiles) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kSchemaMismatch);
   }
+  // Datasets of a billion frames with no chunk written: a few KB on disk.
+  const auto python = testing::RunPython(
+      "import h5py, sys\n"
+      "f = h5py.File(sys.argv[1], 'w')\n"
+      "f.attrs['format'] = 'choreo motion'; f.attrs['format_version'] = 1; f.attrs['fps'] = 60.0\n"
+      "f.create_dataset('root_positions', shape=(10**9, 3), chunks=(1024, 3), dtype='f8')\n"
+      "f.create_dataset('quaternions', shape=(10**9, 24, 4), chunks=(64, 24, 4), dtype='f8')\n",
+      {dir + "/empty.h5"});
+  ASSERT_EQ(python.exit_code, 0) << python.err;
+  try {
+    ReadMotionH5(dir + "/empty.h5");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("more than the file can hold"), std::string::npos)
+        << e.what();
+  }
   WriteFileAtomically(dir + "/text.h5", "not hdf5 at all");
   EXPECT_THROW(ReadMotionH5(dir + "/text.h5"), Error);
 }

@@ -17,6 +17,7 @@ namespace {
 // A motion pickle holds a few dozen objects; these bounds only stop hostile inputs.
 constexpr std::size_t kMaxObjects = std::size_t{1} << 17;
 constexpr std::size_t kMaxStack = std::size_t{1} << 17;
+constexpr std::size_t kMaxContained = std::size_t{1} << 20;
 
 enum class Kind {
   kNone,
@@ -133,6 +134,12 @@ class Machine {
     return static_cast<Id>(objects_.size() - 1);
   }
   Object& At(Id id) { return *objects_[id]; }
+  // Containers can grow by references to memoised objects without new objects: bound that too.
+  void Grow(std::size_t items) {
+    contained_ += items;
+    Check(contained_ <= kMaxContained,
+          "containers hold more than " + std::to_string(kMaxContained) + " items");
+  }
   void Push(Id id) {
     Check(stack_.size() < kMaxStack, "stack deeper than " + std::to_string(kMaxStack));
     stack_.push_back(id);
@@ -197,7 +204,10 @@ class Machine {
         break;
       }
       case 0x95: Unsigned(8); break;  // FRAME: a size hint only
-      case '(': marks_.push_back(stack_.size()); break;
+      case '(':
+        Check(marks_.size() < kMaxStack, "more than " + std::to_string(kMaxStack) + " open MARKs");
+        marks_.push_back(stack_.size());
+        break;
       case '0': Pop(); break;
       case '1': PopMark(); break;
       case '2': Top(), Push(stack_.back()); break;
@@ -269,6 +279,7 @@ class Machine {
         const Id value = Pop();
         Object& list = Top();
         Check(list.kind == Kind::kList, std::string("APPEND to a ") + KindName(list.kind));
+        Grow(1);
         list.items.push_back(value);
         break;
       }
@@ -276,6 +287,7 @@ class Machine {
         std::vector<Id> values = PopMark();
         Object& list = Top();
         Check(list.kind == Kind::kList, std::string("APPENDS to a ") + KindName(list.kind));
+        Grow(values.size());
         list.items.insert(list.items.end(), values.begin(), values.end());
         break;
       }
@@ -283,6 +295,7 @@ class Machine {
         const Id value = Pop(), key = Pop();
         Object& dict = Top();
         Check(dict.kind == Kind::kDict, std::string("SETITEM on a ") + KindName(dict.kind));
+        Grow(2);
         dict.items.push_back(key), dict.items.push_back(value);
         break;
       }
@@ -291,6 +304,7 @@ class Machine {
         Check(items.size() % 2 == 0, "SETITEMS with an odd number of items");
         Object& dict = Top();
         Check(dict.kind == Kind::kDict, std::string("SETITEMS on a ") + KindName(dict.kind));
+        Grow(items.size());
         dict.items.insert(dict.items.end(), items.begin(), items.end());
         break;
       }
@@ -520,6 +534,7 @@ class Machine {
   std::vector<Id> stack_;
   std::vector<std::size_t> marks_;
   std::unordered_map<std::uint64_t, Id> memo_;
+  std::size_t contained_ = 0;  // items appended to lists and dicts so far
 };
 
 }  // namespace

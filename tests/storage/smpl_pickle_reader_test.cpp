@@ -230,7 +230,16 @@ TEST(SmplPickleReader, ManyObjectsAndDeepMarksAreBounded) {
   const std::string proto = std::string("\x80\x04", 2);
   EXPECT_EQ(KindOf(proto + std::string(1 << 18, 'N') + "."), ErrorKind::kFormat);
   EXPECT_EQ(KindOf(proto + "N" + std::string(1 << 18, '2') + "."), ErrorKind::kFormat);
-  EXPECT_EQ(KindOf(proto + std::string(1 << 18, '(') + "."), ErrorKind::kFormat);
+  EXPECT_NE(MessageOf(proto + std::string(1 << 18, '(') + ".").find("open MARKs"),
+            std::string::npos);
+  // A list appended to again and again with one memoised object: no new objects, but bounded.
+  std::string appends = proto + "]\x94N\x94" "0";  // the list, None memoised and popped
+  for (int i = 0; i < (1 << 20) + 8; ++i)
+    appends += std::string(
+        "h\x01"
+        "a",
+        3);
+  EXPECT_NE(MessageOf(appends + ".").find("containers hold more than"), std::string::npos);
 }
 
 TEST(SmplPickleReader, WrongLayoutsNameTheKey) {

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <vector>
 
 namespace choreo::synth {
 namespace {
@@ -69,8 +70,8 @@ class HighPassNoise {
  public:
   HighPassNoise(double cutoff_hz, double sample_rate)
       : a_(LowPassCoefficient(cutoff_hz, sample_rate)) {}
-  double Next(Random& noise) {
-    const double x = 2.0 * noise.Uniform() - 1.0;
+  double Next(NoiseSource& noise) {
+    const double x = noise.Next();
     low1_ += a_ * (x - low1_);
     const double h1 = x - low1_;
     low2_ += a_ * (h1 - low2_);
@@ -81,23 +82,51 @@ class HighPassNoise {
   double a_, low1_ = 0.0, low2_ = 0.0;
 };
 
+// A partial of an additive timbre: `multiple` of the fundamental, weighted by `weight` times
+// the decaying envelope to the power `decay_power` (so higher partials die sooner).
+struct Partial {
+  int multiple;
+  double weight;
+  int decay_power;
+};
+constexpr int kMaxPartials = 8;
+constexpr int kMaxDecayPower = 6;
+
+const std::vector<Partial>& PartialsOf(Wave wave) {
+  static const std::vector<Partial> none;
+  static const std::vector<Partial> organ = {
+      {1, 0.4, 0}, {2, 0.28, 0}, {3, 0.18, 0}, {4, 0.12, 0}, {6, 0.06, 0}};
+  static const std::vector<Partial> electric_piano = {{1, 1.0, 0}, {2, 0.15, 0}, {7, 0.4, 2}};
+  static const std::vector<Partial> piano = {{1, 0.4, 0},  {1, 0.6, 1},  {2, 0.3, 2}, {3, 0.2, 3},
+                                             {4, 0.15, 4}, {5, 0.12, 5}, {6, 0.1, 6}};
+  switch (wave) {
+    case Wave::kOrgan: return organ;
+    case Wave::kElectricPiano: return electric_piano;
+    case Wave::kPiano: return piano;
+    default: return none;
+  }
+}
+
 }  // namespace
 
 double MidiFrequency(int midi_note) {
   return 440.0 * std::pow(2.0, (midi_note - 69) / 12.0);
 }
 
-void AddKick(AudioBuffer& out, double start_s, double velocity, const DrumKit& kit, Random& noise) {
+void AddKick(AudioBuffer& out, double start_s, double velocity, const DrumKit& kit,
+             NoiseSource& noise) {
   const Span span = SpanOf(out, start_s, 6.0 * kit.kick_decay_s);
   const double sr = out.sample_rate;
   const double amp_step = std::exp(-1.0 / (kit.kick_decay_s * sr));
   const double sweep_step = std::exp(-1.0 / (0.035 * sr));
   const double click_step = std::exp(-1.0 / (0.002 * sr));
   double amp = kit.kick_gain * velocity, sweep = 1.0, click = 0.25 * kit.kick_gain * velocity;
+  const std::size_t kClickSamples = static_cast<std::size_t>(0.02 * sr);  // 10 time constants
   double phase = 0.0;
   for (std::size_t i = span.first; i < span.last; ++i) {
     const double f = kit.kick_end_hz + (kit.kick_start_hz - kit.kick_end_hz) * sweep;
-    const double v = amp * Sine(phase) + click * (2.0 * noise.Uniform() - 1.0);
+    const double v =
+        amp * Sine(phase) + (i - span.first < kClickSamples ? click * noise.Next() : 0.0);
     out.samples[i] += static_cast<float>(v);
     phase = Wrap(phase + f / sr);
     amp *= amp_step, sweep *= sweep_step, click *= click_step;
@@ -105,7 +134,7 @@ void AddKick(AudioBuffer& out, double start_s, double velocity, const DrumKit& k
 }
 
 void AddSnare(AudioBuffer& out, double start_s, double velocity, const DrumKit& kit,
-              Random& noise) {
+              NoiseSource& noise) {
   if (kit.snare_gain <= 0.0) return;
   const Span span = SpanOf(out, start_s, 6.0 * kit.snare_decay_s);
   const double sr = out.sample_rate;
@@ -122,29 +151,31 @@ void AddSnare(AudioBuffer& out, double start_s, double velocity, const DrumKit& 
   }
 }
 
-void AddClap(AudioBuffer& out, double start_s, double velocity, const DrumKit& kit, Random& noise) {
+void AddClap(AudioBuffer& out, double start_s, double velocity, const DrumKit& kit,
+             NoiseSource& noise) {
   if (kit.clap_gain <= 0.0) return;
   const Span span = SpanOf(out, start_s, 0.6);
   const double sr = out.sample_rate;
   HighPassNoise hiss(900.0, sr);
   const double lp = LowPassCoefficient(3500.0, sr);
-  double low = 0.0;
+  const double burst_step = std::exp(-1.0 / (0.004 * sr));
+  const double tail_step = std::exp(-1.0 / (0.11 * sr));
+  const std::size_t burst_gap = static_cast<std::size_t>(0.010 * sr);
+  // Three quick bursts 10 ms apart, then a decaying tail: several hands, not one.
+  double bursts = 0.0, tail = 0.8, low = 0.0;
   for (std::size_t i = span.first; i < span.last; ++i) {
-    const double t = (i - span.first) / sr;
-    // Three quick bursts 10 ms apart, then a decaying tail: several hands, not one.
-    double env = 0.0;
-    for (int burst = 0; burst < 3; ++burst) {
-      const double tb = t - 0.010 * burst;
-      if (tb >= 0.0) env += std::exp(-tb / 0.004);
-    }
-    if (t >= 0.02) env += 0.8 * std::exp(-(t - 0.02) / 0.11);
+    const std::size_t n = i - span.first;
+    if (n % burst_gap == 0 && n / burst_gap < 3) bursts += 1.0;
     low += lp * (hiss.Next(noise) - low);
+    const double env = bursts + (n >= 2 * burst_gap ? tail : 0.0);
     out.samples[i] += static_cast<float>(2.5 * kit.clap_gain * velocity * env * low);
+    bursts *= burst_step;
+    if (n >= 2 * burst_gap) tail *= tail_step;
   }
 }
 
 void AddHat(AudioBuffer& out, double start_s, double velocity, bool open, const DrumKit& kit,
-            Random& noise) {
+            NoiseSource& noise) {
   const double decay = open ? kit.open_hat_decay_s : kit.hat_decay_s;
   const Span span = SpanOf(out, start_s, 6.0 * decay);
   const double sr = out.sample_rate;
@@ -157,7 +188,8 @@ void AddHat(AudioBuffer& out, double start_s, double velocity, bool open, const 
   }
 }
 
-void AddRide(AudioBuffer& out, double start_s, double velocity, const DrumKit& kit, Random& noise) {
+void AddRide(AudioBuffer& out, double start_s, double velocity, const DrumKit& kit,
+             NoiseSource& noise) {
   if (kit.ride_gain <= 0.0) return;
   const Span span = SpanOf(out, start_s, 1.2);
   const double sr = out.sample_rate;
@@ -195,7 +227,18 @@ void AddNote(AudioBuffer& out, double start_s, double hold_s, double frequency_h
   double level = 1.0;       // decays towards sustain while held, towards 0 after
   double release = 1.0;     // multiplies everything after the hold
   double filter_env = 1.0;  // decaying part of the cutoff
-  double low1 = 0.0, low2 = 0.0;
+  double low1 = 0.0, low2 = 0.0, a = 0.0;
+  // Additive timbres: their partials below Nyquist, each with its own phase.
+  const std::vector<Partial>& all_partials = PartialsOf(timbre.wave);
+  Partial partials[kMaxPartials];
+  double partial_phase[kMaxPartials], partial_step[kMaxPartials];
+  int partial_count = 0;
+  for (const Partial& p : all_partials) {
+    if (frequency_hz * p.multiple >= 0.45 * sr || partial_count == kMaxPartials) continue;
+    partials[partial_count] = p;
+    partial_phase[partial_count] = 0.0;
+    partial_step[partial_count++] = p.multiple * dt;
+  }
   for (std::size_t i = span.first; i < span.last; ++i) {
     const double n = static_cast<double>(i - span.first);
     const double attack = std::min(1.0, n / attack_samples);
@@ -214,33 +257,23 @@ void AddNote(AudioBuffer& out, double start_s, double hold_s, double frequency_h
         if (timbre.detune_cents > 0.0)
           v = 0.5 * (v + 2.0 * phase2 - 1.0 - PolyBlep(phase2, dt * detune));
         break;
-      case Wave::kOrgan: {
-        static constexpr double kWeights[5] = {1.0, 0.7, 0.45, 0.3, 0.15};
-        static constexpr int kHarmonics[5] = {1, 2, 3, 4, 6};
-        for (int k = 0; k < 5; ++k) {
-          if (frequency_hz * kHarmonics[k] < 0.45 * sr)
-            v += kWeights[k] * Sine(Wrap(phase * kHarmonics[k]));
-        }
-        v *= 0.4;
-        break;
-      }
+      case Wave::kOrgan:
       case Wave::kElectricPiano:
-        v = Sine(phase) + 0.15 * Sine(Wrap(2.0 * phase)) +
-            0.4 * filter_env * filter_env * Sine(Wrap(7.0 * phase));
-        break;
       case Wave::kPiano: {
-        double decay_k = filter_env;
-        for (int k = 1; k <= 6; ++k) {
-          if (frequency_hz * k < 0.45 * sr) v += decay_k * Sine(Wrap(phase * k)) / k;
-          decay_k *= filter_env;
+        double env_power[kMaxDecayPower + 1];
+        env_power[0] = 1.0;
+        for (int p = 1; p <= kMaxDecayPower; ++p) env_power[p] = env_power[p - 1] * filter_env;
+        for (int k = 0; k < partial_count; ++k) {
+          v += partials[k].weight * env_power[partials[k].decay_power] * Sine(partial_phase[k]);
+          partial_phase[k] += partial_step[k];
+          if (partial_phase[k] >= 1.0) partial_phase[k] -= 1.0;
         }
-        v = 0.6 * v + 0.4 * Sine(phase);
         break;
       }
     }
-    // Filter: the cutoff falls from cutoff + filter_env_hz to cutoff.
-    const double cutoff = timbre.cutoff_hz + timbre.filter_env_hz * filter_env;
-    const double a = LowPassCoefficient(cutoff, sr);
+    // Filter: the cutoff falls from cutoff + filter_env_hz to cutoff (updated every 16 samples).
+    if (n == 0 || (i & 15) == 0)
+      a = LowPassCoefficient(timbre.cutoff_hz + timbre.filter_env_hz * filter_env, sr);
     low1 += a * (v - low1);
     low2 += a * (low1 - low2);
     double y = low2;

@@ -93,7 +93,7 @@ Song SynthesizeSong(const SongSpec& spec, const MusicSettings& settings) {
   buffer.samples.assign(static_cast<std::size_t>(std::ceil(spec.seconds * settings.sample_rate)),
                         0.0f);
   Random humanise(MixSeed(spec.seed, 1));
-  Random noise(MixSeed(spec.seed, 2));
+  NoiseSource noise(MixSeed(spec.seed, 2));
   auto vary = [&](double velocity) { return velocity * (0.92 + 0.16 * humanise.Uniform()); };
 
   const int steps = style.StepsPerBar();

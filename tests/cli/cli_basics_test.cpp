@@ -11,8 +11,8 @@ using testing::RunChoreo;
 TEST(CliBasics, VersionNamesChoreoAndItsLibraries) {
   const auto result = RunChoreo({"--version"});
   EXPECT_EQ(result.exit_code, 0) << result.err;
-  for (const char* name : {"choreo", "commit", "Eigen", "TBB", "FLANN", "HDF5", "libsndfile",
-                           "fftw", "soxr"}) {
+  for (const char* name :
+       {"choreo", "commit", "Eigen", "TBB", "FLANN", "HDF5", "libsndfile", "fftw", "soxr"}) {
     EXPECT_NE(result.out.find(name), std::string::npos) << name << " missing from\n" << result.out;
   }
 }

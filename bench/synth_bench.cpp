@@ -1,0 +1,146 @@
+// How fast `choreo synth` makes an AIST++-sized corpus (60 songs x 23 dances x 20 s by default):
+// music rendering and dance synthesis in memory, each at 1 thread (the baseline) and at every
+// thread, then the whole corpus written to disk. Prints medians of several runs.
+//
+//   bench_synth [--runs 3] [--songs 60] [--dances-per-song 23] [--seconds 20] [--dir /tmp/x]
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "core/synth/corpus_plan.h"
+#include "core/synth/dance_synthesizer.h"
+#include "core/synth/music_synthesizer.h"
+#include "indexer/synthetic_corpus.h"
+
+namespace {
+
+using namespace choreo;
+
+struct Timing {
+  double wall = 0.0, cpu = 0.0;
+};
+
+Timing Measure(const std::function<void()>& work) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
+  work();
+  Timing t;
+  t.cpu = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  t.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return t;
+}
+
+Timing Median(std::vector<Timing> runs) {
+  std::sort(runs.begin(), runs.end(),
+            [](const Timing& a, const Timing& b) { return a.wall < b.wall; });
+  return runs[runs.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int runs = 3;
+  synth::CorpusPlanSettings settings;
+  settings.songs = 60;
+  settings.dances_per_song = 23;
+  settings.seconds = 20.0;
+  std::string dir = (std::filesystem::temp_directory_path() / "choreo-bench-synth").string();
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--runs")
+      runs = std::atoi(argv[i + 1]);
+    else if (flag == "--songs")
+      settings.songs = std::atoi(argv[i + 1]);
+    else if (flag == "--dances-per-song")
+      settings.dances_per_song = std::atoi(argv[i + 1]);
+    else if (flag == "--seconds")
+      settings.seconds = std::atof(argv[i + 1]);
+    else if (flag == "--dir")
+      dir = argv[i + 1];
+  }
+  const synth::CorpusPlan plan = synth::PlanCorpus(settings);
+  const int all = HardwareThreads();
+  const double motion_seconds = plan.dances.size() * settings.seconds;
+  const double music_seconds = plan.songs.size() * settings.seconds;
+  std::printf(
+      "synthetic corpus: %zu songs x %d dances x %.0f s (%.0f min of motion), %d runs, %d hardware "
+      "threads\n\n",
+      plan.songs.size(), settings.dances_per_song, settings.seconds, motion_seconds / 60, runs,
+      all);
+
+  // The beats every dance needs, rendered once.
+  std::vector<synth::Song> songs(plan.songs.size());
+  auto render_music = [&] {
+    tbb::parallel_for(std::size_t{0}, plan.songs.size(),
+                      [&](std::size_t i) { songs[i] = synth::SynthesizeSong(plan.songs[i].spec); });
+  };
+  auto make_dances = [&] {
+    tbb::parallel_for(std::size_t{0}, plan.dances.size(), [&](std::size_t i) {
+      const synth::DancePlan& d = plan.dances[i];
+      synth::DanceSpec spec;
+      spec.style = plan.songs[d.song].style;
+      spec.beat_times = songs[d.song].beat_times;
+      spec.beats_per_bar = songs[d.song].beats_per_bar;
+      spec.seconds = settings.seconds;
+      spec.basic = d.basic;
+      spec.dancer = d.dancer;
+      spec.seed = d.seed;
+      synth::SynthesizeDance(spec);
+    });
+  };
+
+  std::printf("%-22s %7s %10s %10s %12s %14s %10s\n", "phase", "threads", "median s", "cpu s",
+              "items/s", "x real time", "speed-up");
+  struct Phase {
+    const char* name;
+    std::function<void()> work;
+    double items;
+    double output_seconds;
+  };
+  const std::vector<Phase> phases = {
+      {"music (in memory)", render_music, double(plan.songs.size()), music_seconds},
+      {"dances (in memory)", make_dances, double(plan.dances.size()), motion_seconds},
+  };
+  for (const Phase& phase : phases) {
+    double baseline = 0.0;
+    for (int threads : {1, all}) {
+      ThreadLimit limit(threads);
+      std::vector<Timing> timings;
+      for (int r = 0; r < runs; ++r) timings.push_back(Measure(phase.work));
+      const Timing t = Median(timings);
+      if (threads == 1) baseline = t.wall;
+      std::printf("%-22s %7d %10.2f %10.2f %12.1f %14.0f %9.2fx\n", phase.name, threads, t.wall,
+                  t.cpu, phase.items / t.wall, phase.output_seconds / t.wall, baseline / t.wall);
+      if (all == 1) break;
+    }
+  }
+
+  // The whole command: render, synthesise, serialise and write every file.
+  std::vector<Timing> timings;
+  std::uint64_t bytes = 0;
+  for (int r = 0; r < runs; ++r) {
+    std::filesystem::remove_all(dir);
+    NullProgress progress;
+    indexer::SyntheticCorpusSettings corpus;
+    corpus.plan = settings;
+    timings.push_back(
+        Measure([&] { bytes = indexer::WriteSyntheticCorpus(dir, corpus, progress).bytes; }));
+  }
+  const Timing t = Median(timings);
+  std::printf("%-22s %7d %10.2f %10.2f %12.1f %14.0f %10s\n", "whole corpus to disk", all, t.wall,
+              t.cpu, plan.dances.size() / t.wall, motion_seconds / t.wall, "");
+  std::printf("\nwritten: %.0f MB in %s (%.0f MB/s)\n", bytes / 1e6, dir.c_str(),
+              bytes / 1e6 / t.wall);
+  std::filesystem::remove_all(dir);
+  return 0;
+}

@@ -18,14 +18,13 @@ int main(int argc, char** argv) {
   app.footer(
       "Run `choreo <command> --help` for a command's options.\n"
       "Exit codes: 0 success, 1 runtime failure, 2 usage error.");
+  bool known_command = argc < 2 || argv[1][0] == '-';
   for (const cli::CommandSpec& spec : cli::RegisteredCommands()) {
     CLI::App* command = app.add_subcommand(spec.name, spec.summary);
     spec.setup(command);
+    known_command = known_command || spec.name == argv[1];
   }
-  // CLI11 reports a mistyped command as "A subcommand is required"; name it instead.
-  const auto commands =
-      app.get_subcommands([&](const CLI::App* c) { return argc > 1 && c->check_name(argv[1]); });
-  if (argc > 1 && argv[1][0] != '-' && commands.empty()) {
+  if (!known_command) {  // CLI11 would only say "A subcommand is required"
     std::fprintf(stderr, "choreo: unknown command '%s' (see choreo --help)\n", argv[1]);
     return 2;
   }

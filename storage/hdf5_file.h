@@ -42,7 +42,7 @@ class H5File {
   std::vector<std::string> Children(const std::string& group = "/") const;
   void CreateGroup(const std::string& group);
 
-  // Datasets. T is float, double, int32_t, int64_t, uint8_t, uint32_t or uint64_t.
+  // Datasets. T is float, double, int32_t, int64_t, uint8_t, uint16_t, uint32_t or uint64_t.
   // `dims` are the dataset's dimensions (row-major); their product must equal the element count.
   template <typename T>
   void Write(const std::string& name, const T* data, const Dims& dims,
@@ -67,6 +67,8 @@ class H5File {
 
   // Attributes of the group or dataset `object` ("/" for the file).
   bool HasAttribute(const std::string& object, const std::string& name) const;
+  // Names of the attributes of `object`, in name order.
+  std::vector<std::string> AttributeNames(const std::string& object) const;
   void SetAttribute(const std::string& object, const std::string& name, double value);
   void SetAttribute(const std::string& object, const std::string& name, std::int64_t value);
   void SetAttribute(const std::string& object, const std::string& name, const std::string& value);
@@ -76,6 +78,8 @@ class H5File {
   double AttributeDouble(const std::string& object, const std::string& name) const;
   std::int64_t AttributeInt(const std::string& object, const std::string& name) const;
   std::string AttributeString(const std::string& object, const std::string& name) const;
+  // A string attribute of any length (e.g. h5py's array of str) as strings.
+  std::vector<std::string> AttributeStrings(const std::string& object, const std::string& name) const;
   // A numeric attribute of any length (e.g. an array attribute) as doubles.
   std::vector<double> AttributeDoubles(const std::string& object, const std::string& name) const;
 

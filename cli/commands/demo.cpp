@@ -10,6 +10,7 @@
 #include "cli/command.h"
 #include "cli/progress_bar.h"
 #include "core/error.h"
+#include "indexer/index_builder.h"
 #include "indexer/synthetic_corpus.h"
 
 namespace choreo::cli {
@@ -24,7 +25,8 @@ struct DemoOptions {
 // What the steps share: where things are, and what the user should look at afterwards.
 struct DemoContext {
   fs::path workdir;
-  fs::path corpus;  // workdir/corpus
+  fs::path corpus;    // workdir/corpus
+  fs::path database;  // workdir/db
   std::string song;
   ProgressSink* progress = nullptr;
   std::vector<std::string> outputs;  // "what: path" lines printed at the end
@@ -35,7 +37,7 @@ void SynthStep(DemoContext& c) {
   indexer::SyntheticCorpusSettings settings;
   settings.plan.songs = 20;
   settings.plan.dances_per_song = 3;
-  settings.plan.seconds = 15.0;
+  settings.plan.seconds = 12.0;
   settings.plan.seed = 1;
   const indexer::SyntheticCorpusSummary s =
       indexer::WriteSyntheticCorpus(c.corpus.string(), settings, *c.progress);
@@ -55,17 +57,30 @@ void SynthStep(DemoContext& c) {
   c.outputs.push_back("song to dance to: " + c.song);
 }
 
+// Step 2: a dance database of the corpus's training split, so the test song is new to it.
+void IndexStep(DemoContext& c) {
+  indexer::IndexSettings settings;
+  settings.corpus.corpus = c.corpus.string();
+  settings.corpus.split = "train";
+  settings.output = c.database.string();
+  settings.aist_tempo_hints = true;  // the synthetic music ids carry AIST++'s tempo rule
+  const indexer::IndexSummary s = indexer::BuildDatabase(settings, *c.progress);
+  std::printf("      %d dances to %d songs, %d beat segments, in %s\n", s.tracks, s.music,
+              s.segments, c.database.string().c_str());
+  c.outputs.push_back("dance database: " + c.database.string());
+}
+
 struct DemoStep {
   const char* name;
   void (*run)(DemoContext&);  // nullptr: not in this build yet
   const char* pending;        // what is missing, said when the demo stops here
 };
 
-// The pipeline. When the indexer lands, `index` builds WORKDIR/db from the corpus; when search
-// lands, `generate` makes WORKDIR/dance.* for the song and says where they are.
+// The pipeline. When search lands, `generate` makes WORKDIR/dance.* for the song from
+// WORKDIR/db and adds them to the outputs.
 const DemoStep kSteps[] = {
     {"synth", SynthStep, nullptr},
-    {"index", nullptr, "the indexer (`choreo index`) is not in this build yet"},
+    {"index", IndexStep, nullptr},
     {"generate", nullptr, "generation (`choreo generate`) is not in this build yet"},
 };
 
@@ -81,6 +96,7 @@ void SetupDemo(CLI::App* command) {
     DemoContext context;
     context.workdir = options->workdir;
     context.corpus = context.workdir / "corpus";
+    context.database = context.workdir / "db";
     context.progress = &bar;
     if (!options->song.empty()) {
       Require(fs::is_regular_file(options->song), ErrorKind::kNotFound,

@@ -178,61 +178,70 @@ std::vector<MotionEntry> Expand(const std::vector<std::string>& paths, const cha
 // Provenance and music.
 
 struct Provenance {
-  std::string song;  // absolute or relative to the provenance file; empty if not given
+  std::string song;  // the song it was generated for; empty if not given
   std::vector<metrics::Junction> junctions;
 };
 
-// The keys eval reads (docs/eval.md): "song", and "segments": beat intervals with "start_frame"
-// and optionally "track", "source_first_frame", "source_last_frame", "transition". Every
-// segment start after the first is a junction; it needed a transition if "transition" says so,
-// or, without that key, if the segment does not continue the previous one in its source.
+// The keys eval reads (docs/eval.md; `choreo generate` writes them, docs/search.md): "song", and
+// "segments" (beat intervals) and "fills" (before the first beat, after the last) with
+// "start_frame" and optionally "track", "source_first_frame", "source_last_frame", "transition".
+// Every piece start after the first is a junction. It needed a transition if "transition" says
+// so, or if the piece does not continue the previous one in its source (known when both name
+// their track and source frames).
 Provenance ReadProvenance(const std::string& path) {
   json root = json::parse(storage::ReadFile(path, std::uint64_t{1} << 30), nullptr, false);
   Require(!root.is_discarded() && root.is_object(), ErrorKind::kFormat,
           path + ": provenance is not a JSON object");
   Provenance out;
   if (root.contains("song") && root["song"].is_string()) {
-    fs::path song(root["song"].get<std::string>());
-    if (song.is_relative()) song = fs::path(path).parent_path() / song;
-    out.song = song.string();
+    // Relative songs: as `choreo generate` was given them (from the current folder), else
+    // relative to the provenance file.
+    const fs::path song(root["song"].get<std::string>());
+    const fs::path beside = fs::path(path).parent_path() / song;
+    std::error_code ec;
+    out.song = (song.is_relative() && !fs::exists(song, ec) ? beside : song).string();
   }
-  if (!root.contains("segments")) return out;
-  const json& segments = root["segments"];
-  Require(segments.is_array(), ErrorKind::kFormat, path + ": \"segments\" is not an array");
   struct Piece {
     int start = 0;
-    std::string track;
+    std::string track;  // empty: not stated
     int first = -1, last = -1;
     int transition = -1;  // -1: not stated
   };
   std::vector<Piece> pieces;
-  for (std::size_t i = 0; i < segments.size(); ++i) {
-    const json& s = segments[i];
-    const std::string where = path + ": segments[" + std::to_string(i) + "]";
-    Require(s.is_object() && s.contains("start_frame") && s["start_frame"].is_number_integer(),
-            ErrorKind::kFormat, where + " has no integer \"start_frame\"");
-    Piece piece;
-    piece.start = s["start_frame"].get<int>();
-    if (s.contains("track")) piece.track = s["track"].dump();
-    if (s.contains("source_first_frame") && s["source_first_frame"].is_number_integer()) {
-      piece.first = s["source_first_frame"].get<int>();
+  for (const char* key : {"segments", "fills"}) {
+    if (!root.contains(key)) continue;
+    const json& list = root[key];
+    Require(list.is_array(), ErrorKind::kFormat, path + ": \"" + key + "\" is not an array");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const json& s = list[i];
+      const std::string where = path + ": " + key + "[" + std::to_string(i) + "]";
+      Require(s.is_object() && s.contains("start_frame") && s["start_frame"].is_number_integer(),
+              ErrorKind::kFormat, where + " has no integer \"start_frame\"");
+      Piece piece;
+      piece.start = s["start_frame"].get<int>();
+      if (s.contains("track") && !s["track"].is_null()) piece.track = s["track"].dump();
+      if (s.contains("source_first_frame") && s["source_first_frame"].is_number_integer()) {
+        piece.first = s["source_first_frame"].get<int>();
+      }
+      if (s.contains("source_last_frame") && s["source_last_frame"].is_number_integer()) {
+        piece.last = s["source_last_frame"].get<int>();
+      }
+      if (s.contains("transition") && s["transition"].is_boolean()) {
+        piece.transition = s["transition"].get<bool>() ? 1 : 0;
+      }
+      pieces.push_back(piece);
     }
-    if (s.contains("source_last_frame") && s["source_last_frame"].is_number_integer()) {
-      piece.last = s["source_last_frame"].get<int>();
-    }
-    if (s.contains("transition") && s["transition"].is_boolean()) {
-      piece.transition = s["transition"].get<bool>() ? 1 : 0;
-    }
-    pieces.push_back(piece);
   }
-  std::sort(pieces.begin(), pieces.end(),
-            [](const Piece& a, const Piece& b) { return a.start < b.start; });
+  std::stable_sort(pieces.begin(), pieces.end(),
+                   [](const Piece& a, const Piece& b) { return a.start < b.start; });
   for (std::size_t i = 1; i < pieces.size(); ++i) {
     const Piece& prev = pieces[i - 1];
     const Piece& cur = pieces[i];
     if (cur.start == prev.start) continue;
-    const bool continues = cur.track == prev.track && cur.first >= 0 && cur.first == prev.last;
-    out.junctions.push_back({cur.start, cur.transition >= 0 ? cur.transition == 1 : !continues});
+    const bool known =
+        !cur.track.empty() && !prev.track.empty() && cur.first >= 0 && prev.last >= 0;
+    const bool continues = known && cur.track == prev.track && cur.first == prev.last;
+    out.junctions.push_back({cur.start, cur.transition == 1 || (known && !continues)});
   }
   return out;
 }

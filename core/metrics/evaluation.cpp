@@ -67,7 +67,7 @@ namespace {
 
 struct MotionOutcome {
   MotionScores scores;
-  StepMeasures steps;  // ground truth: for the seam reference
+  FrameMeasures frames;  // ground truth: for the seam reference
 };
 
 MotionOutcome ScoreMotion(const EvaluationMotion& m, bool predicted,
@@ -103,9 +103,9 @@ MotionOutcome ScoreMotion(const EvaluationMotion& m, bool predicted,
   s.pfc = PhysicalFootContact(m.joints, m.fps, settings.pfc);
 
   if (predicted && m.junctions && reference) {
-    s.junctions = ScoreJunctions(MeasureSteps(m.joints, m.fps), *m.junctions, *reference, m.name);
+    s.junctions = ScoreJunctions(MeasureFrames(m.joints, m.fps), *m.junctions, *reference, m.name);
   }
-  if (!predicted) out.steps = MeasureSteps(m.joints, m.fps);
+  if (!predicted) out.frames = MeasureFrames(m.joints, m.fps);
   return out;
 }
 
@@ -188,12 +188,12 @@ EvaluationReport Evaluate(const MotionSource& pred, const MotionSource& gt,
   EvaluationReport report;
   report.settings = settings;
 
-  // Ground truth first: its steps are the reference the seams are measured against.
+  // Ground truth first: its frames are the reference the seams are measured against.
   std::vector<MotionOutcome> gt_outcomes = ScoreSet(gt, false, settings, nullptr, sink, nullptr);
   SeamReference reference;
   for (MotionOutcome& outcome : gt_outcomes) {
-    reference.Add(outcome.steps);
-    outcome.steps = {};
+    reference.Add(outcome.frames);
+    outcome.frames = {};
   }
   reference.Finish();
   std::vector<char> has_junctions;  // not vector<bool>: written from several threads

@@ -16,53 +16,61 @@ void SeamSettings::Validate() const {
               std::to_string(outlier_percentile));
 }
 
-StepMeasures MeasureSteps(const motion::JointPositions& joints, double fps) {
+FrameMeasures MeasureFrames(const motion::JointPositions& joints, double fps) {
   Require(std::isfinite(fps) && fps > 0, ErrorKind::kInvalidInput,
           "seam metrics: frame rate must be positive");
   CheckJoints(joints, kSeamMinFrames, "joint positions", "the seam metrics");
   const int frames = joints.frames;
   constexpr int kJ = motion::kJointCount;
-  // Largest joint third difference of each stencil t = 2..T-2 (0 elsewhere, never used).
-  std::vector<double> third(std::size_t(frames), 0.0);
-  for (int t = 2; t + 1 < frames; ++t) {
-    const double *a = joints.Frame(t + 1), *b = joints.Frame(t), *c = joints.Frame(t - 1),
-                 *d = joints.Frame(t - 2);
-    double worst = 0.0;
-    for (int j = 0; j < kJ; ++j) {
-      double s = 0.0;
-      for (int axis = 0; axis < 3; ++axis) {
-        const int k = 3 * j + axis;
-        const double v = a[k] - 3.0 * b[k] + 3.0 * c[k] - d[k];
-        s += v * v;
-      }
-      worst = std::max(worst, std::sqrt(s));
-    }
-    third[std::size_t(t)] = worst * fps * fps * fps;
-  }
-  StepMeasures out;
-  out.jump.resize(std::size_t(frames - 1));
-  out.jerk.resize(std::size_t(frames - 1));
-  for (int f = 1; f < frames; ++f) {
-    const double *a = joints.Frame(f), *b = joints.Frame(f - 1);
+  // step[s]: largest joint displacement from frame s-1 to s (s = 1..T-1).
+  std::vector<double> step(std::size_t(frames), 0.0);
+  for (int s = 1; s < frames; ++s) {
+    const double *a = joints.Frame(s), *b = joints.Frame(s - 1);
     double worst = 0.0;
     for (int j = 0; j < kJ; ++j) {
       const double dx = a[3 * j] - b[3 * j], dy = a[3 * j + 1] - b[3 * j + 1],
                    dz = a[3 * j + 2] - b[3 * j + 2];
       worst = std::max(worst, std::sqrt(dx * dx + dy * dy + dz * dz));
     }
-    out.jump[std::size_t(f - 1)] = worst;
-    double jerk = 0.0;
-    for (int t = std::max(2, f - 1); t <= std::min(frames - 2, f + 1); ++t) {
+    step[std::size_t(s)] = worst;
+  }
+  // third[t]: largest joint third difference of the stencil t-2 .. t+1 (t = 2..T-2), per s^3.
+  std::vector<double> third(std::size_t(frames), 0.0);
+  for (int t = 2; t + 1 < frames; ++t) {
+    const double *a = joints.Frame(t + 1), *b = joints.Frame(t), *c = joints.Frame(t - 1),
+                 *d = joints.Frame(t - 2);
+    double worst = 0.0;
+    for (int j = 0; j < kJ; ++j) {
+      double sum = 0.0;
+      for (int axis = 0; axis < 3; ++axis) {
+        const int k = 3 * j + axis;
+        const double v = a[k] - 3.0 * b[k] + 3.0 * c[k] - d[k];
+        sum += v * v;
+      }
+      worst = std::max(worst, std::sqrt(sum));
+    }
+    third[std::size_t(t)] = worst * fps * fps * fps;
+  }
+  FrameMeasures out;
+  out.jump.resize(std::size_t(frames));
+  out.jerk.resize(std::size_t(frames));
+  for (int f = 0; f < frames; ++f) {
+    double jump = 0.0, jerk = 0.0;
+    for (int s = std::max(1, f); s <= std::min(frames - 1, f + 1); ++s) {
+      jump = std::max(jump, step[std::size_t(s)]);
+    }
+    for (int t = std::max(2, f - 1); t <= std::min(frames - 2, f + 2); ++t) {
       jerk = std::max(jerk, third[std::size_t(t)]);
     }
-    out.jerk[std::size_t(f - 1)] = jerk;
+    out.jump[std::size_t(f)] = jump;
+    out.jerk[std::size_t(f)] = jerk;
   }
   return out;
 }
 
-void SeamReference::Add(const StepMeasures& steps) {
-  jump_.insert(jump_.end(), steps.jump.begin(), steps.jump.end());
-  jerk_.insert(jerk_.end(), steps.jerk.begin(), steps.jerk.end());
+void SeamReference::Add(const FrameMeasures& frames) {
+  jump_.insert(jump_.end(), frames.jump.begin(), frames.jump.end());
+  jerk_.insert(jerk_.end(), frames.jerk.begin(), frames.jerk.end());
 }
 
 void SeamReference::Finish() {
@@ -74,7 +82,7 @@ namespace {
 
 double Percentile(const std::vector<double>& sorted, double p) {
   Require(!sorted.empty(), ErrorKind::kInvalidInput,
-          "seam metrics: no source steps to compare with");
+          "seam metrics: no source frames to compare with");
   const double position = (double(sorted.size()) - 1.0) * std::clamp(p, 0.0, 100.0) / 100.0;
   const std::size_t below = std::size_t(std::floor(position));
   const std::size_t above = std::min(below + 1, sorted.size() - 1);
@@ -109,12 +117,12 @@ double SeamReference::JerkRank(double value) const {
   return Rank(jerk_, value);
 }
 
-std::vector<JunctionScore> ScoreJunctions(const StepMeasures& steps,
+std::vector<JunctionScore> ScoreJunctions(const FrameMeasures& measures,
                                           const std::vector<Junction>& junctions,
                                           const SeamReference& reference, const std::string& what) {
   std::vector<JunctionScore> scores;
   scores.reserve(junctions.size());
-  const int last = int(steps.jump.size());  // frames - 1
+  const int last = int(measures.jump.size()) - 1;
   for (const Junction& junction : junctions) {
     Require(junction.frame >= 1 && junction.frame <= last, ErrorKind::kInvalidInput,
             what + ": junction at frame " + std::to_string(junction.frame) +
@@ -122,8 +130,8 @@ std::vector<JunctionScore> ScoreJunctions(const StepMeasures& steps,
     JunctionScore score;
     score.frame = junction.frame;
     score.transition = junction.transition;
-    score.jump = steps.jump[std::size_t(junction.frame - 1)];
-    score.jerk = steps.jerk[std::size_t(junction.frame - 1)];
+    score.jump = measures.jump[std::size_t(junction.frame)];
+    score.jerk = measures.jerk[std::size_t(junction.frame)];
     score.jump_rank = reference.JumpRank(score.jump);
     score.jerk_rank = reference.JerkRank(score.jerk);
     scores.push_back(score);

@@ -167,39 +167,58 @@ TEST(Eval, ScoresTheSeamsOfAStitchedDanceFromItsProvenance) {
   fs::create_directories(gen);
   storage::WriteSmplPickle(gen + "/song_dance.pkl", a);
   WriteDance(gen + "/other.pkl", 400, 3.0);
-  const json provenance = {{"song", "../music/mBR0.wav"},
-                           {"segments",
-                            {{{"start_frame", 0},
-                              {"end_frame", 100},
-                              {"track", "x"},
-                              {"source_first_frame", 0},
-                              {"source_last_frame", 100}},
-                             {{"start_frame", 100},
-                              {"end_frame", 200},
-                              {"track", "x"},
-                              {"source_first_frame", 100},
-                              {"source_last_frame", 200}},
-                             {{"start_frame", 200},
-                              {"end_frame", 399},
-                              {"track", "y"},
-                              {"source_first_frame", 200},
-                              {"source_last_frame", 399},
-                              {"transition", true}}}}};
-  std::ofstream(gen + "/song_dance.json") << provenance.dump();
+  // The layout `choreo generate` writes (OUT.provenance.json): beat intervals sharing their
+  // boundary frames, a fill before the first beat, "transition" where one was blended. The piece
+  // at 300 states no "transition" but does not continue its predecessor: it needed one.
+  const json provenance = {
+      {"format", "choreo-provenance"},
+      {"version", 1},
+      {"fps", 60},
+      {"song", "../music/mBR0.wav"},
+      {"segments",
+       {{{"start_frame", 20},
+         {"end_frame", 100},
+         {"track", "x"},
+         {"source_first_frame", 20},
+         {"source_last_frame", 100},
+         {"transition", false}},
+        {{"start_frame", 100},
+         {"end_frame", 200},
+         {"track", "x"},
+         {"source_first_frame", 100},
+         {"source_last_frame", 200}},
+        {{"start_frame", 200},
+         {"end_frame", 300},
+         {"track", "y"},
+         {"source_first_frame", 200},
+         {"source_last_frame", 300},
+         {"transition", true}},
+        {{"start_frame", 300},
+         {"end_frame", 399},
+         {"track", "z"},
+         {"source_first_frame", 0},
+         {"source_last_frame", 99}}}},
+      {"fills",
+       {{{"start_frame", 0}, {"end_frame", 20}, {"track", nullptr}, {"transition", false}}}}};
+  std::ofstream(gen + "/song_dance.provenance.json") << provenance.dump();
   const auto r =
       RunChoreo({"eval", "--pred", gen, "--gt", c.gt, "--json", dir + "/out.json", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
-  EXPECT_NE(r.out.find("seams: 2 junctions, 50.0% needed a transition"), std::string::npos)
+  EXPECT_NE(r.out.find("seams: 4 junctions, 50.0% needed a transition"), std::string::npos)
       << r.out;
   const json j = ReadJson(dir + "/out.json");
   ASSERT_TRUE(j["seams"].is_object());
-  EXPECT_EQ(j["seams"]["junctions"], 2);
-  EXPECT_EQ(j["seams"]["transitions"], 1);
+  EXPECT_EQ(j["seams"]["junctions"], 4);
+  EXPECT_EQ(j["seams"]["transitions"], 2);
   const json& junctions = j["pred"]["motions"][1]["junctions"];  // sorted: song_dance second
-  ASSERT_EQ(junctions.size(), 2u);
-  EXPECT_EQ(junctions[1]["frame"], 200);
-  EXPECT_EQ(junctions[1]["transition"], true);
-  EXPECT_GT(junctions[1]["jump"].get<double>(), junctions[0]["jump"].get<double>());
+  ASSERT_EQ(junctions.size(), 4u);
+  EXPECT_EQ(junctions[2]["frame"], 200);
+  EXPECT_EQ(junctions[2]["transition"], true);
+  EXPECT_EQ(junctions[3]["transition"], true);
+  EXPECT_EQ(junctions[1]["transition"], false);
+  // The jump where two different dances meet stands out from the continuous junction.
+  EXPECT_GT(junctions[2]["jump"].get<double>(), junctions[1]["jump"].get<double>());
+  EXPECT_FALSE(j["pred"]["motions"][0].contains("junctions"));  // no provenance
   // The provenance names the song: BeatAlign for this dance without --music.
   EXPECT_EQ(j["pred"]["beat_align_count"], 1);
 }

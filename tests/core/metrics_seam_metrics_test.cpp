@@ -32,25 +32,29 @@ JointPositions Swing(int frames, double phase, int cut = -1, double offset = 0.0
 
 SeamReference ReferenceOf(const std::vector<JointPositions>& sources) {
   SeamReference reference;
-  for (const JointPositions& s : sources) reference.Add(MeasureSteps(s, 60.0));
+  for (const JointPositions& s : sources) reference.Add(MeasureFrames(s, 60.0));
   reference.Finish();
   return reference;
 }
 
 TEST(SeamMetrics, MeasuresAJumpAndItsJerkAgainstTheSources) {
   const SeamReference reference = ReferenceOf({Swing(200, 0.0), Swing(200, 1.0)});
-  EXPECT_EQ(reference.steps(), 2u * 199u);
+  EXPECT_EQ(reference.frames(), 2u * 200u);
   const JointPositions dance = Swing(120, 0.5, 60, 0.2);
-  const StepMeasures steps = MeasureSteps(dance, 60.0);
-  // The step into frame 60 moves every joint by ~0.2 m more than its own smooth motion.
-  EXPECT_GT(steps.jump[59], 0.19);
-  EXPECT_LT(steps.jump[59], 0.25);
+  const FrameMeasures measures = MeasureFrames(dance, 60.0);
+  // The step into frame 60 moves every joint by ~0.2 m more than its own smooth motion; frames
+  // 59 and 60 both touch it (a shared boundary frame may sit on either side of the jump).
+  EXPECT_GT(measures.jump[60], 0.19);
+  EXPECT_LT(measures.jump[60], 0.25);
+  EXPECT_EQ(measures.jump[59], measures.jump[60]);
+  EXPECT_LT(measures.jump[58], 0.05);
+  EXPECT_LT(measures.jump[61], 0.05);
   const std::vector<JunctionScore> scores =
-      ScoreJunctions(steps, {{60, true}, {30, false}}, reference, "dance");
+      ScoreJunctions(measures, {{60, true}, {30, false}}, reference, "dance");
   ASSERT_EQ(scores.size(), 2u);
   EXPECT_EQ(scores[0].jump_rank, 1.0);  // above every source step
   EXPECT_EQ(scores[0].jerk_rank, 1.0);
-  // A junction in the smooth part looks like an ordinary step.
+  // A junction in the smooth part looks like an ordinary frame.
   EXPECT_LT(scores[1].jump_rank, 1.0);
   EXPECT_LT(scores[1].jerk, reference.JerkPercentile(100.0));
   // The jerk of a step of height h: the stencils around it see h, -2h and h; the largest,
@@ -80,15 +84,16 @@ TEST(SeamMetrics, PercentilesInterpolateLikeNumpy) {
 
 TEST(SeamMetrics, RejectsJunctionsOutsideTheDanceAndTooShortClips) {
   const SeamReference reference = ReferenceOf({Swing(50, 0.0)});
-  const StepMeasures steps = MeasureSteps(Swing(50, 0.3), 60.0);
+  const FrameMeasures measures = MeasureFrames(Swing(50, 0.3), 60.0);
   try {
-    ScoreJunctions(steps, {{50, false}}, reference, "gen.bvh");
+    ScoreJunctions(measures, {{50, false}}, reference, "gen.bvh");
     FAIL() << "junction past the end accepted";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("gen.bvh"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(ScoreJunctions(steps, {{0, false}}, reference, "x"), Error);
-  EXPECT_THROW(MeasureSteps(Swing(3, 0.0), 60.0), Error);
+  EXPECT_THROW(ScoreJunctions(measures, {{0, false}}, reference, "x"), Error);
+  EXPECT_EQ(ScoreJunctions(measures, {{49, false}}, reference, "x").size(), 1u);  // last frame
+  EXPECT_THROW(MeasureFrames(Swing(3, 0.0), 60.0), Error);
   EXPECT_THROW(SeamReference().JumpPercentile(50.0), Error);
   const SeamSummary none = SummarizeSeams({}, reference);
   EXPECT_EQ(none.junctions, 0);

@@ -1,9 +1,11 @@
 #include "core/audio/mel_filterbank.h"
+#include "core/audio/simd.h"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "core/audio/stft.h"
 #include "core/error.h"
 
 namespace choreo::audio {
@@ -25,6 +27,20 @@ double HzToMel(double hz) {
 double MelToHz(double mel) {
   if (mel >= kSlaneyBreakMel) return kSlaneyBreakHz * std::exp(LogStep() * (mel - kSlaneyBreakMel));
   return kSlaneyLinearStep * mel;
+}
+
+// out[f] += w[j] * power[(first + j) * block + f] for a filter's run of bins, in increasing j.
+CHOREO_SIMD_CLONES
+void FilterKernel(const float* w, int count, const float* power, int block, float* out) {
+  for (int f = 0; f < block; ++f) out[f] = 0.0f;
+  for (int j = 0; j < count; ++j) {
+    const float weight = w[j];
+    const float* p = power + static_cast<std::size_t>(j) * block;
+    for (int f = 0; f < block; ++f) {
+      const float product = weight * p[f];
+      out[f] = out[f] + product;
+    }
+  }
 }
 
 }  // namespace
@@ -97,19 +113,47 @@ float MelFilterbank::Weight(int mel, int bin) const {
 
 void MelFilterbank::Apply(const float* power, int block, float* mel) const {
   for (int i = 0; i < mels(); ++i) {
-    float* out = mel + static_cast<std::size_t>(i) * block;
-    std::fill(out, out + block, 0.0f);
-    const float* w = weights_.data() + offset_[i];
-    for (int j = 0; j < length_[i]; ++j) {
-      const float weight = w[j];
-      const float* p = power + static_cast<std::size_t>(first_bin_[i] + j) * block;
-#pragma omp simd
-      for (int f = 0; f < block; ++f) {
-        const float product = weight * p[f];
-        out[f] = out[f] + product;
+    FilterKernel(weights_.data() + offset_[i], length_[i],
+                 power + static_cast<std::size_t>(first_bin_[i]) * block, block,
+                 mel + static_cast<std::size_t>(i) * block);
+  }
+}
+
+std::vector<float> MelPowerSpectrogram(const float* samples, std::size_t count, double sample_rate,
+                                       int n_fft, int hop, const MelSettings& settings,
+                                       const MagnitudeSink& on_magnitudes) {
+  constexpr int kBlock = 64;
+  const Stft stft(StftSettings{n_fft, hop, true});
+  const MelFilterbank mel(sample_rate, n_fft, settings);
+  const int frames = FrameCount(count, hop);
+  const int bins = stft.bins();
+  const int mels = mel.mels();
+  std::vector<float> magnitudes(static_cast<std::size_t>(bins) * kBlock);
+  std::vector<float> power(static_cast<std::size_t>(bins) * kBlock);
+  std::vector<float> block_mel(static_cast<std::size_t>(mels) * kBlock);
+  std::vector<float> out(static_cast<std::size_t>(mels) * frames);
+  for (int t0 = 0; t0 < frames; t0 += kBlock) {
+    const int n = std::min(kBlock, frames - t0);
+    stft.Magnitudes(samples, count, t0, n, magnitudes.data());
+    if (on_magnitudes) on_magnitudes(magnitudes.data(), n);
+    // Power |X|^2 in float (numpy squares the complex64 magnitude), transposed to bin-major.
+    // In tiles of 16 bins, so both the reads and the writes stay within a few cache lines.
+    if (n < kBlock) std::fill(power.begin(), power.end(), 0.0f);
+    constexpr int kTile = 16;
+    for (int k0 = 0; k0 < bins; k0 += kTile) {
+      const int k1 = std::min(bins, k0 + kTile);
+      for (int f = 0; f < n; ++f) {
+        const float* m = magnitudes.data() + static_cast<std::size_t>(f) * bins;
+        for (int k = k0; k < k1; ++k) power[static_cast<std::size_t>(k) * kBlock + f] = m[k] * m[k];
       }
     }
+    mel.Apply(power.data(), kBlock, block_mel.data());
+    for (int i = 0; i < mels; ++i) {
+      const float* src = block_mel.data() + static_cast<std::size_t>(i) * kBlock;
+      std::copy(src, src + n, out.begin() + static_cast<std::ptrdiff_t>(i) * frames + t0);
+    }
   }
+  return out;
 }
 
 }  // namespace choreo::audio

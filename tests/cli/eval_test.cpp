@@ -2,7 +2,6 @@
 // tracks), a choreo database as ground truth, a stitched dance with provenance, the real AIST++
 // motions against the reference numbers, and bad input.
 #include <gtest/gtest.h>
-#include <sndfile.h>
 
 #include <cmath>
 #include <filesystem>
@@ -11,8 +10,11 @@
 
 #include "storage/file_util.h"
 #include "storage/hdf5_file.h"
+#include "storage/motion_io.h"
 #include "storage/smpl_pickle.h"
 #include "tests/storage/database_test_data.h"
+#include "tests/support/random_motion.h"
+#include "tests/support/synthetic_media.h"
 #include "tests/support/test_support.h"
 
 namespace choreo {
@@ -22,48 +24,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::RunChoreo;
 
-// A dance of `frames` frames at 60 fps: every joint swings at its own rate, the body bounces
-// twice a second (120 BPM) and drifts across the floor.
-storage::SmplPickle Dance(int frames, double seed) {
-  storage::SmplPickle p;
-  p.frames = frames;
-  p.scaling = 1.0;
-  for (int t = 0; t < frames; ++t) {
-    const double s = t / 60.0;
-    for (int j = 0; j < 24; ++j) {
-      const double angle = 0.25 * std::sin(2.0 * M_PI * (0.5 + 0.1 * j + 0.2 * seed) * s + j);
-      p.poses.insert(p.poses.end(),
-                     {angle * std::sin(j + seed), angle * std::cos(3.0 * j), 0.5 * angle});
-    }
-    p.trans.insert(p.trans.end(),
-                   {0.3 * std::sin(0.4 * s + seed), 0.9 + 0.03 * std::abs(std::sin(2.0 * M_PI * s)),
-                    0.2 * s * std::cos(seed)});
-  }
-  return p;
-}
-
-void WriteDance(const std::string& path, int frames, double seed) {
-  storage::WriteSmplPickle(path, Dance(frames, seed));
-}
-
-// A 120 BPM click track (10 ms bursts of 1 kHz every 0.5 s from 0.25 s), mono 22.05 kHz WAV.
-void WriteClickTrack(const std::string& path, double seconds) {
-  const int rate = 22050;
-  std::vector<float> samples(std::size_t(seconds * rate), 0.0f);
-  for (double click = 0.25; click < seconds; click += 0.5) {
-    for (int i = 0; i < rate / 100; ++i) {
-      const std::size_t k = std::size_t(click * rate) + std::size_t(i);
-      if (k < samples.size()) samples[k] = 0.8f * float(std::sin(2.0 * M_PI * 1000.0 * i / rate));
-    }
-  }
-  SF_INFO info{};
-  info.samplerate = rate;
-  info.channels = 1;
-  info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
-  SNDFILE* file = sf_open(path.c_str(), SFM_WRITE, &info);
-  ASSERT_NE(file, nullptr) << sf_strerror(nullptr);
-  sf_writef_float(file, samples.data(), sf_count_t(samples.size()));
-  sf_close(file);
+void WriteDance(const std::string& path, int frames, std::uint64_t seed) {
+  storage::WriteMotion(path, testing::RandomMotion(frames, seed));
 }
 
 struct Corpus {
@@ -81,7 +43,7 @@ Corpus MakeCorpus(const std::string& dir) {
     WriteDance(c.gt + "/gBR_sFM_cAll_d0" + std::to_string(i) + "_mBR0_ch02.pkl", 500 + 50 * i, i);
   }
   std::ofstream(c.gt + "/ignore_list.txt") << "gBR_sFM_cAll_d04_mBR0_ch02\n";
-  WriteClickTrack(c.music + "/mBR0.wav", 10.0);
+  testing::WriteSyntheticSong(c.music + "/mBR0.wav", 10.0);  // 120 BPM
   return c;
 }
 
@@ -157,16 +119,15 @@ TEST(Eval, ScoresTheSeamsOfAStitchedDanceFromItsProvenance) {
   const std::string dir = testing::ScratchDir();
   const Corpus c = MakeCorpus(dir);
   // A stitched dance: two pieces of different dances, joined at frame 200 with a jump.
-  storage::SmplPickle a = Dance(400, 1.0), b = Dance(400, 7.0);
+  motion::Motion a = testing::RandomMotion(400, 1), b = testing::RandomMotion(400, 7);
   for (int t = 200; t < 400; ++t) {
-    for (int k = 0; k < 72; ++k)
-      a.poses[std::size_t(t) * 72 + k] = b.poses[std::size_t(t) * 72 + k];
-    for (int k = 0; k < 3; ++k) a.trans[std::size_t(t) * 3 + k] = b.trans[std::size_t(t) * 3 + k];
+    a.root_positions[std::size_t(t)] = b.root_positions[std::size_t(t)];
+    for (int j = 0; j < motion::kJointCount; ++j) a.Rotation(t, j) = b.Rotation(t, j);
   }
   const std::string gen = dir + "/gen";
   fs::create_directories(gen);
-  storage::WriteSmplPickle(gen + "/song_dance.pkl", a);
-  WriteDance(gen + "/other.pkl", 400, 3.0);
+  storage::WriteMotion(gen + "/song_dance.pkl", a);
+  WriteDance(gen + "/other.pkl", 400, 3);
   // The layout `choreo generate` writes (OUT.provenance.json): beat intervals sharing their
   // boundary frames, a fill before the first beat, "transition" where one was blended. The piece
   // at 300 states no "transition" but does not continue its predecessor: it needed one.
@@ -263,7 +224,8 @@ TEST(Eval, BadInputGivesClearErrors) {
   const Corpus c = MakeCorpus(dir);
 
   // A 23-frame (23, 72) pickle relabelled as (24, 69): 23 joints, the wrong skeleton.
-  std::string bytes = storage::SerializeSmplPickle(Dance(23, 0.0));
+  std::string bytes =
+      storage::SerializeSmplPickle(storage::SmplFromMotion(testing::RandomMotion(23, 0)));
   const std::string shape = "K\x17KH", wrong = "K\x18KE";
   const std::size_t at = bytes.find(shape);
   ASSERT_NE(at, std::string::npos) << "the pickle writer changed its shape encoding";
@@ -273,13 +235,13 @@ TEST(Eval, BadInputGivesClearErrors) {
   ExpectError({"--pred", skeleton, c.pred + "/gBR_sBM_cAll_d00_mBR0_ch01.pkl", "--gt", c.gt}, 1,
               "skeleton.pkl");
 
-  storage::SmplPickle nan = Dance(100, 0.0);
+  storage::SmplPickle nan = storage::SmplFromMotion(testing::RandomMotion(100, 0));
   nan.poses[1000] = std::nan("");
   storage::WriteSmplPickle(dir + "/nan.pkl", nan);
   ExpectError({"--pred", dir + "/nan.pkl", "--gt", c.gt}, 1, "nan.pkl");
   ExpectError({"--pred", dir + "/nan.pkl", "--gt", c.gt}, 1, "NaN");
 
-  WriteDance(dir + "/short.pkl", 2, 0.0);
+  WriteDance(dir + "/short.pkl", 2, 0);
   ExpectError({"--pred", dir + "/short.pkl", "--gt", c.gt}, 1, "short.pkl: 2 frames is too short");
 
   fs::create_directories(dir + "/empty");

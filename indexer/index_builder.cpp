@@ -97,6 +97,7 @@ nlohmann::json SettingsJson(const IndexSettings& s, const Corpus& corpus) {
 audio::AnalysisSettings AnalysisFor(const MusicSource& music, const IndexSettings& settings) {
   audio::AnalysisSettings analysis;
   analysis.fps = kFps;
+  analysis.source_name = music.display;
   if (settings.aist_tempo_hints) {
     if (const auto bpm = AistStartBpm(music.id)) {
       analysis.start_bpm = *bpm;

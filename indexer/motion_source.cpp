@@ -28,7 +28,10 @@ storage::SmplPickle ReadCheckedPickle(const std::string& path) {
 }  // namespace
 
 MotionInfo ProbeMotionFile(const std::string& path, double fps) {
-  if (IsPickle(path)) return {ReadCheckedPickle(path).frames, fps};
+  if (IsPickle(path)) {
+    const storage::SmplPickle pickle = ReadCheckedPickle(path);
+    return {pickle.frames, pickle.fps.value_or(fps)};
+  }
   storage::MotionReadOptions options;
   options.fps = fps;
   const motion::Motion m = storage::ReadMotion(path, options);
@@ -38,7 +41,10 @@ MotionInfo ProbeMotionFile(const std::string& path, double fps) {
 motion::Motion LoadMotionFile(const std::string& path, double fps) {
   if (IsPickle(path)) {
     try {
-      return storage::MotionFromSmpl(ReadCheckedPickle(path), fps);
+      const storage::SmplPickle pickle = ReadCheckedPickle(path);
+      motion::Motion m = storage::MotionFromSmpl(pickle, pickle.fps.value_or(fps));
+      for (auto& q : m.local_rotations) q.normalize();  // as ReadMotion does
+      return m;
     } catch (const Error& e) {
       throw Error(e.kind(), std::string(e.what()).find(path) == std::string::npos
                                 ? path + ": " + e.what()

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli/command.h"
+#include "cli/commands/info_database.h"
 #include "core/error.h"
 #include "core/motion/motion_summary.h"
 #include "storage/motion_io.h"
@@ -104,6 +105,7 @@ bool IsMotionPath(const std::string& path) {
 
 const Describer kDescribers[] = {
     {IsMotionPath, DescribeMotionFile},
+    {IsDatabaseFolder, [](const InfoOptions& o) { DescribeDatabase(o.path, o.json); }},
 };
 
 void RunInfo(const InfoOptions& options) {
@@ -115,13 +117,16 @@ void RunInfo(const InfoOptions& options) {
           options.path + ": no such file or folder");
   throw Error(ErrorKind::kFormat, options.path +
                                       ": choreo info does not know this kind of file (motion "
-                                      "files: .pkl, .npz, .bvh, .h5)");
+                                      "files: .pkl, .npz, .bvh, .h5; dance database folders)");
 }
 
 void SetupInfo(CLI::App* command) {
   auto options = std::make_shared<InfoOptions>();
   auto common = AddCommonOptions(command);
-  command->add_option("PATH", options->path, "A motion file (.pkl, .npz, .bvh, .h5)")->required();
+  command
+      ->add_option("PATH", options->path,
+                   "A motion file (.pkl, .npz, .bvh, .h5) or a dance database folder")
+      ->required();
   command->add_flag("--json", options->json, "Print the description as JSON");
   command->add_option("--input-fps", options->input_fps,
                       "Frame rate of a file that does not state one (.pkl; default 60)");
@@ -133,7 +138,6 @@ void SetupInfo(CLI::App* command) {
 
 }  // namespace
 
-CHOREO_REGISTER_COMMAND("info", "Describe a motion file: frames, rate, ranges, problems", 81,
-                        SetupInfo);
+CHOREO_REGISTER_COMMAND("info", "Describe a motion file or a dance database", 81, SetupInfo);
 
 }  // namespace choreo::cli

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "storage/dance_database.h"
 #include "storage/file_util.h"
@@ -40,6 +41,38 @@ TEST(IndexCommand, IndexesACorpusAndSummarises) {
   EXPECT_NE(r.out.find("gPO_sBM_cAll_d09_mPO1_ch09.pkl"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("write shards"), std::string::npos) << "no progress bar: " << r.err;
   ExpectEveryShardOpensInH5dump(dir + "/db");
+
+  // choreo info DB reports the right counts.
+  const storage::DatabaseIndex index = storage::ReadDatabaseIndex(dir + "/db");
+  const testing::RunResult info = testing::RunChoreo({"info", dir + "/db", "--json"});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const nlohmann::json j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["tracks"], 4);
+  EXPECT_EQ(j["music"], 2);
+  EXPECT_EQ(j["segments"], index.segments.size());
+  EXPECT_EQ(j["clusters"], 6);
+  EXPECT_EQ(j["pca_dim"], 4);
+  EXPECT_EQ(j["frames"], 4 * 240);
+  EXPECT_NEAR(j["motion_hours"].get<double>(), 4 * 4.0 / 3600, 1e-9);
+  ASSERT_EQ(j["shards"].size(), 4u);
+  std::uint64_t bytes = 0;
+  for (const auto& s : j["shards"]) {
+    EXPECT_EQ(s["bytes"], fs::file_size(dir + "/db/" + s["file"].get<std::string>()));
+    bytes += s["bytes"].get<std::uint64_t>();
+  }
+  EXPECT_EQ(j["bytes"], bytes);
+  EXPECT_EQ(j["settings"]["clusters"], 6);
+  const testing::RunResult text = testing::RunChoreo({"info", dir + "/db"});
+  EXPECT_NE(text.out.find("tracks        4 ("), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("shard-00003.h5"), std::string::npos) << text.out;
+  // A damaged shard: info fails, naming it.
+  std::string shard = storage::ReadFile(dir + "/db/shard-00001.h5");
+  shard[shard.size() - 9] ^= 1;
+  storage::WriteFileAtomically(dir + "/db/shard-00001.h5", shard);
+  const testing::RunResult damaged = testing::RunChoreo({"info", dir + "/db"});
+  EXPECT_EQ(damaged.exit_code, 1);
+  EXPECT_NE(damaged.err.find("shard-00001.h5: checksum mismatch"), std::string::npos)
+      << damaged.err;
 
   // --strict: the same problem is fatal, exit 1, named.
   const testing::RunResult strict = testing::RunChoreo(

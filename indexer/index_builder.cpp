@@ -1,8 +1,10 @@
 #include "indexer/index_builder.h"
 
 #include <sys/resource.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
+#include <tbb/partitioner.h>
 
 #include <atomic>
 #include <chrono>
@@ -178,15 +180,23 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
   std::vector<MotionScan> motion_scans(corpus.tracks.size());
   std::atomic<std::size_t> done{0};
   progress.Begin("read & analyse", jobs);
-  tbb::parallel_for(std::size_t{0}, jobs, [&](std::size_t job) {
-    if (job < music_jobs) {
-      const MusicSource& music = corpus.music[job];
-      music_scans[job] = ScanMusic(music, AnalysisFor(music, settings), cache);
-    } else {
-      motion_scans[job - music_jobs] = ScanMotion(corpus.tracks[job - music_jobs], kFps, cache);
-    }
-    progress.Advance(++done);
-  });
+  // One job per task (grain 1, simple partitioner): the long music analyses come first and the
+  // threads share the rest as they free up.
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, jobs, 1),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t job = range.begin(); job != range.end(); ++job) {
+          if (job < music_jobs) {
+            const MusicSource& music = corpus.music[job];
+            music_scans[job] = ScanMusic(music, AnalysisFor(music, settings), cache);
+          } else {
+            motion_scans[job - music_jobs] =
+                ScanMotion(corpus.tracks[job - music_jobs], kFps, cache);
+          }
+          progress.Advance(++done);
+        }
+      },
+      tbb::simple_partitioner());
   progress.End();
 
   // Alignment; problems in a fixed order (music first, then tracks), whatever the threads did.

@@ -1,0 +1,76 @@
+// DP solver for Eq. 12 (DESIGN.md section 6, step 3): one candidate segment per input segment.
+//
+//   cost_0(j) = D_init(j) + lambda Dis(P_0(j), Q_0)
+//   cost_i(j) = min_k [cost_{i-1}(k) + D(k, j) + lambda Dis(P_{i-1}(k) + a_i(j), Q_i)]
+//
+// where D(k, j) = D_pose(last pose of k, first pose of j) (0 for consecutive source segments),
+// a_i(j) is candidate j's label histogram scaled to the length of input segment i, P_{i-1}(k) is
+// the cumulative histogram along k's best path (path dependent: it is carried with each state),
+// Q_i = Q(0..i) is the input's cumulative label PDF, and Dis is the symmetric KL (Eq. 1) after
+// the same additive smoothing the PDFs get. Candidates whose stretch L_in / L_src falls outside
+// [min_stretch, max_stretch] are excluded for that input segment.
+//
+// Exact mode evaluates every predecessor (the music term vectorised over them). Beam mode
+// evaluates the music term only for the B cheapest predecessors of each state by
+//   cost_{i-1}(k) + D(k, j) + lambda * (the part of the music term that does not depend on j),
+// which ranks predecessors much better than cost + D alone (DESIGN.md's wording): with B = 8 the
+// plain rule missed the exact cost by up to 3% on the random instances of the tests, this one by
+// under 1.3%, and by 0 from B = 32 on. The B are drawn from a pool of the 2B cheapest states of the
+// layer and the 2B nearest predecessors of j by D (its source predecessor first), so a state costs
+// O(B), not O(C). Both modes break ties towards the lower candidate index and compute each state
+// independently of the others, so the result is byte-identical at any thread count.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace choreo::search {
+
+struct DpSettings {
+  double lambda = 1.0;       // weight of the music term against the pose term, >= 0
+  int beam = 32;             // B cheapest predecessors per state; 0 = exact (every predecessor)
+  double min_stretch = 0.5;  // allowed L_in / L_src, 0 < min <= 1 <= max
+  double max_stretch = 2.0;
+  double pdf_epsilon = 1e-3;  // additive smoothing per bin (the database's), > 0
+  int grain = 32;             // states per parallel task, >= 1 (any value gives the same result)
+
+  void Validate() const;  // Error(kUsage) naming the setting
+};
+
+// The instance, as spans (the job style): the solver copies nothing it does not change.
+struct DpProblem {
+  int steps = 0;                                // M input segments, >= 1
+  int candidates = 0;                           // C, >= 1
+  int bins = 0;                                 // K label clusters, >= 1
+  const int* input_lengths = nullptr;           // M: frames of each input segment (beat to beat)
+  const float* input_pdfs = nullptr;            // M x K: Q(0..i), smoothed, each row sums to 1
+  const int* candidate_lengths = nullptr;       // C: frames of each candidate (first to last)
+  const float* candidate_histograms = nullptr;  // C x K: label counts
+  // C x C, row-major by successor: transitions[j * C + k] = D(k -> j), the cost of candidate j
+  // following candidate k (0 where j continues k in its source dance).
+  const float* transitions = nullptr;
+  const float* initial_costs = nullptr;  // C: D_pose(initial pose, first pose of j), or null
+
+  // Throws Error(kInvalidInput) for missing arrays, non-positive lengths, negative or
+  // non-finite costs or histograms, or a candidate with an empty histogram.
+  void Validate() const;
+};
+
+struct DpSolution {
+  std::vector<int> path;           // M: candidate chosen for each input segment
+  double cost = 0.0;               // total path cost, Eq. 12 summed over all steps
+  std::vector<double> step_costs;  // M: cumulative cost after each step
+  // Input segments where no candidate fitted the stretch limits, so the least-stretched ones
+  // were allowed (see DpSettings); empty normally.
+  std::vector<int> relaxed_steps;
+  std::int64_t evaluated = 0;  // (k, j) transitions whose music term was computed
+};
+
+// Solves the instance. Uses TBB over states (nested inside any outer TBB work).
+DpSolution SolveDp(const DpProblem& problem, const DpSettings& settings);
+
+// Recomputes the cost of `path` from the definition (no DP): for tests and for reporting.
+double EvaluatePathCost(const DpProblem& problem, const DpSettings& settings,
+                        const std::vector<int>& path);
+
+}  // namespace choreo::search

@@ -123,8 +123,8 @@ TEST(DpSolver, BeamStaysWithinOnePercentOfExact) {
         const DpSolution beam = SolveDp(dp.problem, beam_settings);
         const double gap = (beam.cost - exact.cost) / exact.cost;
         worst = std::max(worst, gap);
-        EXPECT_LE(gap, 0.01) << candidates << " candidates, seed " << settings.seed
-                             << ", lambda " << lambda;
+        EXPECT_LE(gap, 0.01) << candidates << " candidates, seed " << settings.seed << ", lambda "
+                             << lambda;
         EXPECT_LT(beam.evaluated, exact.evaluated);
       }
     }

@@ -1,0 +1,321 @@
+// bench_search: generation speed (issue 6), against an AIST++-sized synthetic database
+// (60 songs x 23 dances of 13 s, about 5 hours of motion; built once in the work folder).
+//   latency    one 60 s song on one thread: analysis, retrieval, kernel, DP, synthesis, writing
+//   batch      100 songs of 30 s on 2 threads: songs per second
+//   scaling    kernel and DP against the number of candidates, 500 to 5,000 (M = the 60 s song)
+//   retrieval  10^5 and 10^6 synthetic music PDFs: FLANN against the exact scan, recall@10
+// Every figure is the median of --runs runs; ratios are against baselines of the same run.
+//   bench_search [--workdir DIR] [--runs N] [--quick] [--only PART] [--json OUT]
+// Targets: <= 100 ms for a 60 s song after analysis on one thread; >= 15 songs/s in batch on
+// 2 cores; at 10^6 pieces a FLANN query >= 10x faster than the exact scan, recall@10 >= 0.95.
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "core/synth/corpus_plan.h"
+#include "core/synth/music_style.h"
+#include "core/synth/music_synthesizer.h"
+#include "indexer/index_builder.h"
+#include "indexer/synthetic_corpus.h"
+#include "search/batch.h"
+#include "search/benchmarks.h"
+#include "search/generator.h"
+#include "search/transition_costs.h"
+#include "storage/audio_file.h"
+#include "storage/audio_writer.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+using namespace choreo;
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+using search::Median;
+
+struct Options {
+  std::string workdir = "bench-search";
+  int runs = 5;
+  bool quick = false;
+  std::string only;
+  std::string json;
+};
+
+// The synthetic corpus and its database, made once per work folder and size.
+std::string Database(const Options& o) {
+  const int songs = o.quick ? 20 : 60, dances = o.quick ? 4 : 23;
+  const fs::path dir =
+      fs::path(o.workdir) / ("db-" + std::to_string(songs) + "x" + std::to_string(dances));
+  const fs::path ready = dir / "bench-ready";
+  if (fs::exists(ready)) return (dir / "db").string();
+  NullProgress progress;
+  indexer::SyntheticCorpusSettings corpus;
+  corpus.plan.songs = songs;
+  corpus.plan.dances_per_song = dances;
+  corpus.plan.seconds = 13.0;
+  std::printf("making the synthetic corpus (%d songs x %d dances of 13 s) ...\n", songs, dances);
+  std::fflush(stdout);
+  auto start = Clock::now();
+  indexer::WriteSyntheticCorpus((dir / "corpus").string(), corpus, progress);
+  std::printf("  %.1f s; indexing ...\n", Since(start));
+  std::fflush(stdout);
+  start = Clock::now();
+  indexer::IndexSettings index;
+  index.corpus.corpus = (dir / "corpus").string();
+  index.output = (dir / "db").string();
+  const indexer::IndexSummary summary = indexer::BuildDatabase(index, progress);
+  std::printf("  %.1f s: %d tracks, %d segments, %.2f h of motion\n", Since(start), summary.tracks,
+              summary.segments, summary.motion_hours);
+  std::ofstream(ready) << "ok\n";
+  return (dir / "db").string();
+}
+
+// A song of `seconds` in style `style` at `bpm`, as a WAV (made once).
+std::string Song(const fs::path& folder, int style, double bpm, double seconds, int seed) {
+  const fs::path path = folder / ("song-" + std::to_string(style) + "-" + std::to_string(seed) +
+                                  "-" + std::to_string(int(seconds)) + "s.wav");
+  if (fs::exists(path)) return path.string();
+  fs::create_directories(folder);
+  synth::SongSpec spec;
+  spec.style = style;
+  spec.bpm = bpm;
+  spec.seconds = seconds;
+  spec.seed = static_cast<std::uint64_t>(seed);
+  const synth::Song song = synth::SynthesizeSong(spec);
+  storage::WriteWav(path.string(), song.samples.data(), song.samples.size(), 1,
+                    static_cast<int>(song.sample_rate));
+  return path.string();
+}
+
+void Latency(const Options& o, const search::Generator& generator, json& out) {
+  const std::string song = Song(fs::path(o.workdir) / "songs", 0, 120.0, 60.0, 1);
+  ThreadLimit one(1);
+  const search::LatencyMeasurement m =
+      search::MeasureLatency(generator, song, (fs::path(o.workdir) / "latency.pkl").string(),
+                             search::GenerateSettings{}, o.runs);
+  std::printf(
+      "\n== latency: one 60 s song, 1 thread, %d candidates, %d beat intervals "
+      "(median of %d) ==\n",
+      m.candidates, m.beat_intervals, o.runs);
+  const search::PhaseTimings& t = m.median;
+  const std::pair<const char*, double> phases[] = {{"analysis", t.analysis},
+                                                   {"retrieval", t.retrieval},
+                                                   {"kernel", t.kernel},
+                                                   {"dp", t.dp},
+                                                   {"synthesis", t.synthesis},
+                                                   {"writing (pkl)", t.writing},
+                                                   {"after analysis", m.after_analysis}};
+  json j = {{"candidates", m.candidates}, {"beat_intervals", m.beat_intervals}};
+  for (const auto& [name, seconds] : phases) {
+    std::printf("%-16s %8.1f ms\n", name, 1e3 * seconds);
+    j[name] = seconds;
+  }
+  std::printf("target: <= 100 ms after analysis -> %s\n",
+              m.after_analysis <= 0.1 ? "met" : "NOT met");
+  out["latency"] = j;
+}
+
+void Batch(const Options& o, const search::Generator& generator, json& out) {
+  const int count = o.quick ? 20 : 100;
+  const fs::path folder = fs::path(o.workdir) / "batch-songs";
+  std::vector<std::string> songs(count);
+  const int styles = static_cast<int>(synth::MusicStyles().size());
+  tbb::parallel_for(0, count, [&](int i) {
+    songs[i] = Song(folder, i % styles, 80.0 + (i * 7) % 80, 30.0, 100 + i);
+  });
+  const std::vector<search::BatchJob> jobs =
+      search::PlanBatch(songs, (fs::path(o.workdir) / "batch-out").string(), "pkl");
+  ThreadLimit two(2);
+  int failed = 0;
+  const int runs = std::max(1, o.runs / 2);
+  const double rate =
+      search::MeasureBatch(generator, jobs, search::GenerateSettings{}, runs, &failed);
+  std::printf("\n== batch: %d songs of 30 s, 2 threads (median of %d) ==\n", count, runs);
+  if (failed > 0) std::printf("  %d songs failed\n", failed);
+  std::printf("songs per second: %.1f (target >= 15: %s)\n", rate, rate >= 15 ? "met" : "NOT met");
+  out["batch"] = {{"songs", count}, {"song_seconds", 30}, {"songs_per_second", rate}};
+}
+
+// The first `size` candidates of the pool of the pieces closest to the song.
+search::CandidatePool PoolOfSize(const search::Generator& generator,
+                                 const search::SongAnalysis& song, int size) {
+  const auto order =
+      generator.retriever().Query(song.pdf.data(), int(generator.index().music.size()));
+  std::vector<int> pieces;
+  search::CandidatePool pool;
+  for (const search::Neighbor& n : order) {
+    pieces.push_back(n.index);
+    pool = search::MakeCandidatePool(generator.index(), pieces, song.segment_lengths);
+    if (pool.size() >= size) break;
+  }
+  const int C = std::min(size, pool.size()), K = pool.clusters;
+  pool.segments.resize(C);
+  pool.lengths.resize(C);
+  pool.histograms.resize(std::size_t(C) * K);
+  pool.predecessor.resize(C);
+  pool.first_joints.resize(std::size_t(C) * 72);
+  pool.last_joints.resize(std::size_t(C) * 72);
+  return pool;
+}
+
+void Scaling(const Options& o, const search::Generator& generator, json& out) {
+  const std::string path = Song(fs::path(o.workdir) / "songs", 0, 120.0, 60.0, 1);
+  const search::SongAnalysis song = search::AnalyzeSong(
+      storage::AnalyzeAudioFile(path), generator.index().codebook, generator.pdf_epsilon());
+  std::printf(
+      "\n== scaling: kernel and DP against candidates, M = %d beat intervals "
+      "(median of %d) ==\n",
+      song.segments(), o.runs);
+  std::printf("%10s %12s %12s %14s %12s %12s\n", "candidates", "kernel 1t", "kernel 2t",
+              "pairs/s/core", "dp beam 1t", "dp exact 1t");
+  json rows = json::array();
+  const std::vector<int> sizes =
+      o.quick ? std::vector<int>{500, 1000} : std::vector<int>{500, 1000, 2000, 5000};
+  for (int size : sizes) {
+    const search::CandidatePool pool = PoolOfSize(generator, song, size);
+    const int C = pool.size();
+    std::vector<double> k1, k2, beam, exact;
+    std::vector<float> transitions;
+    for (int r = 0; r < o.runs; ++r) {
+      {
+        ThreadLimit one(1);
+        auto start = Clock::now();
+        transitions = search::TransitionCosts(pool);
+        k1.push_back(Since(start));
+      }
+      ThreadLimit two(2);
+      auto start = Clock::now();
+      transitions = search::TransitionCosts(pool);
+      k2.push_back(Since(start));
+    }
+    search::DpProblem p;
+    p.steps = song.segments();
+    p.candidates = C;
+    p.bins = pool.clusters;
+    p.input_lengths = song.segment_lengths.data();
+    p.input_pdfs = song.cumulative_pdfs.data();
+    p.candidate_lengths = pool.lengths.data();
+    p.candidate_histograms = pool.histograms.data();
+    p.transitions = transitions.data();
+    search::DpSettings settings;
+    settings.pdf_epsilon = generator.pdf_epsilon();
+    ThreadLimit one(1);
+    for (int r = 0; r < o.runs; ++r) {
+      auto start = Clock::now();
+      search::SolveDp(p, settings);
+      beam.push_back(Since(start));
+    }
+    if (C <= 2000) {
+      search::DpSettings e = settings;
+      e.beam = 0;
+      for (int r = 0; r < std::max(1, o.runs / 2); ++r) {
+        auto start = Clock::now();
+        search::SolveDp(p, e);
+        exact.push_back(Since(start));
+      }
+    }
+    const double pairs = double(C) * C / Median(k1);
+    std::printf("%10d %10.1fms %10.1fms %14.3g %10.1fms ", C, 1e3 * Median(k1), 1e3 * Median(k2),
+                pairs, 1e3 * Median(beam));
+    if (exact.empty()) {
+      std::printf("%12s\n", "-");
+    } else {
+      std::printf("%10.1fms\n", 1e3 * Median(exact));
+    }
+    rows.push_back({{"candidates", C},
+                    {"kernel_1t", Median(k1)},
+                    {"kernel_2t", Median(k2)},
+                    {"kernel_pairs_per_second_1t", pairs},
+                    {"dp_beam_1t", Median(beam)},
+                    {"dp_exact_1t", exact.empty() ? json(nullptr) : json(Median(exact))}});
+  }
+  out["scaling"] = rows;
+}
+
+void Retrieval(const Options& o, json& out) {
+  std::printf(
+      "\n== retrieval: synthetic music PDFs (32 bins, 100 styles), 1 thread, 100 "
+      "queries ==\n");
+  std::printf("%10s %10s %12s %12s %9s %10s\n", "pieces", "build", "exact", "flann", "speedup",
+              "recall@10");
+  json rows = json::array();
+  const std::vector<std::size_t> sizes =
+      o.quick ? std::vector<std::size_t>{10000, 100000} : std::vector<std::size_t>{100000, 1000000};
+  ThreadLimit one(1);
+  search::SyntheticPdfSettings pdfs;
+  pdfs.styles = 100;
+  for (std::size_t n : sizes) {
+    const search::RetrievalMeasurement m = search::MeasureRetrieval(n, 100, pdfs);
+    std::printf("%10zu %9.1fs %10.3fms %10.3fms %8.1fx %10.3f\n", n, m.build_seconds,
+                1e3 * m.exact_seconds, 1e3 * m.flann_seconds, m.Speedup(), m.recall_at_10);
+    rows.push_back({{"pieces", n},
+                    {"build_seconds", m.build_seconds},
+                    {"exact_query", m.exact_seconds},
+                    {"flann_query", m.flann_seconds},
+                    {"speedup", m.Speedup()},
+                    {"recall_at_10", m.recall_at_10}});
+  }
+  std::printf("target at 10^6: >= 10x and recall@10 >= 0.95\n");
+  out["retrieval"] = rows;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
+    if (a == "--workdir")
+      o.workdir = next();
+    else if (a == "--runs")
+      o.runs = std::max(1, std::atoi(next().c_str()));
+    else if (a == "--quick")
+      o.quick = true;
+    else if (a == "--only")
+      o.only = next();
+    else if (a == "--json")
+      o.json = next();
+    else {
+      std::fprintf(stderr,
+                   "usage: bench_search [--workdir DIR] [--runs N] [--quick] "
+                   "[--only latency|batch|scaling|retrieval] [--json OUT]\n");
+      return 2;
+    }
+  }
+  try {
+    json out = {{"hardware_threads", HardwareThreads()}, {"runs", o.runs}, {"quick", o.quick}};
+    const auto wants = [&](const char* part) { return o.only.empty() || o.only == part; };
+    if (wants("latency") || wants("batch") || wants("scaling")) {
+      auto index =
+          std::make_shared<const storage::DatabaseIndex>(storage::ReadDatabaseIndex(Database(o)));
+      std::printf("database: %zu tracks, %zu music pieces, %zu segments\n", index->tracks.size(),
+                  index->music.size(), index->segments.size());
+      const search::Generator generator(index);
+      if (wants("latency")) Latency(o, generator, out);
+      if (wants("batch")) Batch(o, generator, out);
+      if (wants("scaling")) Scaling(o, generator, out);
+    }
+    if (wants("retrieval")) Retrieval(o, out);
+    if (!o.json.empty()) std::ofstream(o.json) << out.dump(2) << "\n";
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_search: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,189 @@
+// choreo bench [--quick] [--json OUT] [-o WORKDIR] [-j N]: the end-to-end throughput suite, on
+// data it synthesises, for users to run on their own hardware (docs/search.md):
+//   analysis real-time factor, index rate, generation latency per phase, batch songs per
+//   second, retrieval queries per second and recall@10.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli/command.h"
+#include "cli/progress_bar.h"
+#include "core/error.h"
+#include "core/parallel.h"
+#include "indexer/index_builder.h"
+#include "indexer/synthetic_corpus.h"
+#include "search/benchmarks.h"
+#include "storage/audio_file.h"
+#include "storage/file_util.h"
+
+namespace choreo::cli {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+struct BenchOptions {
+  bool quick = false;
+  std::string json;
+  std::string workdir = "choreo-bench";
+};
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+struct Row {
+  std::string what;
+  double value;
+  std::string unit;
+  std::string note;
+};
+
+void RunBench(const BenchOptions& o, int threads, ProgressSink& progress) {
+  const fs::path work = o.workdir;
+  fs::remove_all(work / "corpus");
+  fs::remove_all(work / "db");
+  fs::remove_all(work / "out");
+  fs::create_directories(work);
+  std::vector<Row> rows;
+  json j = {{"threads", threads}, {"quick", o.quick}};
+
+  // The data: a synthetic corpus in the AIST++ layout.
+  indexer::SyntheticCorpusSettings corpus;
+  corpus.plan.songs = o.quick ? 10 : 30;
+  corpus.plan.dances_per_song = o.quick ? 4 : 12;
+  corpus.plan.seconds = o.quick ? 20.0 : 30.0;
+  std::printf("synthesising %d songs and %d dances of %.0f s in %s ...\n", corpus.plan.songs,
+              corpus.plan.songs * corpus.plan.dances_per_song, corpus.plan.seconds,
+              (work / "corpus").string().c_str());
+  std::fflush(stdout);
+  const indexer::SyntheticCorpusSummary made =
+      indexer::WriteSyntheticCorpus((work / "corpus").string(), corpus, progress);
+  const json manifest = json::parse(std::ifstream(work / "corpus" / "synth.json"));
+  std::vector<std::string> songs;
+  std::string test_song;
+  for (const json& m : manifest["music"]) {
+    songs.push_back((work / "corpus" / m["file"].get<std::string>()).string());
+    if (test_song.empty() && m["split"] == "test") test_song = songs.back();
+  }
+  if (test_song.empty()) test_song = songs.front();
+
+  // Analysis, one thread: seconds of audio per second of analysis.
+  {
+    ThreadLimit one(1);
+    const auto start = Clock::now();
+    for (const std::string& song : songs) storage::AnalyzeAudioFile(song);
+    const double rtf = made.music_seconds / Since(start);
+    rows.push_back({"music analysis (1 thread)", rtf, "x real time", "decode to beats"});
+    j["analysis_real_time_factor"] = rtf;
+  }
+  // Indexing, all threads.
+  {
+    indexer::IndexSettings index;
+    index.corpus.corpus = (work / "corpus").string();
+    index.output = (work / "db").string();
+    index.use_cache = false;
+    const auto start = Clock::now();
+    const indexer::IndexSummary s = indexer::BuildDatabase(index, progress);
+    const double seconds = Since(start);
+    rows.push_back({"indexing", 3600.0 * s.motion_hours / seconds, "s of motion per s",
+                    std::to_string(s.tracks) + " tracks in " + std::to_string(seconds) + " s"});
+    j["index"] = {{"seconds", seconds},
+                  {"tracks", s.tracks},
+                  {"motion_hours", s.motion_hours},
+                  {"tracks_per_second", s.tracks / seconds}};
+  }
+  auto database = std::make_shared<const storage::DatabaseIndex>(
+      storage::ReadDatabaseIndex((work / "db").string()));
+  const search::Generator generator(database);
+  const search::GenerateSettings settings;
+  const int runs = o.quick ? 3 : 5;
+  // Generation of one song, one thread.
+  {
+    ThreadLimit one(1);
+    const search::LatencyMeasurement m = search::MeasureLatency(
+        generator, test_song, (work / "out" / "latency.pkl").string(), settings, runs);
+    const search::PhaseTimings& t = m.median;
+    const std::string song = std::to_string(int(corpus.plan.seconds)) + " s song, " +
+                             std::to_string(m.candidates) + " candidates";
+    const std::pair<const char*, double> phases[] = {
+        {"  analysis", t.analysis},   {"  retrieval", t.retrieval},
+        {"  kernel", t.kernel},       {"  dp", t.dp},
+        {"  synthesis", t.synthesis}, {"  writing", t.writing}};
+    rows.push_back({"generation after analysis (1 thread)", 1e3 * m.after_analysis, "ms", song});
+    for (const auto& [name, seconds] : phases) rows.push_back({name, 1e3 * seconds, "ms", ""});
+    j["latency"] = {{"song_seconds", corpus.plan.seconds},
+                    {"candidates", m.candidates},
+                    {"after_analysis", m.after_analysis},
+                    {"analysis", t.analysis},
+                    {"retrieval", t.retrieval},
+                    {"kernel", t.kernel},
+                    {"dp", t.dp},
+                    {"synthesis", t.synthesis},
+                    {"writing", t.writing}};
+  }
+  // Batch over every song of the corpus, all threads.
+  {
+    const std::vector<search::BatchJob> jobs =
+        search::PlanBatch(songs, (work / "out" / "batch").string(), "pkl");
+    int failed = 0;
+    const double rate = search::MeasureBatch(generator, jobs, settings, o.quick ? 1 : 3, &failed);
+    rows.push_back({"batch generation", rate, "songs per s",
+                    std::to_string(songs.size()) + " songs, " + std::to_string(threads) +
+                        " threads" + (failed ? ", " + std::to_string(failed) + " failed" : "")});
+    j["batch"] = {{"songs", songs.size()}, {"songs_per_second", rate}, {"failed", failed}};
+  }
+  // Retrieval on synthetic PDFs, one thread.
+  {
+    ThreadLimit one(1);
+    search::SyntheticPdfSettings pdfs;
+    pdfs.styles = 100;
+    const std::size_t pieces = o.quick ? 10000 : 100000;
+    const search::RetrievalMeasurement m = search::MeasureRetrieval(pieces, 100, pdfs);
+    const std::string n = std::to_string(pieces) + " pieces";
+    rows.push_back({"retrieval, exact scan", 1.0 / m.exact_seconds, "queries per s", n});
+    rows.push_back({"retrieval, FLANN", 1.0 / m.flann_seconds, "queries per s", n});
+    rows.push_back({"  recall@10 of FLANN", m.recall_at_10, "", "against the exact scan"});
+    j["retrieval"] = {{"pieces", pieces},
+                      {"exact_queries_per_second", 1.0 / m.exact_seconds},
+                      {"flann_queries_per_second", 1.0 / m.flann_seconds},
+                      {"recall_at_10", m.recall_at_10},
+                      {"build_seconds", m.build_seconds}};
+  }
+
+  std::printf("\n%-40s %12s  %-20s %s\n", "choreo bench", "value", "unit", "");
+  for (const Row& r : rows) {
+    std::printf("%-40s %12.4g  %-20s %s\n", r.what.c_str(), r.value, r.unit.c_str(),
+                r.note.c_str());
+  }
+  if (!o.json.empty()) {
+    storage::WriteFileAtomically(o.json, j.dump(2) + "\n");
+    std::printf("json: %s\n", o.json.c_str());
+  }
+}
+
+void SetupBench(CLI::App* command) {
+  auto common = AddCommonOptions(command);
+  auto options = std::make_shared<BenchOptions>();
+  command->add_flag("--quick", options->quick, "A smaller, faster suite (about a minute)");
+  command->add_option("--json", options->json, "Also write every figure to this JSON file");
+  command->add_option("-o,--output", options->workdir, "Work folder for the synthetic data")
+      ->capture_default_str();
+  command->callback([common, options] {
+    CommandScope scope(*common);
+    ProgressBar bar(!common->quiet);
+    RunBench(*options, scope.threads(), bar);
+  });
+}
+
+}  // namespace
+
+CHOREO_REGISTER_COMMAND("bench", "Measure throughput on this machine (synthetic data)", 90,
+                        SetupBench);
+
+}  // namespace choreo::cli

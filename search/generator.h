@@ -1,0 +1,92 @@
+// Generation of one dance for one song (DESIGN.md section 6): song analysis with the stored
+// codebook, retrieval of the n closest music pieces, the candidate pool, the pose-alignment
+// kernel, the DP, and synthesis, each phase timed. A Generator holds what songs share (the
+// database index, the retriever, a cache of track motion) and is used by `choreo generate`,
+// `choreo batch` (concurrently: Generate is thread-safe) and `choreo bench`.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/audio/music_features.h"
+#include "search/candidate_pool.h"
+#include "search/dp_solver.h"
+#include "search/retriever.h"
+#include "search/song_analysis.h"
+#include "search/synthesizer.h"
+#include "storage/dance_database.h"
+
+namespace choreo::search {
+
+inline constexpr int kDefaultMusicPieces = 2;
+
+struct GenerateSettings {
+  int n_music = kDefaultMusicPieces;  // music pieces retrieved, >= 1
+  DpSettings dp;                      // lambda, beam, stretch limits (pdf_epsilon: the database's)
+  SynthesisSettings synthesis;
+  std::uint64_t seed = 0;  // the retriever's index and a random initial pose
+  std::string init_pose;   // as the user gave it (FILE[:FRAME] or "random"); for the provenance
+
+  void Validate() const;  // Error(kUsage)
+};
+
+// Seconds spent in each phase.
+struct PhaseTimings {
+  double analysis = 0.0;   // decode + features + labels (0 when features were given)
+  double retrieval = 0.0;  // the n closest pieces and the candidate pool
+  double kernel = 0.0;     // D_pose between every candidate pair
+  double dp = 0.0;
+  double synthesis = 0.0;
+  double writing = 0.0;  // motion file and provenance (set by WriteGeneration)
+  double Total() const { return analysis + retrieval + kernel + dp + synthesis + writing; }
+};
+
+struct Generation {
+  SongAnalysis song;
+  std::vector<Neighbor> music;  // retrieved pieces, closest first (indices into index.music)
+  CandidatePool pool;
+  DpSolution solution;  // empty path when the song has fewer than two beats
+  Synthesis synthesis;
+  PhaseTimings timings;
+  std::vector<std::string> warnings;  // e.g. "no beats", relaxed stretch limits
+};
+
+class Generator {
+ public:
+  // Uses the database's retriever settings as given (kAuto: FLANN from 20000 pieces on).
+  explicit Generator(std::shared_ptr<const storage::DatabaseIndex> index,
+                     const RetrieverSettings& retriever = {});
+
+  const storage::DatabaseIndex& index() const { return *index_; }
+  const Retriever& retriever() const { return *retriever_; }
+  TrackCache& tracks() const { return *tracks_; }
+  double pdf_epsilon() const { return pdf_epsilon_; }
+
+  // The dance for a song already analysed (features at the database's frame rate).
+  Generation Generate(const audio::MusicFeatures& features, const GenerateSettings& settings,
+                      const InitialPose* initial = nullptr) const;
+  // Decodes and analyses `song_path` first (timed as the analysis phase). Errors name the file.
+  Generation GenerateForFile(const std::string& song_path, const GenerateSettings& settings,
+                             const InitialPose* initial = nullptr) const;
+
+  // An initial pose from a motion file's frame (`spec` is FILE or FILE:FRAME), or, for
+  // "random", the first pose of a database segment picked with `seed`. Errors name the file.
+  InitialPose LoadInitialPose(const std::string& spec, std::uint64_t seed) const;
+
+ private:
+  std::shared_ptr<const storage::DatabaseIndex> index_;
+  std::unique_ptr<Retriever> retriever_;
+  std::unique_ptr<TrackCache> tracks_;
+  double pdf_epsilon_ = 0.5;
+};
+
+// Writes the motion (format by extension, atomically) and its provenance JSON beside it
+// (ProvenancePath); adds the time to generation->timings.writing.
+void WriteGeneration(const std::string& output, const std::string& song_path,
+                     const GenerateSettings& settings, Generation* generation,
+                     const Generator& generator);
+
+}  // namespace choreo::search

@@ -1,0 +1,96 @@
+#include "search/provenance.h"
+
+#include <filesystem>
+
+#include "storage/dance_database.h"
+#include "storage/file_util.h"
+
+namespace choreo::search {
+namespace {
+
+using nlohmann::json;
+
+json PlacedJson(const PlacedSegment& p, const storage::DatabaseIndex& index) {
+  json j = {{"start_frame", p.start_frame},
+            {"end_frame", p.end_frame},
+            {"track", p.track >= 0 ? json(index.tracks[p.track].name) : json(nullptr)},
+            {"source_first_frame", p.source_first_frame},
+            {"source_last_frame", p.source_last_frame},
+            {"stretch", p.stretch},
+            {"transition", p.transition}};
+  if (p.track >= 0) j["music"] = index.music[index.tracks[p.track].music].id;
+  if (p.segment >= 0) j["segment"] = p.segment;
+  return j;
+}
+
+}  // namespace
+
+std::string ProvenancePath(const std::string& output) {
+  const std::filesystem::path path(output);
+  return (path.parent_path() / (path.stem().string() + ".provenance.json")).string();
+}
+
+json SettingsJson(const Generator& generator, const GenerateSettings& settings) {
+  const DpSettings& dp = settings.dp;
+  json j = {{"n_music", settings.n_music},
+            {"lambda", dp.lambda},
+            {"beam", dp.beam},
+            {"mode", dp.beam == 0 ? "exact" : "beam"},
+            {"min_stretch", dp.min_stretch},
+            {"max_stretch", dp.max_stretch},
+            {"pdf_epsilon", generator.pdf_epsilon()},
+            {"retriever", generator.retriever().Name()},
+            {"blend", settings.synthesis.blend},
+            {"blend_frames", settings.synthesis.transition.blend_frames},
+            {"seed", settings.seed}};
+  if (!settings.init_pose.empty()) j["init_pose"] = settings.init_pose;
+  return j;
+}
+
+json ProvenanceJson(const Generation& g, const Generator& generator,
+                    const GenerateSettings& settings, const std::string& song_path,
+                    const std::string& output) {
+  const storage::DatabaseIndex& index = generator.index();
+  json segments = json::array();
+  for (const PlacedSegment& p : g.synthesis.segments) segments.push_back(PlacedJson(p, index));
+  json fills = json::array();
+  for (const PlacedSegment& p : g.synthesis.fills) fills.push_back(PlacedJson(p, index));
+  json music = json::array();
+  for (const Neighbor& n : g.music) {
+    const storage::MusicRecord& m = index.music[n.index];
+    music.push_back({{"id", m.id}, {"genre", m.genre}, {"distance", n.distance}});
+  }
+  return {
+      {"format", "choreo-provenance"},
+      {"version", kProvenanceVersion},
+      {"output", output},
+      {"fps", g.song.fps},
+      {"frames", g.synthesis.motion.FrameCount()},
+      {"song", song_path},
+      {"song_info",
+       {{"duration_seconds", g.song.duration_seconds},
+        {"tempo_bpm", g.song.tempo_bpm},
+        {"beats", g.song.beats.size()}}},
+      {"beat_frames", g.song.beats},
+      {"database",
+       {{"folder", index.folder},
+        {"schema_version", storage::kDatabaseSchemaVersion},
+        {"tracks", index.tracks.size()},
+        {"music", index.music.size()},
+        {"segments", index.segments.size()},
+        {"clusters", index.clusters()}}},
+      {"settings", SettingsJson(generator, settings)},
+      {"retrieved_music", music},
+      {"candidates", g.pool.size()},
+      {"path_cost", g.solution.cost},
+      {"segments", segments},
+      {"fills", fills},
+      {"warnings", g.warnings},
+  };
+}
+
+void WriteProvenance(const std::string& path, const json& provenance) {
+  storage::WriteFileAtomically(path, provenance.dump(2) + "\n");
+}
+
+}  // namespace choreo::search

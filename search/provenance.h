@@ -1,0 +1,38 @@
+// Provenance of a generated dance: JSON beside the motion file (OUT.provenance.json for
+// OUT.<ext>) saying, for every beat interval, which source track and frames it came from, at
+// what stretch, and whether a transition was blended; plus the song, the database and the
+// settings. `choreo preview` and `choreo eval` read it; docs/search.md describes every key.
+//
+//   {"format": "choreo-provenance", "version": 1, "fps": 60, "frames": N,
+//    "song": "<path>", "song_info": {...}, "beat_frames": [...],
+//    "database": {...}, "settings": {...}, "retrieved_music": [...], "path_cost": ...,
+//    "segments": [{"start_frame", "end_frame", "track", "source_first_frame",
+//                  "source_last_frame", "stretch", "transition", "music", "segment"}, ...],
+//    "fills": [...], "warnings": [...]}
+// Nothing in it depends on the run (no timings), so equal runs write equal bytes.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "search/generator.h"
+
+namespace choreo::search {
+
+inline constexpr int kProvenanceVersion = 1;
+
+// OUT.provenance.json for OUT.<ext> (dir/dance.bvh -> dir/dance.provenance.json).
+std::string ProvenancePath(const std::string& output);
+
+// The settings object of the provenance: what decides the dance (a rerun compares it).
+nlohmann::json SettingsJson(const Generator& generator, const GenerateSettings& settings);
+
+nlohmann::json ProvenanceJson(const Generation& generation, const Generator& generator,
+                              const GenerateSettings& settings, const std::string& song_path,
+                              const std::string& output);
+
+// Writes `provenance` atomically.
+void WriteProvenance(const std::string& path, const nlohmann::json& provenance);
+
+}  // namespace choreo::search

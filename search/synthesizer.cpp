@@ -1,0 +1,209 @@
+#include "search/synthesizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+#include "core/motion/forward_kinematics.h"
+#include "core/motion/pose_alignment.h"
+#include "core/motion/resample.h"
+
+namespace choreo::search {
+namespace {
+
+using motion::HorizontalTransform;
+using motion::kJointCount;
+
+void CopyFrame(const motion::Motion& from, int source, motion::Motion* to, int target) {
+  to->root_positions[target] = from.root_positions[source];
+  std::copy_n(from.local_rotations.begin() + std::ptrdiff_t(source) * kJointCount, kJointCount,
+              to->local_rotations.begin() + std::ptrdiff_t(target) * kJointCount);
+}
+
+std::vector<double> WorldJoints(const motion::Motion& m, int frame) {
+  std::vector<double> xyz(kJointCount * 3);
+  motion::ForwardKinematicsPose(m.root_positions[frame],
+                                m.local_rotations.data() + std::size_t(frame) * kJointCount,
+                                xyz.data());
+  return xyz;
+}
+
+std::vector<double> ToDouble(const float* joints) {
+  return std::vector<double>(joints, joints + kJointCount * 3);
+}
+
+// Frames [first, last] of `to` from `from` at the source's own speed, starting at source frame
+// `source_start` (clamped to the source: the first or last frame holds), then placed by `t`.
+void FillAtOwnSpeed(const motion::Motion& from, int source_start, const HorizontalTransform& t,
+                    motion::Motion* to, int first, int last) {
+  for (int f = first; f <= last; ++f) {
+    const int source = std::clamp(source_start + (f - first), 0, from.FrameCount() - 1);
+    CopyFrame(from, source, to, f);
+  }
+  motion::ApplyTransform(t, to, first, last + 1);
+}
+
+PlacedSegment Fill(const storage::SegmentRecord& seg, int first, int last, int source_first,
+                   const motion::Motion& from) {
+  PlacedSegment p;
+  p.start_frame = first;
+  p.end_frame = last;
+  p.track = seg.track;
+  p.source_first_frame = std::clamp(source_first, 0, from.FrameCount() - 1);
+  p.source_last_frame = std::clamp(source_first + (last - first), 0, from.FrameCount() - 1);
+  return p;
+}
+
+}  // namespace
+
+TrackCache::TrackCache(const storage::DatabaseIndex& index, std::size_t capacity)
+    : index_(index), capacity_(std::max<std::size_t>(capacity, 1)) {}
+
+std::shared_ptr<const motion::Motion> TrackCache::Motion(int track) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = entries_.find(track);
+  if (it != entries_.end()) {
+    it->second.used = ++clock_;
+    return it->second.motion;
+  }
+  auto loaded = std::make_shared<const motion::Motion>(
+      std::move(storage::ReadTrackFrames(index_, track).motion));
+  if (entries_.size() >= capacity_) {  // evict the least recently used
+    auto oldest = entries_.begin();
+    for (auto e = entries_.begin(); e != entries_.end(); ++e) {
+      if (e->second.used < oldest->second.used) oldest = e;
+    }
+    entries_.erase(oldest);
+  }
+  entries_[track] = {loaded, ++clock_};
+  return loaded;
+}
+
+Synthesis Synthesize(const storage::DatabaseIndex& index, TrackCache& tracks,
+                     const SongAnalysis& song, const CandidatePool& pool,
+                     const std::vector<int>& path, const InitialPose* initial,
+                     const SynthesisSettings& settings, int fallback) {
+  const double db_fps = index.settings.value("fps", 60.0);
+  Require(std::abs(db_fps - song.fps) < 1e-9, ErrorKind::kInvalidInput,
+          index.folder + ": the database is at " + std::to_string(db_fps) +
+              " fps, the song was analysed at " + std::to_string(song.fps) + " fps");
+  const int M = song.segments();
+  Require(static_cast<int>(path.size()) == M, ErrorKind::kInternal,
+          "synthesizer: the path does not have one candidate per beat interval");
+  Require(pool.size() > 0, ErrorKind::kInternal, "synthesizer: empty candidate pool");
+  const int F = song.frame_count;
+  Synthesis out;
+  out.motion.fps = song.fps;
+  out.motion.Resize(F);
+
+  if (M == 0) {  // fewer than two beats: one dance at its own speed for the whole song
+    const int c = std::clamp(fallback, 0, pool.size() - 1);
+    const storage::SegmentRecord& seg = index.segments[pool.segments[c]];
+    const auto source = tracks.Motion(seg.track);
+    HorizontalTransform t;
+    if (initial) {
+      t = motion::AlignPoses(ToDouble(initial->joints.data()).data(),
+                             ToDouble(pool.first_joints.data() + std::size_t(c) * 72).data())
+              .transform;
+    }
+    FillAtOwnSpeed(*source, seg.first_frame, t, &out.motion, 0, F - 1);
+    out.fills.push_back(Fill(seg, 0, F - 1, seg.first_frame, *source));
+    out.fills.back().candidate = c;
+    out.fills.back().segment = pool.segments[c];
+    return out;
+  }
+
+  const std::vector<int>& beats = song.beats;
+  std::vector<HorizontalTransform> placement(M);
+  std::vector<int> junctions;
+  for (int i = 0; i < M; ++i) {
+    const int c = path[i];
+    const int s = pool.segments[c];
+    const storage::SegmentRecord& seg = index.segments[s];
+    const auto source = tracks.Motion(seg.track);
+    const int source_length = seg.last_frame - seg.first_frame;
+    const int length = song.segment_lengths[i];
+    const bool continues = i > 0 && pool.predecessor[c] == path[i - 1];
+    if (i == 0) {
+      if (initial) {
+        placement[0] = motion::AlignPoses(ToDouble(initial->joints.data()).data(),
+                                          ToDouble(index.SegmentFirstJoints(s)).data())
+                           .transform;
+      }
+    } else if (continues) {
+      placement[i] = placement[i - 1];
+    } else {
+      // Start where the previous segment ended: map this segment's first pose onto the pose
+      // now at the junction frame.
+      placement[i] = motion::AlignPoses(WorldJoints(out.motion, beats[i]).data(),
+                                        ToDouble(index.SegmentFirstJoints(s)).data())
+                         .transform;
+      junctions.push_back(i);
+    }
+    const motion::Motion warped =
+        motion::ResampleSegment(*source, seg.first_frame, source_length + 1, length + 1);
+    for (int k = 0; k <= length; ++k) CopyFrame(warped, k, &out.motion, beats[i] + k);
+    motion::ApplyTransform(placement[i], &out.motion, beats[i], beats[i + 1] + 1);
+
+    PlacedSegment p;
+    p.start_frame = beats[i];
+    p.end_frame = beats[i + 1];
+    p.candidate = c;
+    p.segment = s;
+    p.track = seg.track;
+    p.source_first_frame = seg.first_frame;
+    p.source_last_frame = seg.last_frame;
+    p.stretch = double(length) / source_length;
+    out.segments.push_back(p);
+  }
+
+  // Before the first beat: the first segment's own lead-in in its source, or, from an initial
+  // pose, a spline bridge from that pose to the first segment's first pose.
+  if (beats.front() > 0) {
+    const storage::SegmentRecord& seg = index.segments[pool.segments[path.front()]];
+    const auto source = tracks.Motion(seg.track);
+    const int b0 = beats.front();
+    if (initial) {
+      motion::Motion ends;
+      ends.fps = song.fps;
+      ends.Resize(2);
+      ends.root_positions[0] = initial->root;
+      std::copy(initial->rotations.begin(), initial->rotations.end(), ends.local_rotations.begin());
+      CopyFrame(out.motion, b0, &ends, 1);
+      const motion::Motion bridge = motion::ResampleSegment(ends, 0, 2, b0 + 1);
+      for (int f = 0; f < b0; ++f) CopyFrame(bridge, f, &out.motion, f);
+      PlacedSegment p;
+      p.start_frame = 0;
+      p.end_frame = b0 - 1;
+      p.stretch = double(b0);
+      out.fills.push_back(p);
+    } else {
+      FillAtOwnSpeed(*source, seg.first_frame - b0, placement.front(), &out.motion, 0, b0 - 1);
+      out.fills.push_back(Fill(seg, 0, b0 - 1, seg.first_frame - b0, *source));
+    }
+  }
+  // After the last beat: the last segment's source goes on at its own speed.
+  if (beats.back() < F - 1) {
+    const storage::SegmentRecord& seg = index.segments[pool.segments[path.back()]];
+    const auto source = tracks.Motion(seg.track);
+    FillAtOwnSpeed(*source, seg.last_frame + 1, placement.back(), &out.motion, beats.back() + 1,
+                   F - 1);
+    out.fills.push_back(Fill(seg, beats.back() + 1, F - 1, seg.last_frame + 1, *source));
+  }
+
+  if (settings.blend) {
+    // From an initial pose, the bridge meets the first segment at the first beat.
+    if (initial && beats.front() > 1) {
+      motion::BlendTransition(&out.motion, beats.front(), settings.transition);
+      out.segments.front().transition = true;
+    }
+    for (int i : junctions) {
+      motion::BlendTransition(&out.motion, beats[i], settings.transition);
+      out.segments[i].transition = true;
+    }
+  }
+  return out;
+}
+
+}  // namespace choreo::search

@@ -1,0 +1,186 @@
+// choreo generate and choreo batch through the binary: outputs, exit codes, messages, the
+// provenance, batch summaries and reruns, and bad input.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "storage/file_util.h"
+#include "tests/support/test_support.h"
+
+namespace choreo {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::RunChoreo;
+
+struct CliDatabase {
+  std::string corpus, db;
+  std::vector<std::string> test_songs;
+};
+
+// A small synthetic corpus and database made with the binary once for every test process.
+const CliDatabase& Shared() {
+  static const CliDatabase shared = [] {
+    const fs::path root = fs::path(testing::ScratchDir()).parent_path() / "cli-generate-db-v1";
+    fs::create_directories(root);
+    CliDatabase d;
+    d.corpus = (root / "corpus").string();
+    d.db = (root / "db").string();
+    const int fd = open((root / "lock").c_str(), O_CREAT | O_RDWR, 0644);
+    flock(fd, LOCK_EX);
+    if (!fs::exists(root / "done")) {
+      fs::remove_all(d.corpus);
+      fs::remove_all(d.db);
+      const auto synth = RunChoreo({"synth", "-o", d.corpus, "--songs", "10", "--dances-per-song",
+                                    "2", "--seconds", "10", "-q"});
+      EXPECT_EQ(synth.exit_code, 0) << synth.err;
+      const auto index = RunChoreo({"index", d.corpus, "-o", d.db, "--split", "train", "--clusters",
+                                    "12", "--pca", "8", "-q"});
+      EXPECT_EQ(index.exit_code, 0) << index.err;
+      std::ofstream(root / "done") << "ok\n";
+    }
+    flock(fd, LOCK_UN);
+    close(fd);
+    const json manifest = json::parse(std::ifstream(fs::path(d.corpus) / "synth.json"));
+    for (const json& m : manifest["music"]) {
+      if (m["split"] != "train") {
+        d.test_songs.push_back((fs::path(d.corpus) / m["file"].get<std::string>()).string());
+      }
+    }
+    return d;
+  }();
+  return shared;
+}
+
+TEST(GenerateCommand, WritesTheDanceAndItsProvenance) {
+  const CliDatabase& d = Shared();
+  ASSERT_FALSE(d.test_songs.empty());
+  const std::string dir = testing::ScratchDir();
+  const auto r = RunChoreo({"generate", d.db, d.test_songs[0], "-o", dir + "/dance.pkl"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("beat intervals"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("dp"), std::string::npos);
+  ASSERT_TRUE(fs::is_regular_file(dir + "/dance.pkl"));
+  const json p = json::parse(storage::ReadFile(dir + "/dance.provenance.json"));
+  EXPECT_EQ(p["song"], d.test_songs[0]);
+  EXPECT_FALSE(p["segments"].empty());
+  // The pickle loads in Python with the AIST++ keys and as many frames as the provenance says.
+  const auto py = testing::RunShell(
+      "/usr/bin/python3 -c \"import pickle; d = pickle.load(open('" + dir +
+      "/dance.pkl', 'rb')); print(d['smpl_poses'].shape[0], d['smpl_trans'].shape[1])\"");
+  ASSERT_EQ(py.exit_code, 0) << py.err;
+  EXPECT_EQ(py.out, std::to_string(p["frames"].get<int>()) + " 3\n");
+}
+
+TEST(GenerateCommand, SameBytesAtAnyThreadCount) {
+  const CliDatabase& d = Shared();
+  const std::string dir = testing::ScratchDir();
+  for (const char* j : {"1", "2"}) {
+    const auto r = RunChoreo({"generate", d.db, d.test_songs[0], "-o", dir + "/j" + j + ".pkl",
+                              "-j", j, "--init-pose", "random", "--seed", "5", "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  EXPECT_EQ(storage::ReadFile(dir + "/j1.pkl"), storage::ReadFile(dir + "/j2.pkl"));
+}
+
+TEST(GenerateCommand, BadInputIsReportedByName) {
+  const CliDatabase& d = Shared();
+  const std::string dir = testing::ScratchDir();
+  // Unreadable song: exit 1 naming it, no output left behind.
+  storage::WriteFileAtomically(dir + "/noise.wav", "this is not a wav file");
+  auto r = RunChoreo({"generate", d.db, dir + "/noise.wav", "-o", dir + "/a.pkl"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("noise.wav"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/a.pkl"));
+  // An output format choreo does not write: a usage error, before any work.
+  r = RunChoreo({"generate", d.db, d.test_songs[0], "-o", dir + "/a.fbx"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("a.fbx"), std::string::npos) << r.err;
+  // Options out of range.
+  EXPECT_EQ(RunChoreo({"generate", d.db, d.test_songs[0], "-o", dir + "/a.pkl", "--n-music", "0"})
+                .exit_code,
+            2);
+  // Not a database.
+  r = RunChoreo({"generate", dir, d.test_songs[0], "-o", dir + "/a.pkl"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(dir), std::string::npos) << r.err;
+  // An init pose that is not a motion file.
+  storage::WriteFileAtomically(dir + "/pose.pkl", "garbage");
+  r = RunChoreo({"generate", d.db, d.test_songs[0], "-o", dir + "/a.pkl", "--init-pose",
+                 dir + "/pose.pkl:0"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("pose.pkl"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/a.pkl"));
+}
+
+TEST(GenerateCommand, DatabaseOfAnotherSchemaVersionIsRefused) {
+  const CliDatabase& d = Shared();
+  const std::string dir = testing::ScratchDir();
+  fs::copy(d.db, dir + "/db", fs::copy_options::recursive);
+  json manifest = json::parse(storage::ReadFile(dir + "/db/manifest.json"));
+  manifest["schema_version"] = 999;
+  storage::WriteFileAtomically(dir + "/db/manifest.json", manifest.dump());
+  const auto r = RunChoreo({"generate", dir + "/db", d.test_songs[0], "-o", dir + "/a.pkl"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("manifest.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("schema"), std::string::npos) << r.err;
+}
+
+TEST(BatchCommand, OneBadSongDoesNotStopTheRestAndARerunSkipsFinishedSongs) {
+  const CliDatabase& d = Shared();
+  const std::string dir = testing::ScratchDir();
+  fs::create_directories(dir + "/songs");
+  for (std::size_t i = 0; i < 2 && i < d.test_songs.size(); ++i) {
+    fs::copy_file(d.test_songs[i], dir + "/songs/" + fs::path(d.test_songs[i]).filename().string());
+  }
+  storage::WriteFileAtomically(dir + "/songs/broken.wav", "not audio at all");
+  auto r = RunChoreo({"batch", d.db, dir + "/songs", "-o", dir + "/out", "--format", "pkl"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("broken.wav"), std::string::npos) << r.err;
+  json summary = json::parse(storage::ReadFile(dir + "/out/batch-summary.json"));
+  const int good = static_cast<int>(std::min<std::size_t>(2, d.test_songs.size()));
+  EXPECT_EQ(summary["generated"], good);
+  EXPECT_EQ(summary["failed"], 1);
+  for (const json& s : summary["songs"]) {
+    if (s["status"] == "generated") {
+      EXPECT_TRUE(fs::is_regular_file(s["output"].get<std::string>()));
+      for (const char* phase : {"analysis", "retrieval", "kernel", "dp", "synthesis", "writing"}) {
+        EXPECT_TRUE(s["timings"].contains(phase)) << phase;
+      }
+    } else {
+      EXPECT_NE(s["error"].get<std::string>().find("broken.wav"), std::string::npos);
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir + "/out/broken.pkl"));
+  // A rerun skips the finished songs (and fails the broken one again).
+  r = RunChoreo({"batch", d.db, dir + "/songs", "-o", dir + "/out", "--format", "pkl"});
+  EXPECT_EQ(r.exit_code, 1);
+  summary = json::parse(storage::ReadFile(dir + "/out/batch-summary.json"));
+  EXPECT_EQ(summary["skipped"], good);
+  EXPECT_EQ(summary["generated"], 0);
+  // Other settings: generated again.
+  fs::remove(dir + "/songs/broken.wav");
+  r = RunChoreo(
+      {"batch", d.db, dir + "/songs", "-o", dir + "/out", "--format", "pkl", "--lambda", "2"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  summary = json::parse(storage::ReadFile(dir + "/out/batch-summary.json"));
+  EXPECT_EQ(summary["generated"], good);
+}
+
+TEST(BatchCommand, MissingInputsAndBadFormatsAreUsageOrNotFound) {
+  const CliDatabase& d = Shared();
+  const std::string dir = testing::ScratchDir();
+  auto r = RunChoreo({"batch", d.db, dir + "/nothing-here", "-o", dir + "/out"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("nothing-here"), std::string::npos) << r.err;
+  r = RunChoreo({"batch", d.db, d.test_songs[0], "-o", dir + "/out", "--format", "fbx"});
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace choreo

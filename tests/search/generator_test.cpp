@@ -1,0 +1,253 @@
+// Generation end to end on a synthetic database: retrieval of the right style, the length and
+// beat grid of the output, smooth seams, determinism, and bad input.
+#include "search/generator.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "core/motion/forward_kinematics.h"
+#include "core/motion/pose_alignment.h"
+#include "core/parallel.h"
+#include "search/provenance.h"
+#include "storage/audio_file.h"
+#include "storage/file_util.h"
+#include "tests/search/test_database.h"
+#include "tests/support/test_support.h"
+
+namespace choreo::search {
+namespace {
+namespace fs = std::filesystem;
+using testdata::SharedDatabase;
+
+const Generator& SharedGenerator() {
+  static const Generator generator(SharedDatabase().index);
+  return generator;
+}
+
+// Largest per-frame joint displacement between frames f and f + 1.
+double MaxJointStep(const motion::JointPositions& joints, int f) {
+  double worst = 0.0;
+  for (int j = 0; j < motion::kJointCount; ++j) {
+    worst = std::max(worst, (joints.At(f + 1, j) - joints.At(f, j)).norm());
+  }
+  return worst;
+}
+
+// The 99th percentile of every joint's displacement between consecutive frames of the
+// database's dances.
+double SourceStep99(const Generator& generator) {
+  std::vector<double> steps;
+  const storage::DatabaseIndex& index = generator.index();
+  for (int t = 0; t < static_cast<int>(index.tracks.size()); ++t) {
+    const motion::JointPositions joints = motion::ForwardKinematics(*generator.tracks().Motion(t));
+    for (int f = 0; f + 1 < joints.frames; ++f) {
+      for (int j = 0; j < motion::kJointCount; ++j) {
+        steps.push_back((joints.At(f + 1, j) - joints.At(f, j)).norm());
+      }
+    }
+  }
+  std::sort(steps.begin(), steps.end());
+  return steps[steps.size() * 99 / 100];
+}
+
+TEST(Generator, RetrievesTheStyleOfHeldOutSongs) {
+  const Generator& generator = SharedGenerator();
+  int right = 0, total = 0;
+  for (const std::string& song : SharedDatabase().held_out) {
+    const audio::MusicFeatures features = storage::AnalyzeAudioFile(song);
+    const SongAnalysis analysis =
+        AnalyzeSong(features, generator.index().codebook, generator.pdf_epsilon());
+    const auto best = generator.retriever().Query(analysis.pdf.data(), 1);
+    ASSERT_EQ(best.size(), 1u);
+    const std::string genre = generator.index().music[best[0].index].genre;
+    right += genre == testdata::StyleOf(song);
+    ++total;
+  }
+  ASSERT_GE(total, 10);
+  EXPECT_GE(double(right) / total, 0.9) << right << " of " << total << " held-out songs";
+}
+
+TEST(Generator, DanceIsAsLongAsTheSongAndIntervalsSitOnTheBeats) {
+  const Generator& generator = SharedGenerator();
+  const std::string song = SharedDatabase().held_out.front();
+  const Generation g = generator.GenerateForFile(song, GenerateSettings{});
+  const audio::MusicFeatures features = storage::AnalyzeAudioFile(song);
+  EXPECT_EQ(g.synthesis.motion.FrameCount(), std::lround(features.duration_seconds * 60.0));
+  EXPECT_EQ(g.synthesis.motion.fps, 60.0);
+  ASSERT_GE(g.song.beats.size(), 8u);
+  ASSERT_EQ(g.synthesis.segments.size(), g.song.beats.size() - 1);
+  const storage::DatabaseIndex& index = generator.index();
+  for (std::size_t i = 0; i < g.synthesis.segments.size(); ++i) {
+    const PlacedSegment& p = g.synthesis.segments[i];
+    EXPECT_EQ(p.start_frame, g.song.beats[i]);
+    EXPECT_EQ(p.end_frame, g.song.beats[i + 1]);
+    // The source segment runs beat to beat in its own dance.
+    const storage::TrackRecord& track = index.tracks[p.track];
+    EXPECT_TRUE(std::binary_search(track.beat_frames.begin(), track.beat_frames.end(),
+                                   p.source_first_frame));
+    EXPECT_TRUE(std::binary_search(track.beat_frames.begin(), track.beat_frames.end(),
+                                   p.source_last_frame));
+    EXPECT_NEAR(p.stretch,
+                double(p.end_frame - p.start_frame) / (p.source_last_frame - p.source_first_frame),
+                1e-12);
+    EXPECT_GE(p.stretch, 0.5);
+    EXPECT_LE(p.stretch, 2.0);
+    // Where no transition was blended, the beat frame shows the source's beat pose.
+    if (!p.transition && (i == 0 || !g.synthesis.segments[i - 1].transition)) {
+      std::vector<double> out(72);
+      motion::ForwardKinematicsPose(
+          g.synthesis.motion.root_positions[p.start_frame],
+          g.synthesis.motion.local_rotations.data() + std::size_t(p.start_frame) * 24, out.data());
+      const float* source = index.SegmentFirstJoints(p.segment);
+      const std::vector<double> src(source, source + 72);
+      EXPECT_LT(motion::PoseDistance(out.data(), src.data()), 1e-3) << "interval " << i;
+    }
+  }
+  // Fills cover the rest, and nothing overlaps or is left out.
+  int covered = 0;
+  for (const PlacedSegment& f : g.synthesis.fills) covered += f.end_frame - f.start_frame + 1;
+  covered += g.song.beats.back() - g.song.beats.front() + 1;
+  EXPECT_EQ(covered, g.synthesis.motion.FrameCount());
+}
+
+TEST(Generator, SeamsJumpNoFurtherThanTheSourceDances) {
+  const Generator& generator = SharedGenerator();
+  const double limit = SourceStep99(generator);
+  int seams = 0;
+  for (std::size_t s = 0; s < 3; ++s) {
+    const Generation g =
+        generator.GenerateForFile(SharedDatabase().held_out[s], GenerateSettings{});
+    const motion::JointPositions joints = motion::ForwardKinematics(g.synthesis.motion);
+    for (const PlacedSegment& p : g.synthesis.segments) {
+      if (!p.transition) continue;
+      ++seams;
+      for (int f = std::max(0, p.start_frame - 4);
+           f < std::min(joints.frames - 1, p.start_frame + 4); ++f) {
+        EXPECT_LE(MaxJointStep(joints, f), limit) << "seam at frame " << p.start_frame;
+      }
+    }
+  }
+  RecordProperty("seams", seams);
+  RecordProperty("source_step_p99", std::to_string(limit));
+}
+
+TEST(Generator, ByteIdenticalAcrossThreadCountsAndRuns) {
+  const Generator& generator = SharedGenerator();
+  const std::string song = SharedDatabase().held_out[1];
+  const std::string dir = testing::ScratchDir();
+  const auto run = [&](int threads, const std::string& name) {
+    ThreadLimit limit(threads);
+    Generation g = generator.GenerateForFile(song, GenerateSettings{});
+    WriteGeneration(dir + "/" + name + ".pkl", song, GenerateSettings{}, &g, generator);
+    return storage::ReadFile(dir + "/" + name + ".pkl");
+  };
+  const std::string one = run(1, "a");
+  EXPECT_EQ(run(2, "b"), one);
+  EXPECT_EQ(run(2, "c"), one);
+  // The provenance differs only in the output name it records.
+  nlohmann::json pa = nlohmann::json::parse(storage::ReadFile(dir + "/a.provenance.json"));
+  nlohmann::json pb = nlohmann::json::parse(storage::ReadFile(dir + "/b.provenance.json"));
+  pa.erase("output");
+  pb.erase("output");
+  EXPECT_EQ(pa, pb);
+}
+
+TEST(Generator, ProvenanceHasTheKeysThePreviewReads) {
+  const Generator& generator = SharedGenerator();
+  const std::string song = SharedDatabase().held_out[2];
+  const std::string dir = testing::ScratchDir();
+  Generation g = generator.GenerateForFile(song, GenerateSettings{});
+  WriteGeneration(dir + "/dance.pkl", song, GenerateSettings{}, &g, generator);
+  const nlohmann::json p = nlohmann::json::parse(storage::ReadFile(dir + "/dance.provenance.json"));
+  EXPECT_EQ(p["song"], song);
+  EXPECT_EQ(p["fps"], 60.0);
+  EXPECT_EQ(p["frames"], g.synthesis.motion.FrameCount());
+  ASSERT_TRUE(p["segments"].is_array());
+  ASSERT_EQ(p["segments"].size(), g.synthesis.segments.size());
+  for (const auto& s : p["segments"]) {
+    for (const char* key : {"start_frame", "end_frame", "track", "source_first_frame",
+                            "source_last_frame", "stretch", "transition"}) {
+      EXPECT_TRUE(s.contains(key)) << key;
+    }
+    EXPECT_TRUE(s["track"].is_string());
+    EXPECT_TRUE(s["transition"].is_boolean());
+  }
+  EXPECT_EQ(p["beat_frames"].size(), g.song.beats.size());
+  EXPECT_EQ(p["database"]["schema_version"], storage::kDatabaseSchemaVersion);
+  EXPECT_EQ(p["settings"]["n_music"], kDefaultMusicPieces);
+  EXPECT_EQ(p["retrieved_music"].size(), std::size_t(kDefaultMusicPieces));
+}
+
+TEST(Generator, InitialPoseStartsTheDance) {
+  const Generator& generator = SharedGenerator();
+  const InitialPose pose = generator.LoadInitialPose("random", 3);
+  const Generation g =
+      generator.GenerateForFile(SharedDatabase().held_out[0], GenerateSettings{}, &pose);
+  ASSERT_GT(g.song.beats.front(), 0);
+  std::vector<double> first(72);
+  motion::ForwardKinematicsPose(g.synthesis.motion.root_positions[0],
+                                g.synthesis.motion.local_rotations.data(), first.data());
+  for (int k = 0; k < 72; ++k) EXPECT_NEAR(first[k], pose.joints[k], 1e-5);
+  // The same seed gives the same pose; another seed (very likely) another.
+  const InitialPose again = generator.LoadInitialPose("random", 3);
+  EXPECT_EQ(again.joints, pose.joints);
+}
+
+TEST(Generator, SongsWithoutBeatsGetADanceOfTheirLength) {
+  const Generator& generator = SharedGenerator();
+  for (const bool silent : {true, false}) {
+    audio::MusicFeatures features = storage::AnalyzeAudioFile(SharedDatabase().held_out[0]);
+    // Silence: no beats at all. A song shorter than one beat: one beat at most.
+    features.beat_frames.resize(silent ? 0 : 1);
+    const Generation g = generator.Generate(features, GenerateSettings{});
+    EXPECT_EQ(g.synthesis.motion.FrameCount(), std::lround(features.duration_seconds * 60.0));
+    EXPECT_TRUE(g.synthesis.segments.empty());
+    ASSERT_FALSE(g.warnings.empty());
+    EXPECT_NO_THROW(g.synthesis.motion.Validate("generated"));
+  }
+}
+
+TEST(Generator, BadInputGivesClearErrors) {
+  const Generator& generator = SharedGenerator();
+  const std::string dir = testing::ScratchDir();
+  // An unreadable song.
+  storage::WriteFileAtomically(dir + "/broken.wav", "RIFF? not audio");
+  try {
+    generator.GenerateForFile(dir + "/broken.wav", GenerateSettings{});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.wav"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(generator.GenerateForFile(dir + "/missing.wav", GenerateSettings{}), Error);
+  // An init pose that is not a motion of the SMPL skeleton.
+  storage::WriteFileAtomically(dir + "/pose.pkl", "not a pickle");
+  EXPECT_THROW(generator.LoadInitialPose(dir + "/pose.pkl", 0), Error);
+  EXPECT_THROW(generator.LoadInitialPose(dir + "/nowhere.pkl:3", 0), Error);
+  // Bad settings.
+  GenerateSettings bad;
+  bad.n_music = 0;
+  EXPECT_THROW(generator.GenerateForFile(SharedDatabase().held_out[0], bad), Error);
+  // Features at another frame rate than the database.
+  audio::MusicFeatures features = storage::AnalyzeAudioFile(SharedDatabase().held_out[0]);
+  features.fps = 30.0;
+  EXPECT_THROW(generator.Generate(features, GenerateSettings{}), Error);
+}
+
+TEST(Generator, ExactAndBeamModesBothGiveValidDances) {
+  const Generator& generator = SharedGenerator();
+  GenerateSettings exact;
+  exact.dp.beam = 0;
+  const std::string song = SharedDatabase().held_out[3];
+  const Generation a = generator.GenerateForFile(song, exact);
+  const Generation b = generator.GenerateForFile(song, GenerateSettings{});
+  EXPECT_EQ(a.synthesis.motion.FrameCount(), b.synthesis.motion.FrameCount());
+  EXPECT_LE(b.solution.cost, a.solution.cost * 1.01);
+}
+
+}  // namespace
+}  // namespace choreo::search

@@ -1,0 +1,28 @@
+// A synthetic corpus and its database for the search tests, made once and shared by every test
+// process (ctest runs each test on its own, two at a time): built under a file lock in the test
+// scratch area, reused while it exists.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "storage/dance_database.h"
+
+namespace choreo::search::testdata {
+
+struct TestDatabase {
+  std::string corpus;                 // the synthetic corpus (AIST++ layout)
+  std::string database;               // built from its training split
+  std::vector<std::string> held_out;  // music files of the val and test songs (not in the db)
+  std::vector<std::string> trained;   // music files of the training songs
+  std::shared_ptr<const storage::DatabaseIndex> index;
+};
+
+// 40 songs (4 per style), 2 dances of 12 s per song, K = 16 clusters.
+const TestDatabase& SharedDatabase();
+
+// The style code of a synthetic song file: "mBR3.wav" -> "BR".
+std::string StyleOf(const std::string& music_file);
+
+}  // namespace choreo::search::testdata

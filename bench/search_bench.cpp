@@ -5,7 +5,8 @@
 //   scaling    kernel and DP against the number of candidates, 500 to 5,000 (M = the 60 s song)
 //   retrieval  10^5 and 10^6 synthetic music PDFs: FLANN against the exact scan, recall@10
 // Every figure is the median of --runs runs; ratios are against baselines of the same run.
-//   bench_search [--workdir DIR] [--runs N] [--quick] [--only PART] [--json OUT]
+//   bench_search [--workdir DIR] [--runs N] [--quick] [--only PART] [--json OUT] [--n-music N]
+//                [--beam B]
 // Targets: <= 100 ms for a 60 s song after analysis on one thread; >= 15 songs/s in batch on
 // 2 cores; at 10^6 pieces a FLANN query >= 10x faster than the exact scan, recall@10 >= 0.95.
 #include <tbb/parallel_for.h>
@@ -19,6 +20,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/parallel.h"
@@ -54,6 +56,7 @@ struct Options {
   bool quick = false;
   std::string only;
   std::string json;
+  search::GenerateSettings generate;  // --n-music, --beam
 };
 
 // The synthetic corpus and its database, made once per work folder and size.
@@ -105,28 +108,31 @@ std::string Song(const fs::path& folder, int style, double bpm, double seconds, 
 void Latency(const Options& o, const search::Generator& generator, json& out) {
   const std::string song = Song(fs::path(o.workdir) / "songs", 0, 120.0, 60.0, 1);
   ThreadLimit one(1);
-  const search::LatencyMeasurement m =
-      search::MeasureLatency(generator, song, (fs::path(o.workdir) / "latency.pkl").string(),
-                             search::GenerateSettings{}, o.runs);
+  const search::LatencyMeasurement m = search::MeasureLatency(
+      generator, song, (fs::path(o.workdir) / "latency.pkl").string(), o.generate, o.runs);
   std::printf(
       "\n== latency: one 60 s song, 1 thread, %d candidates, %d beat intervals "
       "(median of %d) ==\n",
       m.candidates, m.beat_intervals, o.runs);
   const search::PhaseTimings& t = m.median;
-  const std::pair<const char*, double> phases[] = {{"analysis", t.analysis},
-                                                   {"retrieval", t.retrieval},
-                                                   {"kernel", t.kernel},
-                                                   {"dp", t.dp},
-                                                   {"synthesis", t.synthesis},
-                                                   {"writing (pkl)", t.writing},
-                                                   {"after analysis", m.after_analysis}};
+  const search::PhaseTimings& c = m.cpu;
+  const std::tuple<const char*, double, double> phases[] = {
+      {"analysis", t.analysis, c.analysis},
+      {"retrieval", t.retrieval, c.retrieval},
+      {"kernel", t.kernel, c.kernel},
+      {"dp", t.dp, c.dp},
+      {"synthesis", t.synthesis, c.synthesis},
+      {"writing (pkl)", t.writing, c.writing},
+      {"after analysis", m.after_analysis, m.cpu_after_analysis}};
+  std::printf("%-16s %10s %10s\n", "phase", "wall ms", "cpu ms");
   json j = {{"candidates", m.candidates}, {"beat_intervals", m.beat_intervals}};
-  for (const auto& [name, seconds] : phases) {
-    std::printf("%-16s %8.1f ms\n", name, 1e3 * seconds);
-    j[name] = seconds;
+  for (const auto& [name, wall, cpu] : phases) {
+    std::printf("%-16s %10.1f %10.1f\n", name, 1e3 * wall, 1e3 * cpu);
+    j[name] = {{"wall", wall}, {"cpu", cpu}};
   }
-  std::printf("target: <= 100 ms after analysis -> %s\n",
-              m.after_analysis <= 0.1 ? "met" : "NOT met");
+  std::printf("target: <= 100 ms after analysis -> %s (wall), %s (cpu)\n",
+              m.after_analysis <= 0.1 ? "met" : "NOT met",
+              m.cpu_after_analysis <= 0.1 ? "met" : "NOT met");
   out["latency"] = j;
 }
 
@@ -143,8 +149,7 @@ void Batch(const Options& o, const search::Generator& generator, json& out) {
   ThreadLimit two(2);
   int failed = 0;
   const int runs = std::max(1, o.runs / 2);
-  const double rate =
-      search::MeasureBatch(generator, jobs, search::GenerateSettings{}, runs, &failed);
+  const double rate = search::MeasureBatch(generator, jobs, o.generate, runs, &failed);
   std::printf("\n== batch: %d songs of 30 s, 2 threads (median of %d) ==\n", count, runs);
   if (failed > 0) std::printf("  %d songs failed\n", failed);
   std::printf("songs per second: %.1f (target >= 15: %s)\n", rate, rate >= 15 ? "met" : "NOT met");
@@ -291,10 +296,15 @@ int main(int argc, char** argv) {
       o.only = next();
     else if (a == "--json")
       o.json = next();
+    else if (a == "--n-music")
+      o.generate.n_music = std::max(1, std::atoi(next().c_str()));
+    else if (a == "--beam")
+      o.generate.dp.beam = std::max(0, std::atoi(next().c_str()));
     else {
       std::fprintf(stderr,
                    "usage: bench_search [--workdir DIR] [--runs N] [--quick] "
-                   "[--only latency|batch|scaling|retrieval] [--json OUT]\n");
+                   "[--only latency|batch|scaling|retrieval] [--json OUT] [--n-music N] "
+                   "[--beam B]\n");
       return 2;
     }
   }

@@ -58,16 +58,22 @@ RetrievalMeasurement MeasureRetrieval(std::size_t pieces, int queries,
 LatencyMeasurement MeasureLatency(const Generator& generator, const std::string& song,
                                   const std::string& output, const GenerateSettings& settings,
                                   int runs) {
-  std::vector<double> phases[6], after;
+  std::vector<double> phases[6], cpu[6], after, cpu_after;
   LatencyMeasurement m;
   for (int r = 0; r <= runs; ++r) {
     Generation g = generator.GenerateForFile(song, settings);
     WriteGeneration(output, song, settings, &g, generator);
     if (r == 0) continue;  // warm-up: the track cache and the page cache
     const PhaseTimings& t = g.timings;
+    const PhaseTimings& c = g.cpu_timings;
     const double values[6] = {t.analysis, t.retrieval, t.kernel, t.dp, t.synthesis, t.writing};
-    for (int p = 0; p < 6; ++p) phases[p].push_back(values[p]);
+    const double cpus[6] = {c.analysis, c.retrieval, c.kernel, c.dp, c.synthesis, c.writing};
+    for (int p = 0; p < 6; ++p) {
+      phases[p].push_back(values[p]);
+      cpu[p].push_back(cpus[p]);
+    }
     after.push_back(t.Total() - t.analysis);
+    cpu_after.push_back(c.Total() - c.analysis);
     m.candidates = g.pool.size();
     m.beat_intervals = static_cast<int>(g.synthesis.segments.size());
     m.frames = g.synthesis.motion.FrameCount();
@@ -75,6 +81,9 @@ LatencyMeasurement MeasureLatency(const Generator& generator, const std::string&
   m.median = {Median(phases[0]), Median(phases[1]), Median(phases[2]),
               Median(phases[3]), Median(phases[4]), Median(phases[5])};
   m.after_analysis = Median(after);
+  m.cpu = {Median(cpu[0]), Median(cpu[1]), Median(cpu[2]),
+           Median(cpu[3]), Median(cpu[4]), Median(cpu[5])};
+  m.cpu_after_analysis = Median(cpu_after);
   return m;
 }
 

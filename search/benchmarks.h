@@ -30,8 +30,10 @@ RetrievalMeasurement MeasureRetrieval(std::size_t pieces, int queries,
                                       const RetrieverSettings& settings = {});
 
 struct LatencyMeasurement {
-  PhaseTimings median;          // each phase's median
-  double after_analysis = 0.0;  // median of the totals without analysis
+  PhaseTimings median;          // each phase's median, wall clock
+  PhaseTimings cpu;             // each phase's median, CPU seconds
+  double after_analysis = 0.0;  // median of the totals without analysis, wall clock
+  double cpu_after_analysis = 0.0;
   int candidates = 0;
   int beat_intervals = 0;
   int frames = 0;

@@ -10,6 +10,7 @@
 #include <limits>
 #include <string>
 
+#include "core/audio/simd.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "search/pdf_math.h"
@@ -18,9 +19,8 @@ namespace choreo::search {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-// Beam pools: this many times B of the cheapest states, and of each state's nearest predecessors.
-constexpr int kCheapestPerBeam = 2;
-constexpr int kNearestPerBeam = 2;
+// Beam mode: besides the B shared states, each state's max(4, B / 3) nearest predecessors.
+constexpr int kNearestDivisor = 3;
 
 // Each candidate's label histogram as sparse fractions of its mass (segments use few labels).
 struct SparseHistograms {
@@ -104,6 +104,30 @@ MusicTerm MakeMusicTerm(const DpProblem& p, const DpSettings& settings, int step
   return m;
 }
 
+// The vector kernels of the music term, compiled for AVX2 and baseline x86-64 (the same IEEE
+// operations in the same order either way, so the same results).
+// g[k] = g(c[k]) for one bin, added into sum[k].
+CHOREO_SIMD_CLONES
+void BinTerms(const float* c, float q, float log_zq, float z_inverse, int first, int last, float* g,
+              float* sum) {
+#pragma omp simd
+  for (int k = first; k < last; ++k) {
+    g[k] = (c[k] * z_inverse - q) * (LogPositive(c[k]) - log_zq);
+    sum[k] += g[k];
+  }
+}
+
+// dis[k] += g(c[k] + a) - g[k] for one bin of the successor's histogram.
+CHOREO_SIMD_CLONES
+void AddSuccessorBin(const float* c, const float* g, float a, float q, float log_zq,
+                     float z_inverse, int n, float* dis) {
+#pragma omp simd
+  for (int k = 0; k < n; ++k) {
+    const float v = c[k] + a;
+    dis[k] += (v * z_inverse - q) * (LogPositive(v) - log_zq) - g[k];
+  }
+}
+
 // The previous layer's per-state parts of the music term: g of every bin, and their sum.
 struct LayerTerms {
   std::vector<float> g;      // K x n
@@ -119,15 +143,8 @@ LayerTerms MakeLayerTerms(const Layer& layer, const MusicTerm& m, int bins, int 
       tbb::blocked_range<int>(0, n, std::max(grain * 8, 256)),
       [&](const tbb::blocked_range<int>& r) {
         for (int b = 0; b < bins; ++b) {
-          const float* c = layer.counts.data() + std::size_t(b) * n;
-          float* g = t.g.data() + std::size_t(b) * n;
-          float* sum = t.g_sum.data();
-          const float q = m.q[b], lzq = m.log_zq[b], zi = m.z_inverse;
-#pragma omp simd
-          for (int k = r.begin(); k < r.end(); ++k) {
-            g[k] = (c[k] * zi - q) * (LogPositive(c[k]) - lzq);
-            sum[k] += g[k];
-          }
+          BinTerms(layer.counts.data() + std::size_t(b) * n, m.q[b], m.log_zq[b], m.z_inverse,
+                   r.begin(), r.end(), t.g.data() + std::size_t(b) * n, t.g_sum.data());
         }
       },
       tbb::simple_partitioner());
@@ -144,67 +161,112 @@ inline bool Better(double cost, int k, const Choice& best) {
   return cost < best.cost || (cost == best.cost && k < best.k);
 }
 
-// Beam predecessor pools. key = cost + lambda * g_sum: a state's cost plus the part of the next
-// music term that does not depend on the successor. A successor j draws its B predecessors from
-// the layer's states of smallest key (shared by all j) and from j's own nearest predecessors by
-// D (its source predecessor, at D = 0, first): between them they hold the cheap states and the
-// smooth transitions, where the B cheapest by key + D lie.
-struct BeamKeys {
-  std::vector<float> key;     // C: +inf where the candidate has no state in the layer
-  std::vector<int> state;     // C: index in the layer, or -1
-  std::vector<int> cheapest;  // the candidates with the smallest keys
+// Beam mode's predecessors of a state j: the B states of the previous layer with the smallest
+// key = cost + lambda * g_sum (the state's cost plus the part of the next music term that does
+// not depend on j), shared by every j, and j's own nearest predecessors by D (its source
+// predecessor, at D = 0, first). The shared ones are copied into a small structure of arrays, so
+// each j evaluates them exactly with contiguous vector loops.
+struct BeamLayer {
+  std::vector<int> state;     // C: candidate -> index in the previous layer, or -1
+  std::vector<char> shared;   // C: whether the candidate is one of the shared B
+  int size = 0;               // B' = min(B, layer size)
+  std::vector<int> k;         // B': layer index, ascending
+  std::vector<int> id;        // B': candidate
+  std::vector<double> cost;   // B'
+  std::vector<float> counts;  // K x B'
+  std::vector<float> g;       // K x B'
+  std::vector<float> g_sum;   // B'
 };
 
-BeamKeys MakeBeamKeys(const Layer& layer, const LayerTerms& terms, bool music, float lambda,
-                      int candidates, int pool) {
-  BeamKeys b;
+BeamLayer MakeBeamLayer(const Layer& layer, const LayerTerms& terms, bool music, float lambda,
+                        int candidates, int bins, int beam) {
+  BeamLayer b;
   const int n = layer.size();
-  b.key.assign(candidates, std::numeric_limits<float>::infinity());
   b.state.assign(candidates, -1);
+  b.shared.assign(candidates, 0);
+  std::vector<double> key(n);
   for (int k = 0; k < n; ++k) {
-    const int id = layer.ids[k];
-    b.key[id] = static_cast<float>(layer.cost[k] + (music ? double(lambda) * terms.g_sum[k] : 0.0));
-    b.state[id] = k;
+    b.state[layer.ids[k]] = k;
+    key[k] = layer.cost[k] + (music ? double(lambda) * terms.g_sum[k] : 0.0);
   }
-  b.cheapest = layer.ids;
-  if (pool < n) {
-    const auto smaller = [&](int x, int y) {
-      return b.key[x] != b.key[y] ? b.key[x] < b.key[y] : x < y;
-    };
-    std::nth_element(b.cheapest.begin(), b.cheapest.begin() + (pool - 1), b.cheapest.end(),
-                     smaller);
-    b.cheapest.resize(pool);
+  std::vector<int> order(n);
+  for (int k = 0; k < n; ++k) order[k] = k;
+  b.size = std::min(beam, n);
+  std::nth_element(order.begin(), order.begin() + (b.size - 1), order.end(),
+                   [&](int x, int y) { return key[x] != key[y] ? key[x] < key[y] : x < y; });
+  b.k.assign(order.begin(), order.begin() + b.size);
+  std::sort(b.k.begin(), b.k.end());
+  const int m = b.size;
+  b.id.resize(m);
+  b.cost.resize(m);
+  b.counts.resize(std::size_t(bins) * m);
+  b.g.resize(std::size_t(bins) * m, 0.0f);
+  b.g_sum.resize(m, 0.0f);
+  for (int t = 0; t < m; ++t) {
+    const int k = b.k[t];
+    b.id[t] = layer.ids[k];
+    b.shared[b.id[t]] = 1;
+    b.cost[t] = layer.cost[k];
+    if (music) b.g_sum[t] = terms.g_sum[k];
+    for (int bin = 0; bin < bins; ++bin) {
+      b.counts[std::size_t(bin) * m + t] = layer.counts[std::size_t(bin) * n + k];
+      if (music) b.g[std::size_t(bin) * m + t] = terms.g[std::size_t(bin) * n + k];
+    }
   }
   return b;
 }
 
-// For each candidate j, the `width` candidates k with the smallest D(k -> j), by (D, k).
-struct NearestPredecessors {
+// What the beam reads of D, laid out for it: each candidate's nearest predecessors with their
+// distances (so the scan over them touches no row of D), and D transposed, predecessor-major,
+// so that the successors of one chunk read the same cache lines for a shared predecessor.
+struct BeamTransitions {
   int width = 0;
-  std::vector<int> ids;  // C x width
+  std::vector<int> nearest;           // C x width: the k with the smallest D(k -> j), by (D, k)
+  std::vector<float> nearest_cost;    // C x width: their D(k -> j)
+  std::vector<float> by_predecessor;  // C x C: [k * C + j] = D(k -> j)
 };
 
-NearestPredecessors MakeNearestPredecessors(const DpProblem& p, int width, int grain) {
+BeamTransitions MakeBeamTransitions(const DpProblem& p, int width, int grain) {
   const int C = p.candidates;
-  NearestPredecessors n;
-  n.width = std::min(C, width);
-  n.ids.resize(std::size_t(C) * n.width);
+  BeamTransitions t;
+  t.width = std::min(C, width);
+  t.nearest.resize(std::size_t(C) * t.width);
+  t.nearest_cost.resize(std::size_t(C) * t.width);
+  t.by_predecessor.resize(std::size_t(C) * C);
+  constexpr int kTile = 32;  // transpose in tiles that stay in cache
   tbb::parallel_for(
-      tbb::blocked_range<int>(0, C, grain),
+      tbb::blocked_range<int>(0, C, std::max(grain, kTile)),
       [&](const tbb::blocked_range<int>& range) {
-        std::vector<int> all(C);
         for (int j = range.begin(); j < range.end(); ++j) {
           const float* row = p.transitions + std::size_t(j) * C;
-          const auto closer = [row](int a, int b) {
-            return row[a] != row[b] ? row[a] < row[b] : a < b;
-          };
-          for (int k = 0; k < C; ++k) all[k] = k;
-          std::nth_element(all.begin(), all.begin() + (n.width - 1), all.end(), closer);
-          std::copy(all.begin(), all.begin() + n.width, n.ids.begin() + std::size_t(j) * n.width);
+          if (t.width == 0) break;
+          // The width smallest by (D, k), kept sorted: one compare per predecessor.
+          int* ids = t.nearest.data() + std::size_t(j) * t.width;
+          float* costs = t.nearest_cost.data() + std::size_t(j) * t.width;
+          int kept = 0;
+          for (int k = 0; k < C; ++k) {
+            const float v = row[k];
+            if (kept == t.width && !(v < costs[kept - 1])) continue;  // later k lose ties
+            int at = kept < t.width ? kept++ : kept - 1;
+            for (; at > 0 && v < costs[at - 1]; --at) {
+              ids[at] = ids[at - 1];
+              costs[at] = costs[at - 1];
+            }
+            ids[at] = k;
+            costs[at] = v;
+          }
+        }
+        for (int k0 = 0; k0 < C; k0 += kTile) {
+          for (int j = range.begin(); j < range.end(); ++j) {
+            const float* row = p.transitions + std::size_t(j) * C;
+            for (int k = k0; k < std::min(C, k0 + kTile); ++k) {
+              t.by_predecessor[std::size_t(k) * C + j] = row[k];
+            }
+          }
         }
       },
       tbb::simple_partitioner());
-  return n;
+  return t;
 }
 
 // Everything the choice of one state's predecessor reads, for one step.
@@ -235,14 +297,9 @@ Choice ChooseExact(const StepContext& x, int j, std::vector<float>* scratch,
     for (int e = x.hist.offsets[j]; e < x.hist.offsets[j + 1]; ++e) {
       const int b = x.hist.bins[e];
       const float a = x.hist.fractions[e] * x.length;
-      const float* c = x.prev.counts.data() + std::size_t(b) * n;
-      const float* g = x.terms.g.data() + std::size_t(b) * n;
-      const float q = x.m.q[b], lzq = x.m.log_zq[b], zi = x.m.z_inverse;
-#pragma omp simd
-      for (int k = 0; k < n; ++k) {
-        const float v = c[k] + a;
-        d[k] += (v * zi - q) * (LogPositive(v) - lzq) - g[k];
-      }
+      AddSuccessorBin(x.prev.counts.data() + std::size_t(b) * n,
+                      x.terms.g.data() + std::size_t(b) * n, a, x.m.q[b], x.m.log_zq[b],
+                      x.m.z_inverse, n, d);
     }
     *evaluated += n;
   }
@@ -255,75 +312,68 @@ Choice ChooseExact(const StepContext& x, int j, std::vector<float>* scratch,
   return best;
 }
 
-// Beam mode: the B predecessors of smallest key + D from j's pool, then the full music term
-// for those B only, vectorised over them.
+// Per-thread scratch of the beam: one small structure of arrays per successor, the shared
+// predecessors first and j's own nearest ones after them, padded to whole vectors.
 struct BeamScratch {
-  explicit BeamScratch(int candidates) : seen(candidates, -1) {}
-  std::vector<int> seen;  // C: the last j whose pool held the candidate
-  std::vector<std::uint64_t> pool;
-  std::vector<float> dis, x, g;
-  std::vector<int> chosen;
+  BeamScratch(int beam, int nearest) {
+    const std::size_t size = std::size_t(beam + nearest + kPad);
+    k.resize(size);
+    d.resize(size);
+    dis.resize(size);
+    c.resize(size);
+    g.resize(size);
+  }
+  static constexpr int kPad = 8;
+  std::vector<int> k;               // layer index
+  std::vector<float> d, dis, c, g;  // D, music term, and one bin's counts and g
 };
 
-// (value, id) as one integer with the same order: key + D is never negative (g >= 0, D >= 0;
-// the clamp only catches rounding), and the bits of non-negative floats order like the floats.
-inline std::uint64_t Rank(float value, int id) {
-  value = value > 0.0f ? value : 0.0f;
-  std::uint32_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  return (std::uint64_t(bits) << 32) | std::uint32_t(id);
-}
-
-Choice ChooseBeam(const StepContext& x, int j, int beam, const BeamKeys& keys,
-                  const NearestPredecessors& nearest, BeamScratch* s, std::int64_t* evaluated) {
-  const float* row = x.p.transitions + std::size_t(j) * x.p.candidates;
-  const float* key = keys.key.data();
-  s->pool.clear();
-  for (int id : keys.cheapest) {
-    s->pool.push_back(Rank(key[id] + row[id], id));
-    s->seen[id] = j;
-  }
-  const int* near = nearest.ids.data() + std::size_t(j) * nearest.width;
-  for (int t = 0; t < nearest.width; ++t) {
-    const int id = near[t];
-    if (keys.state[id] >= 0 && s->seen[id] != j) s->pool.push_back(Rank(key[id] + row[id], id));
-  }
-  const int m = std::min<int>(beam, static_cast<int>(s->pool.size()));
-  std::nth_element(s->pool.begin(), s->pool.begin() + (m - 1), s->pool.end());
-  s->chosen.resize(m);
-  for (int t = 0; t < m; ++t) s->chosen[t] = keys.state[s->pool[t] & 0xffffffffu];
-  std::sort(s->chosen.begin(), s->chosen.end());  // fixed order: the arithmetic below is per lane
-  s->dis.resize(m);
-  s->x.resize(m);
-  s->g.resize(m);
-
+Choice ChooseBeam(const StepContext& x, int j, const BeamLayer& beam, const BeamTransitions& d,
+                  BeamScratch* s, std::int64_t* evaluated) {
+  const std::size_t C = static_cast<std::size_t>(x.p.candidates);
   const int n = x.prev.size();
-  float* dis = s->dis.data();
+  const int m = beam.size;
+  // Who: the shared predecessors, then j's nearest that are not among them.
+  int count = 0;
+  for (int t = 0; t < m; ++t, ++count) {
+    s->k[count] = beam.k[t];
+    s->d[count] = d.by_predecessor[std::size_t(beam.id[t]) * C + j];
+  }
+  const int* near = d.nearest.data() + std::size_t(j) * d.width;
+  const float* near_cost = d.nearest_cost.data() + std::size_t(j) * d.width;
+  for (int w = 0; w < d.width; ++w) {
+    const int k = beam.state[near[w]];
+    if (k < 0 || beam.shared[near[w]]) continue;
+    s->k[count] = k;
+    s->d[count++] = near_cost[w];
+  }
+  // Padding lanes compute a harmless value that is never read.
+  const int padded = (count + BeamScratch::kPad - 1) / BeamScratch::kPad * BeamScratch::kPad;
   if (x.music) {
-    for (int t = 0; t < m; ++t) dis[t] = x.terms.g_sum[s->chosen[t]];
+    float* dis = s->dis.data();
+    for (int t = 0; t < m; ++t) dis[t] = beam.g_sum[t];
+    for (int t = m; t < count; ++t) dis[t] = x.terms.g_sum[s->k[t]];
+    std::fill(dis + count, dis + padded, 0.0f);
+    std::fill(s->c.begin() + count, s->c.begin() + padded, 1.0f);
+    std::fill(s->g.begin() + count, s->g.begin() + padded, 0.0f);
     for (int e = x.hist.offsets[j]; e < x.hist.offsets[j + 1]; ++e) {
       const int b = x.hist.bins[e];
-      const float a = x.hist.fractions[e] * x.length;
-      const float* counts = x.prev.counts.data() + std::size_t(b) * n;
-      const float* g = x.terms.g.data() + std::size_t(b) * n;
-      float* xs = s->x.data();
-      float* gs = s->g.data();
-      for (int t = 0; t < m; ++t) {
-        const int k = s->chosen[t];
-        xs[t] = counts[k] + a;
-        gs[t] = g[k];
+      std::copy_n(beam.counts.begin() + std::ptrdiff_t(b) * m, m, s->c.begin());
+      std::copy_n(beam.g.begin() + std::ptrdiff_t(b) * m, m, s->g.begin());
+      for (int t = m; t < count; ++t) {
+        s->c[t] = x.prev.counts[std::size_t(b) * n + s->k[t]];
+        s->g[t] = x.terms.g[std::size_t(b) * n + s->k[t]];
       }
-      const float q = x.m.q[b], lzq = x.m.log_zq[b], zi = x.m.z_inverse;
-#pragma omp simd
-      for (int t = 0; t < m; ++t) dis[t] += (xs[t] * zi - q) * (LogPositive(xs[t]) - lzq) - gs[t];
+      AddSuccessorBin(s->c.data(), s->g.data(), x.hist.fractions[e] * x.length, x.m.q[b],
+                      x.m.log_zq[b], x.m.z_inverse, padded, dis);
     }
-    *evaluated += m;
+    *evaluated += count;
   }
   Choice best;
-  for (int t = 0; t < m; ++t) {
-    const int k = s->chosen[t];
-    const double total = x.prev.cost[k] + double(row[x.prev.ids[k]]) +
-                         (x.music ? double(x.lambda) * double(dis[t]) : 0.0);
+  for (int t = 0; t < count; ++t) {
+    const int k = s->k[t];
+    const double total =
+        x.prev.cost[k] + double(s->d[t]) + (x.music ? double(x.lambda) * double(s->dis[t]) : 0.0);
     if (Better(total, k, best)) best = {total, k};
   }
   return best;
@@ -365,6 +415,7 @@ std::vector<double> CumulativePathCosts(const DpProblem& p, const DpSettings& se
 void DpSettings::Validate() const {
   Require(std::isfinite(lambda) && lambda >= 0, ErrorKind::kUsage, "dp: lambda must be >= 0");
   Require(beam >= 0, ErrorKind::kUsage, "dp: beam must be >= 0 (0 = exact)");
+  Require(nearest >= -1, ErrorKind::kUsage, "dp: nearest must be >= 0 (or -1: beam / 4)");
   Require(min_stretch > 0 && min_stretch <= 1 && max_stretch >= 1 && std::isfinite(max_stretch),
           ErrorKind::kUsage, "dp: stretch limits must satisfy 0 < min <= 1 <= max");
   Require(pdf_epsilon > 0 && std::isfinite(pdf_epsilon), ErrorKind::kUsage,
@@ -431,10 +482,14 @@ DpSolution SolveDp(const DpProblem& p, const DpSettings& settings) {
               "]; using the least-stretched candidates there");
   }
 
-  const NearestPredecessors nearest =
+  const BeamTransitions beam_transitions =
       settings.beam > 0 && settings.beam < C
-          ? MakeNearestPredecessors(p, kNearestPerBeam * settings.beam, settings.grain)
-          : NearestPredecessors{};
+          ? MakeBeamTransitions(p,
+                                settings.nearest >= 0
+                                    ? settings.nearest
+                                    : std::max(4, settings.beam / kNearestDivisor),
+                                settings.grain)
+          : BeamTransitions{};
 
   // back[i * C + j]: the candidate before j on j's best path at step i.
   std::vector<int> back(std::size_t(p.steps) * C, -1);
@@ -458,9 +513,9 @@ DpSolution SolveDp(const DpProblem& p, const DpSettings& settings) {
     if (music) step.terms = MakeLayerTerms(prev, step.m, K, settings.grain);
     // Step 0 has the one virtual predecessor; a beam as wide as the layer is the exact mode.
     const bool exact = settings.beam == 0 || settings.beam >= n_prev || prev.ids[0] < 0;
-    const BeamKeys keys = exact ? BeamKeys{}
-                                : MakeBeamKeys(prev, step.terms, music, step.lambda, C,
-                                               kCheapestPerBeam * settings.beam);
+    const BeamLayer beam_layer =
+        exact ? BeamLayer{}
+              : MakeBeamLayer(prev, step.terms, music, step.lambda, C, K, settings.beam);
 
     Layer next;
     next.ids = next_ids;
@@ -470,13 +525,13 @@ DpSolution SolveDp(const DpProblem& p, const DpSettings& settings) {
         tbb::blocked_range<int>(0, n_next, settings.grain),
         [&](const tbb::blocked_range<int>& range) {
           std::vector<float> scratch(exact ? n_prev : 0);
-          BeamScratch beam(exact ? 0 : C);
+          BeamScratch beam_scratch(exact ? 0 : settings.beam, beam_transitions.width);
           std::int64_t local_evaluated = 0;
           for (int s = range.begin(); s < range.end(); ++s) {
             const int j = next_ids[s];
-            const Choice best =
-                exact ? ChooseExact(step, j, &scratch, &local_evaluated)
-                      : ChooseBeam(step, j, settings.beam, keys, nearest, &beam, &local_evaluated);
+            const Choice best = exact ? ChooseExact(step, j, &scratch, &local_evaluated)
+                                      : ChooseBeam(step, j, beam_layer, beam_transitions,
+                                                   &beam_scratch, &local_evaluated);
             next.cost[s] = best.cost;
             back[std::size_t(i) * C + j] = prev.ids[best.k];
             for (int b = 0; b < K; ++b) {

@@ -10,15 +10,17 @@
 // the same additive smoothing the PDFs get. Candidates whose stretch L_in / L_src falls outside
 // [min_stretch, max_stretch] are excluded for that input segment.
 //
-// Exact mode evaluates every predecessor (the music term vectorised over them). Beam mode
-// evaluates the music term only for the B cheapest predecessors of each state by
-//   cost_{i-1}(k) + D(k, j) + lambda * (the part of the music term that does not depend on j),
-// which ranks predecessors much better than cost + D alone (DESIGN.md's wording): with B = 8 the
-// plain rule missed the exact cost by up to 3% on the random instances of the tests, this one by
-// under 1.3%, and by 0 from B = 32 on. The B are drawn from a pool of the 2B cheapest states of the
-// layer and the 2B nearest predecessors of j by D (its source predecessor first), so a state costs
-// O(B), not O(C). Both modes break ties towards the lower candidate index and compute each state
-// independently of the others, so the result is byte-identical at any thread count.
+// Exact mode evaluates every predecessor, the music term vectorised over them (structure of
+// arrays, omp simd, AVX2 clones). Beam mode evaluates, for each state j, the B states of the
+// previous layer with the smallest cost + lambda * (the part of the music term that does not
+// depend on j), shared by every j, plus j's own max(4, B/3) nearest predecessors by D (its
+// source predecessor, at D = 0, first): O(B) per state instead of O(C). DESIGN.md words the beam
+// as "the B cheapest by cost + D_pose"; ranking by that alone missed the exact path cost by up
+// to 3% at B = 8 on the random instances of the tests (the music term varies across predecessors
+// more than D does), and selecting per state costs a selection over C per state. With the
+// default B = 24 beam mode matched exact on every test instance and on the bench's real songs.
+// Both modes break ties towards the lower candidate index and compute each state independently
+// of the others, so the result is byte-identical at any thread count.
 #pragma once
 
 #include <cstdint>
@@ -28,7 +30,8 @@ namespace choreo::search {
 
 struct DpSettings {
   double lambda = 1.0;       // weight of the music term against the pose term, >= 0
-  int beam = 32;             // B cheapest predecessors per state; 0 = exact (every predecessor)
+  int beam = 24;             // beam mode: B shared predecessors; 0 = exact (every predecessor)
+  int nearest = -1;          // beam mode: each state's own nearest predecessors; -1: max(4, B/3)
   double min_stretch = 0.5;  // allowed L_in / L_src, 0 < min <= 1 <= max
   double max_stretch = 2.0;
   double pdf_epsilon = 1e-3;  // additive smoothing per bin (the database's), > 0

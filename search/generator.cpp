@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <random>
 #include <string>
 
@@ -18,9 +19,27 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
+double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
+
+// Wall and CPU time of a phase, added to both timings at Stop.
+class PhaseClock {
+ public:
+  PhaseClock() : wall_(Clock::now()), cpu_(ProcessCpuSeconds()) {}
+  void Stop(double* wall, double* cpu) {
+    *wall += std::chrono::duration<double>(Clock::now() - wall_).count();
+    *cpu += ProcessCpuSeconds() - cpu_;
+    wall_ = Clock::now();
+    cpu_ = ProcessCpuSeconds();
+  }
+
+ private:
+  Clock::time_point wall_;
+  double cpu_;
+};
 
 std::shared_ptr<const PdfTable> MusicTable(const storage::DatabaseIndex& index) {
   Require(!index.music.empty(), ErrorKind::kInvalidInput,
@@ -76,15 +95,15 @@ Generation Generator::Generate(const audio::MusicFeatures& features,
           "the song was analysed at " + std::to_string(features.fps) + " fps, the database is at " +
               std::to_string(fps) + " fps");
   Generation g;
-  auto start = Clock::now();
+  PhaseClock clock;
   g.song = AnalyzeSong(features, index.codebook, pdf_epsilon_);
-  g.timings.analysis = Since(start);
+  clock.Stop(&g.timings.analysis, &g.cpu_timings.analysis);
   if (g.song.segments() == 0) {
     g.warnings.push_back("the song has " + std::to_string(g.song.beats.size()) +
                          " beat(s), so no beat interval: the dance is not beat-aligned");
   }
 
-  start = Clock::now();
+  clock.Stop(&g.timings.analysis, &g.cpu_timings.analysis);  // the warning, if any
   g.music = retriever_->Query(g.song.pdf.data(), settings.n_music);
   std::vector<int> pieces;
   for (const Neighbor& n : g.music) pieces.push_back(n.index);
@@ -94,16 +113,14 @@ Generation Generator::Generate(const audio::MusicFeatures& features,
   g.pool = MakeCandidatePool(index, pieces, g.song.segment_lengths, pool_settings);
   Require(g.pool.size() > 0, ErrorKind::kInvalidInput,
           index.folder + ": the retrieved music has no dance segments");
-  g.timings.retrieval = Since(start);
+  clock.Stop(&g.timings.retrieval, &g.cpu_timings.retrieval);
 
-  start = Clock::now();
   std::vector<float> transitions;
   std::vector<float> initial_costs;
   if (g.song.segments() > 0) transitions = TransitionCosts(g.pool);
   if (initial) initial_costs = InitialCosts(g.pool, initial->joints.data());
-  g.timings.kernel = Since(start);
+  clock.Stop(&g.timings.kernel, &g.cpu_timings.kernel);
 
-  start = Clock::now();
   int fallback = 0;
   if (g.song.segments() > 0) {
     DpProblem problem;
@@ -128,12 +145,11 @@ Generation Generator::Generate(const audio::MusicFeatures& features,
       if (initial_costs[c] < initial_costs[fallback]) fallback = c;
     }
   }
-  g.timings.dp = Since(start);
+  clock.Stop(&g.timings.dp, &g.cpu_timings.dp);
 
-  start = Clock::now();
   g.synthesis = Synthesize(index, *tracks_, g.song, g.pool, g.solution.path, initial,
                            settings.synthesis, fallback);
-  g.timings.synthesis = Since(start);
+  clock.Stop(&g.timings.synthesis, &g.cpu_timings.synthesis);
   for (const std::string& w : g.warnings) log::Warn(w);
   return g;
 }
@@ -141,13 +157,15 @@ Generation Generator::Generate(const audio::MusicFeatures& features,
 Generation Generator::GenerateForFile(const std::string& song_path,
                                       const GenerateSettings& settings,
                                       const InitialPose* initial) const {
-  const auto start = Clock::now();
+  PhaseClock clock;
   audio::AnalysisSettings analysis;
   analysis.fps = index_->settings.value("fps", 60.0);
   const audio::MusicFeatures features = storage::AnalyzeAudioFile(song_path, analysis);
-  const double decode = Since(start);
+  double wall = 0.0, cpu = 0.0;
+  clock.Stop(&wall, &cpu);
   Generation g = Generate(features, settings, initial);
-  g.timings.analysis += decode;
+  g.timings.analysis += wall;
+  g.cpu_timings.analysis += cpu;
   return g;
 }
 
@@ -178,7 +196,7 @@ InitialPose Generator::LoadInitialPose(const std::string& spec, std::uint64_t se
 void WriteGeneration(const std::string& output, const std::string& song_path,
                      const GenerateSettings& settings, Generation* generation,
                      const Generator& generator) {
-  const auto start = Clock::now();
+  PhaseClock clock;
   storage::MotionWriteOptions options;
   options.attributes["generator"] = "choreo generate";
   options.attributes["song"] = song_path;
@@ -186,7 +204,7 @@ void WriteGeneration(const std::string& output, const std::string& song_path,
   storage::WriteMotion(output, generation->synthesis.motion, options);
   WriteProvenance(ProvenancePath(output),
                   ProvenanceJson(*generation, generator, settings, song_path, output));
-  generation->timings.writing = Since(start);
+  clock.Stop(&generation->timings.writing, &generation->cpu_timings.writing);
 }
 
 }  // namespace choreo::search

@@ -21,7 +21,7 @@
 
 namespace choreo::search {
 
-inline constexpr int kDefaultMusicPieces = 2;
+inline constexpr int kDefaultMusicPieces = 1;
 
 struct GenerateSettings {
   int n_music = kDefaultMusicPieces;  // music pieces retrieved, >= 1
@@ -50,7 +50,8 @@ struct Generation {
   CandidatePool pool;
   DpSolution solution;  // empty path when the song has fewer than two beats
   Synthesis synthesis;
-  PhaseTimings timings;
+  PhaseTimings timings;               // wall-clock seconds
+  PhaseTimings cpu_timings;           // CPU seconds of the process (all threads) in each phase
   std::vector<std::string> warnings;  // e.g. "no beats", relaxed stretch limits
 };
 

@@ -10,6 +10,8 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/metrics/beat_align.h"
+#include "core/metrics/kinematic_beats.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/motion/pose_alignment.h"
 #include "core/parallel.h"
@@ -134,6 +136,34 @@ TEST(Generator, SeamsJumpNoFurtherThanTheSourceDances) {
   }
   RecordProperty("seams", seams);
   RecordProperty("source_step_p99", std::to_string(limit));
+}
+
+// BeatAlign (REFERENCE.md 1.5, Bailando's direction) of a motion against music beats.
+double BeatAlign(const motion::Motion& m, const std::vector<int>& music_beats) {
+  const motion::JointPositions joints = motion::ForwardKinematics(m);
+  const metrics::KinematicBeats dance = metrics::DetectKinematicBeats(joints);
+  const std::vector<int> beats = metrics::BeatsBefore(music_beats, joints.frames - 1);
+  return beats.empty() ? 0.0 : metrics::BeatAlignScore(beats, dance.beats);
+}
+
+TEST(Generator, BeatAlignIsAtLeastThatOfTheSourceDances) {
+  const Generator& generator = SharedGenerator();
+  const storage::DatabaseIndex& index = generator.index();
+  double source = 0.0;
+  for (int t = 0; t < static_cast<int>(index.tracks.size()); ++t) {
+    source += BeatAlign(*generator.tracks().Motion(t), index.tracks[t].beat_frames);
+  }
+  source /= double(index.tracks.size());
+  double generated = 0.0;
+  const std::vector<std::string>& songs = SharedDatabase().held_out;
+  for (const std::string& song : songs) {
+    const Generation g = generator.GenerateForFile(song, GenerateSettings{});
+    generated += BeatAlign(g.synthesis.motion, g.song.beats);
+  }
+  generated /= double(songs.size());
+  RecordProperty("beat_align_source", std::to_string(source));
+  RecordProperty("beat_align_generated", std::to_string(generated));
+  EXPECT_GE(generated, source) << "generated " << generated << ", source dances " << source;
 }
 
 TEST(Generator, ByteIdenticalAcrossThreadCountsAndRuns) {

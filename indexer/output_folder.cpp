@@ -4,8 +4,8 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
-#include <regex>
 
 #include "core/error.h"
 #include "storage/database_schema.h"
@@ -18,9 +18,14 @@ namespace {
 constexpr const char* kLockFile = ".lock";
 constexpr const char* kCacheFolder = ".cache";
 
+// "shard-" then five or more digits then ".h5".
 bool IsShardName(const std::string& name) {
-  static const std::regex pattern("shard-[0-9]{5,}\\.h5");
-  return std::regex_match(name, pattern);
+  const std::string prefix = "shard-", suffix = ".h5";
+  if (name.size() < prefix.size() + 5 + suffix.size()) return false;
+  if (name.compare(0, prefix.size(), prefix) != 0) return false;
+  if (name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) return false;
+  return std::all_of(name.begin() + prefix.size(), name.end() - suffix.size(),
+                     [](char c) { return c >= '0' && c <= '9'; });
 }
 
 bool IsTemporaryName(const std::string& name) {

@@ -6,8 +6,9 @@
 #include <atomic>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "core/log.h"
@@ -44,6 +45,20 @@ void MakeFolder(const fs::path& path) {
   fs::remove(path / ".choreo-write-test", ec);
 }
 
+// Whether `name` has the shape of a name this writer makes: in `shape`, 'A' stands for an
+// upper-case letter and '9' for a digit; every other character stands for itself.
+bool MatchesShape(const std::string& name, const std::string& shape) {
+  if (name.size() != shape.size()) return false;
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const char c = name[i];
+    const bool ok = shape[i] == 'A'   ? (c >= 'A' && c <= 'Z')
+                    : shape[i] == '9' ? (c >= '0' && c <= '9')
+                                      : c == shape[i];
+    if (!ok) return false;
+  }
+  return true;
+}
+
 // Files listed by an earlier synth.json in `folder`; only names this writer makes.
 std::set<std::string> PreviousFiles(const fs::path& folder) {
   std::set<std::string> files;
@@ -56,19 +71,20 @@ std::set<std::string> PreviousFiles(const fs::path& folder) {
     log::Warn(manifest.string() + ": unreadable, earlier files are kept (" + e.what() + ")");
     return files;
   }
-  static const std::regex music_name(R"(music/m[A-Z]{2}[0-9]\.(wav|beats\.json))");
-  static const std::regex motion_name(
-      R"(motions/g[A-Z]{2}_s[A-Z]{2}_c[A-Za-z]+_d[0-9]{2}_m[A-Z]{2}[0-9]_ch[0-9]{2}\.pkl)");
-  auto add = [&](const json& entry, const char* key, const std::regex& pattern) {
+  const std::vector<std::string> music_shapes = {"music/mAA9.wav", "music/mAA9.beats.json"};
+  const std::vector<std::string> motion_shapes = {"motions/gAA_sAA_cAll_d99_mAA9_ch99.pkl"};
+  auto add = [&](const json& entry, const char* key, const std::vector<std::string>& shapes) {
     if (!entry.is_object() || !entry.contains(key) || !entry[key].is_string()) return;
     const std::string name = entry[key].get<std::string>();
-    if (std::regex_match(name, pattern)) files.insert(name);
+    for (const std::string& shape : shapes) {
+      if (MatchesShape(name, shape)) files.insert(name);
+    }
   };
   if (old.contains("music") && old["music"].is_array()) {
-    for (const json& m : old["music"]) add(m, "file", music_name), add(m, "beats", music_name);
+    for (const json& m : old["music"]) add(m, "file", music_shapes), add(m, "beats", music_shapes);
   }
   if (old.contains("sequences") && old["sequences"].is_array()) {
-    for (const json& s : old["sequences"]) add(s, "file", motion_name);
+    for (const json& s : old["sequences"]) add(s, "file", motion_shapes);
   }
   return files;
 }

@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <map>
-#include <regex>
 #include <set>
 
 #include "core/error.h"
@@ -25,7 +25,6 @@ TEST(SynthCorpusPlan, AistPlusPlusSizedCorpusHasAistNamesAndTempos) {
   const CorpusPlan plan = Plan(60, 23);
   ASSERT_EQ(plan.songs.size(), 60u);
   ASSERT_EQ(plan.dances.size(), 60u * 23u);
-  const std::regex name(R"(g([A-Z]{2})_s(BM|FM)_cAll_d([0-9]{2})_m([A-Z]{2})([0-9])_ch([0-9]{2}))");
   std::set<std::string> names, music_ids;
   for (const SongPlan& s : plan.songs) {
     EXPECT_TRUE(music_ids.insert(s.music_id).second) << s.music_id;
@@ -42,13 +41,24 @@ TEST(SynthCorpusPlan, AistPlusPlusSizedCorpusHasAistNamesAndTempos) {
   }
   EXPECT_EQ(music_ids.size(), 60u);
   for (const DancePlan& d : plan.dances) {
-    std::smatch m;
-    ASSERT_TRUE(std::regex_match(d.name, m, name)) << d.name;
+    // gXX_sBM_cAll_dNN_mXXN_chNN: genre, situation, camera, dancer, music, choreography.
+    ASSERT_EQ(d.name.size(), 26u) << d.name;
+    const std::string genre = d.name.substr(1, 2), situation = d.name.substr(5, 2);
+    const std::string music = d.name.substr(17, 4);
+    EXPECT_EQ(d.name[0], 'g') << d.name;
+    EXPECT_EQ(d.name.substr(3, 2), "_s") << d.name;
+    EXPECT_EQ(d.name.substr(7, 6), "_cAll_") << d.name;
+    EXPECT_EQ(d.name.substr(13, 1), "d") << d.name;
+    EXPECT_EQ(d.name.substr(16, 1), "_") << d.name;
+    EXPECT_EQ(d.name.substr(21, 3), "_ch") << d.name;
+    for (const int at : {14, 15, 20, 24, 25}) EXPECT_TRUE(std::isdigit(d.name[at])) << d.name;
+    for (const int at : {1, 2, 18, 19}) EXPECT_TRUE(std::isupper(d.name[at])) << d.name;
     EXPECT_TRUE(names.insert(d.name).second) << d.name;
-    EXPECT_EQ(m[1].str(), m[4].str()) << "genre and music id agree: " << d.name;
-    EXPECT_EQ("m" + m[4].str() + m[5].str(), plan.songs[d.song].music_id);
-    EXPECT_EQ(m[2].str() == "BM", d.basic);
-    const int dancer = std::stoi(m[3].str());
+    EXPECT_EQ(genre, music.substr(1, 2)) << "genre and music id agree: " << d.name;
+    EXPECT_EQ(music, plan.songs[d.song].music_id);
+    EXPECT_TRUE(situation == "BM" || situation == "FM") << d.name;
+    EXPECT_EQ(situation == "BM", d.basic);
+    const int dancer = std::stoi(d.name.substr(14, 2));
     EXPECT_GE(dancer, 1);
     EXPECT_LE(dancer, 30);
   }

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "search/generation_preview.h"
 #include "search/provenance.h"
 #include "storage/file_util.h"
 
@@ -26,11 +27,13 @@ bool IsAudioFile(const fs::path& path) {
   return kExtensions.count(storage::LowerExtension(path.string())) > 0;
 }
 
-// A finished song: its provenance exists (it is written last) for the same song and settings.
-bool Finished(const BatchJob& job, const json& settings) {
+// A finished song: its provenance exists (written after the motion) for the same song and
+// settings, and so does its preview (written last) when one is asked for.
+bool Finished(const BatchJob& job, const json& settings, bool preview) {
   std::error_code ec;
   const std::string provenance = ProvenancePath(job.output);
   if (!fs::is_regular_file(job.output, ec) || !fs::is_regular_file(provenance, ec)) return false;
+  if (preview && !fs::is_regular_file(PreviewPathFor(job.output), ec)) return false;
   try {
     const json p = json::parse(storage::ReadFile(provenance, std::uint64_t{1} << 28));
     return p.value("song", "") == job.song && p.contains("settings") && p["settings"] == settings;
@@ -104,11 +107,14 @@ BatchSummary RunBatch(const Generator& generator, const std::vector<BatchJob>& j
     out.song = job.song;
     out.output = job.output;
     try {
-      if (settings.skip_finished && Finished(job, settings_json)) {
+      if (settings.skip_finished && Finished(job, settings_json, settings.preview)) {
         out.status = SongOutcome::Status::kSkipped;
       } else {
         Generation g = generator.GenerateForFile(job.song, settings.generate);
         WriteGeneration(job.output, job.song, settings.generate, &g, generator);
+        if (settings.preview) {
+          WriteGenerationPreview(PreviewPathFor(job.output), job.song, job.output, g);
+        }
         out.status = SongOutcome::Status::kGenerated;
         out.frames = g.synthesis.motion.FrameCount();
         out.beat_intervals = static_cast<int>(g.synthesis.segments.size());

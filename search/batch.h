@@ -22,6 +22,7 @@ struct BatchJob {
 struct BatchSettings {
   GenerateSettings generate;
   bool skip_finished = true;
+  bool preview = false;  // also write each dance's HTML preview, PreviewPathFor(output)
 };
 
 struct SongOutcome {

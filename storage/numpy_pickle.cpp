@@ -81,8 +81,10 @@ class Machine {
 
   NumpyDict Run() {
     while (true) {
-      Require(pos_ < input_.size(), ErrorKind::kFormat,
-              name_ + ": pickle ends before its STOP opcode (truncated file?)");
+      if (pos_ >= input_.size()) {
+        throw Error(ErrorKind::kFormat,
+                    name_ + ": pickle ends before its STOP opcode (truncated file?)");
+      }
       op_pos_ = pos_;
       const auto op = static_cast<unsigned char>(input_[pos_++]);
       if (op == '.') break;

@@ -151,10 +151,9 @@ std::string TranscodeToVorbis(const std::string& path) {
   for (;;) {
     const sf_count_t got = sf_readf_float(in.get(), chunk.data(), kChunkFrames);
     if (got <= 0) break;
-    for (std::size_t i = 0; i < std::size_t(got) * in_info.channels; ++i) {
-      Require(std::isfinite(chunk[i]), ErrorKind::kInvalidInput,
-              path + ": the audio contains NaN or infinite samples");
-    }
+    const bool finite = std::all_of(chunk.begin(), chunk.begin() + got * in_info.channels,
+                                    [](float v) { return std::isfinite(v); });
+    Require(finite, ErrorKind::kInvalidInput, path + ": the audio contains NaN or infinite samples");
     Require(sf_writef_float(out.get(), chunk.data(), got) == got, ErrorKind::kInternal,
             path + ": the Ogg Vorbis encoder refused samples (" + sf_strerror(out.get()) + ")");
   }

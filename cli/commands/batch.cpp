@@ -21,6 +21,7 @@ struct BatchOptions {
   std::string output;
   std::string format = "bvh";
   bool force = false;
+  bool preview = false;
 };
 
 void SetupBatch(CLI::App* command) {
@@ -33,11 +34,14 @@ void SetupBatch(CLI::App* command) {
       ->check(CLI::IsMember({"bvh", "pkl", "npz", "h5"}))
       ->capture_default_str();
   command->add_flag("--force", options->force, "Generate again songs that are already done");
+  command->add_flag("--preview", options->preview,
+                    "Also write each dance's HTML preview beside it (OUTDIR/<song>.html)");
   command->callback([common, options, settings] {
     CommandScope scope(*common);
     search::BatchSettings batch;
     batch.generate = settings->Resolve();
     batch.skip_finished = !options->force;
+    batch.preview = options->preview;
     const std::vector<std::string> songs = search::FindSongs(options->songs);
     Require(!songs.empty(), ErrorKind::kInvalidInput, "no songs to dance to");
     const std::vector<search::BatchJob> jobs =

@@ -1,6 +1,6 @@
-// choreo demo [-o WORKDIR] [--song FILE]: the whole pipeline on a small synthetic corpus, as far
-// as this build has it. The demo is a list of steps; a step that has not landed yet stops the
-// demo and says so. To extend it, fill in the step's `run` (see kSteps below).
+// choreo demo [-o WORKDIR] [--song FILE] [--preview OUT.html]: the whole pipeline on a small
+// synthetic corpus: synth -> index -> generate (a dance, its provenance, an HTML preview and a
+// contact sheet). The demo is a list of steps (kSteps below); each prints what it made.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +12,11 @@
 #include "core/error.h"
 #include "indexer/index_builder.h"
 #include "indexer/synthetic_corpus.h"
+#include "search/generation_preview.h"
+#include "search/generator.h"
+#include "search/provenance.h"
+#include "storage/contact_sheet.h"
+#include "storage/dance_database.h"
 
 namespace choreo::cli {
 namespace {
@@ -19,7 +24,8 @@ namespace fs = std::filesystem;
 
 struct DemoOptions {
   std::string workdir = "choreo-demo";
-  std::string song;  // empty: the corpus's first test song
+  std::string song;     // empty: the corpus's first test song
+  std::string preview;  // empty: WORKDIR/preview.html
 };
 
 // What the steps share: where things are, and what the user should look at afterwards.
@@ -28,6 +34,7 @@ struct DemoContext {
   fs::path corpus;    // workdir/corpus
   fs::path database;  // workdir/db
   std::string song;
+  fs::path preview;  // the HTML page of the dance
   ProgressSink* progress = nullptr;
   std::vector<std::string> outputs;  // "what: path" lines printed at the end
 };
@@ -70,18 +77,43 @@ void IndexStep(DemoContext& c) {
   c.outputs.push_back("dance database: " + c.database.string());
 }
 
+// Step 3: the dance for the song, as `choreo generate DB SONG -o WORKDIR/dance.bvh --preview`
+// would make it, plus the dance as a contact sheet.
+void GenerateStep(DemoContext& c) {
+  auto index = std::make_shared<const storage::DatabaseIndex>(
+      storage::ReadDatabaseIndex(c.database.string()));
+  const search::Generator generator(index);
+  search::GenerateSettings settings;
+  search::Generation g = generator.GenerateForFile(c.song, settings);
+  const std::string dance = (c.workdir / "dance.bvh").string();
+  search::WriteGeneration(dance, c.song, settings, &g, generator);
+  const search::PhaseTimings& t = g.timings;
+  std::printf("      %.1f s of dance, %d beat intervals, from the dances to %s, in %.0f ms\n",
+              g.synthesis.motion.DurationSeconds(), static_cast<int>(g.synthesis.segments.size()),
+              g.music.empty() ? "?" : index->music[g.music.front().index].id.c_str(),
+              1e3 * t.Total());
+  c.outputs.push_back("dance (BVH, opens in Blender): " + dance);
+  c.outputs.push_back("where each beat's dance comes from: " + search::ProvenancePath(dance));
+  const storage::PreviewSummary p =
+      search::WriteGenerationPreview(c.preview.string(), c.song, dance, g);
+  std::printf("      preview page: %.1f MB\n", p.html_bytes / 1e6);
+  const std::string sheet = (c.workdir / "dance.png").string();
+  storage::ContactSheetOptions sheet_options;
+  sheet_options.title = fs::path(c.song).filename().string();
+  storage::WriteContactSheet(sheet, g.synthesis.motion, sheet_options, dance);
+  c.outputs.push_back("contact sheet: " + sheet);
+  c.outputs.push_back("open in a browser to watch the dance with its song: " + c.preview.string());
+}
+
 struct DemoStep {
   const char* name;
-  void (*run)(DemoContext&);  // nullptr: not in this build yet
-  const char* pending;        // what is missing, said when the demo stops here
+  void (*run)(DemoContext&);
 };
 
-// The pipeline. When search lands, `generate` makes WORKDIR/dance.* for the song from
-// WORKDIR/db and adds them to the outputs.
 const DemoStep kSteps[] = {
-    {"synth", SynthStep, nullptr},
-    {"index", IndexStep, nullptr},
-    {"generate", nullptr, "generation (`choreo generate`) is not in this build yet"},
+    {"synth", SynthStep},
+    {"index", IndexStep},
+    {"generate", GenerateStep},
 };
 
 void SetupDemo(CLI::App* command) {
@@ -90,6 +122,8 @@ void SetupDemo(CLI::App* command) {
   command->add_option("-o,--output", options->workdir, "Work folder")->capture_default_str();
   command->add_option("--song", options->song,
                       "Song to make a dance for (default: a test song of the synthetic corpus)");
+  command->add_option("--preview", options->preview,
+                      "HTML page of the dance (default: WORKDIR/preview.html)");
   command->callback([common, options] {
     CommandScope scope(*common);
     ProgressBar bar(!common->quiet);
@@ -97,6 +131,8 @@ void SetupDemo(CLI::App* command) {
     context.workdir = options->workdir;
     context.corpus = context.workdir / "corpus";
     context.database = context.workdir / "db";
+    context.preview = options->preview.empty() ? context.workdir / "preview.html"
+                                               : fs::path(options->preview);
     context.progress = &bar;
     if (!options->song.empty()) {
       Require(fs::is_regular_file(options->song), ErrorKind::kNotFound,
@@ -107,10 +143,6 @@ void SetupDemo(CLI::App* command) {
     const int count = static_cast<int>(std::size(kSteps));
     for (int i = 0; i < count; ++i) {
       const DemoStep& step = kSteps[i];
-      if (step.run == nullptr) {
-        std::printf("[%d/%d] %s: stopping here: %s.\n", i + 1, count, step.name, step.pending);
-        break;
-      }
       const auto start = std::chrono::steady_clock::now();
       std::printf("[%d/%d] %s\n", i + 1, count, step.name);
       std::fflush(stdout);
@@ -118,6 +150,7 @@ void SetupDemo(CLI::App* command) {
       std::printf("      done in %.1f s\n",
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
+    storage::ReleaseContactSheetCaches();  // nothing draws after the last step
     std::printf("outputs:\n");
     for (const std::string& line : context.outputs) std::printf("  %s\n", line.c_str());
   });

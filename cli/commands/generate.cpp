@@ -1,5 +1,5 @@
 // choreo generate DB SONG -o OUT.{bvh,pkl,npz,h5} [--init-pose FILE[:FRAME]|random]
-//   [--n-music N] [--lambda L] [--beam B] [--seed S]: one dance for one song (docs/search.md).
+//   [--n-music N] [--lambda L] [--beam B] [--seed S] [--preview OUT.html]: one dance for one song (docs/search.md).
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -7,6 +7,7 @@
 #include "cli/command.h"
 #include "cli/generate_options.h"
 #include "core/error.h"
+#include "search/generation_preview.h"
 #include "search/generator.h"
 #include "search/provenance.h"
 #include "storage/dance_database.h"
@@ -19,6 +20,7 @@ struct GenerateOptions {
   std::string song;
   std::string output;
   std::string init_pose;
+  std::string preview;
 };
 
 void PrintSummary(const std::string& output, const search::Generation& g,
@@ -58,11 +60,18 @@ void SetupGenerate(CLI::App* command) {
   command->add_option("--init-pose", options->init_pose,
                       "Start from this pose: FILE[:FRAME] (a motion file, frame 0 by default), "
                       "or `random` (a database pose chosen with --seed)");
+  command->add_option("--preview", options->preview,
+                      "Also write an HTML page that plays the dance with the song (OUT.html)");
   command->callback([common, options, settings] {
     CommandScope scope(*common);
     search::GenerateSettings generate = settings->Resolve();
     generate.init_pose = options->init_pose;
     CheckMotionOutput(options->output);
+    if (!options->preview.empty()) {
+      Require(storage::LowerExtension(options->preview) == "html", ErrorKind::kUsage,
+              options->preview + ": --preview must name an .html file");
+      storage::EnsureParentFolder(options->preview);
+    }
     auto index = std::make_shared<const storage::DatabaseIndex>(
         storage::ReadDatabaseIndex(settings->database));
     const search::Generator generator(index, settings->Retriever());
@@ -74,6 +83,14 @@ void SetupGenerate(CLI::App* command) {
     search::Generation g = generator.GenerateForFile(options->song, generate, initial.get());
     search::WriteGeneration(options->output, options->song, generate, &g, generator);
     if (!common->quiet) PrintSummary(options->output, g, *index);
+    if (!options->preview.empty()) {
+      const storage::PreviewSummary p =
+          search::WriteGenerationPreview(options->preview, options->song, options->output, g);
+      if (!common->quiet) {
+        std::printf("preview: %s (%.1f MB; open it in a browser)\n", options->preview.c_str(),
+                    p.html_bytes / 1e6);
+      }
+    }
   });
 }
 

@@ -17,17 +17,26 @@ void Motion::Validate(const std::string& what, double unit_tolerance) const {
   Require(local_rotations.size() == root_positions.size() * kJointCount, ErrorKind::kInvalidInput,
           what + ": " + std::to_string(local_rotations.size()) + " joint rotations for " +
               std::to_string(root_positions.size()) + " frames of a 24-joint skeleton");
+  // The loop runs over every value of every motion the indexer reads: messages are built only
+  // when a check fails.
   for (int f = 0; f < FrameCount(); ++f) {
-    Require(root_positions[f].allFinite(), ErrorKind::kInvalidInput,
-            what + ": root position of frame " + std::to_string(f) + " is NaN or infinite");
+    if (!root_positions[f].allFinite()) {
+      throw Error(ErrorKind::kInvalidInput,
+                  what + ": root position of frame " + std::to_string(f) + " is NaN or infinite");
+    }
     for (int j = 0; j < kJointCount; ++j) {
       const Eigen::Quaterniond& q = Rotation(f, j);
-      Require(q.coeffs().allFinite(), ErrorKind::kInvalidInput,
-              what + ": rotation of joint " + std::to_string(j) + " at frame " + std::to_string(f) +
-                  " is NaN or infinite");
-      Require(std::abs(q.norm() - 1.0) <= unit_tolerance, ErrorKind::kInvalidInput,
-              what + ": rotation of joint " + std::to_string(j) + " at frame " + std::to_string(f) +
-                  " is not a unit quaternion (norm " + std::to_string(q.norm()) + ")");
+      if (!q.coeffs().allFinite()) {
+        throw Error(ErrorKind::kInvalidInput, what + ": rotation of joint " + std::to_string(j) +
+                                                  " at frame " + std::to_string(f) +
+                                                  " is NaN or infinite");
+      }
+      if (!(std::abs(q.norm() - 1.0) <= unit_tolerance)) {
+        throw Error(ErrorKind::kInvalidInput,
+                    what + ": rotation of joint " + std::to_string(j) + " at frame " +
+                        std::to_string(f) + " is not a unit quaternion (norm " +
+                        std::to_string(q.norm()) + ")");
+      }
     }
   }
 }

@@ -119,18 +119,14 @@ void AddKick(AudioBuffer& out, double start_s, double velocity, const DrumKit& k
   const double sr = out.sample_rate;
   const double amp_step = std::exp(-1.0 / (kit.kick_decay_s * sr));
   const double sweep_step = std::exp(-1.0 / (0.035 * sr));
-  // The beater's click: high-passed noise that marks the onset across the spectrum, as the
-  // low body alone barely shows in a mel onset envelope.
-  constexpr double kClickDecay = 0.008;
-  const double click_step = std::exp(-1.0 / (kClickDecay * sr));
-  const std::size_t click_samples = static_cast<std::size_t>(8 * kClickDecay * sr);
-  HighPassNoise beater(1000.0, sr);
-  double amp = kit.kick_gain * velocity, sweep = 1.0, click = kit.kick_click * velocity;
+  const double click_step = std::exp(-1.0 / (0.002 * sr));
+  double amp = kit.kick_gain * velocity, sweep = 1.0, click = 0.25 * kit.kick_gain * velocity;
+  const std::size_t kClickSamples = static_cast<std::size_t>(0.02 * sr);  // 10 time constants
   double phase = 0.0;
   for (std::size_t i = span.first; i < span.last; ++i) {
     const double f = kit.kick_end_hz + (kit.kick_start_hz - kit.kick_end_hz) * sweep;
-    double v = amp * Sine(phase);
-    if (i - span.first < click_samples) v += click * beater.Next(noise);
+    const double v =
+        amp * Sine(phase) + (i - span.first < kClickSamples ? click * noise.Next() : 0.0);
     out.samples[i] += static_cast<float>(v);
     phase = Wrap(phase + f / sr);
     amp *= amp_step, sweep *= sweep_step, click *= click_step;

@@ -18,9 +18,9 @@ MusicStyle Break() {
   s.genre = "gBR", s.code = "BR", s.name = "break", s.music = "breakbeat";
   s.swing = 0.04, s.minor = true;
   //            1...2...3...4...
-  s.drums.kick = "X..x....X.x.....";
-  s.drums.snare = "....X.......X...";
-  s.drums.closed_hat = "x...x...x...x...";
+  s.drums.kick = "X.....x.X.x.....";
+  s.drums.snare = "....X..o....X..o";
+  s.drums.closed_hat = "x.x.x.x.x.x.x.x.";
   s.drums.open_hat = "..............o.";
   s.kit.kick_start_hz = 160, s.kit.kick_end_hz = 52, s.kit.kick_decay_s = 0.22;
   s.kit.snare_tone_hz = 210, s.kit.snare_decay_s = 0.2, s.kit.snare_noise = 0.8,
@@ -32,7 +32,7 @@ MusicStyle Break() {
                     {0, ChordQuality::kMinor7},
                     {10, ChordQuality::kMajor},
                     {8, ChordQuality::kMajor}}};
-  s.chord_rhythm = "x-......x-......";
+  s.chord_rhythm = "x-....x-........";
   s.chords = MakeTimbre(Wave::kBrass, 2200, 0.12, 0.5, 0.14);
   s.chords.filter_env_hz = 2500;
   return s;
@@ -87,13 +87,13 @@ MusicStyle MiddleHipHop() {
   MusicStyle s;
   s.genre = "gMH", s.code = "MH", s.name = "middle hip-hop", s.music = "boom-bap";
   s.swing = 0.1, s.minor = true;
-  s.drums.kick = "X..x....X.x.....";
+  s.drums.kick = "X......xX.x.....";
   s.drums.snare = "....X.......X...";
-  s.drums.closed_hat = "x...x...x...x...";
+  s.drums.closed_hat = "x.x.x.x.x.x.x.x.";
   s.kit.kick_start_hz = 110, s.kit.kick_end_hz = 48, s.kit.kick_decay_s = 0.3;
-  s.kit.snare_tone_hz = 180, s.kit.snare_decay_s = 0.22, s.kit.snare_noise = 0.8;
+  s.kit.snare_tone_hz = 180, s.kit.snare_decay_s = 0.22, s.kit.snare_noise = 0.9;
   s.kit.hat_cutoff_hz = 6000, s.kit.hat_decay_s = 0.05;
-  s.bass_line = "R---R---5---R-5-";
+  s.bass_line = "R-----R-5-------";
   s.bass = MakeTimbre(Wave::kTriangle, 350, 0.6, 0.7, 0.4);
   s.progression = {{{0, ChordQuality::kMinor7},
                     {5, ChordQuality::kMinor7},
@@ -111,17 +111,17 @@ MusicStyle LaHipHop() {
   s.drums.kick = "X.....X...X.....";
   s.drums.snare = "....X.......X...";
   s.drums.clap = "....x.......x...";
-  s.drums.closed_hat = "x...x...x...x...";
+  s.drums.closed_hat = "xxx.xxx.xxx.xxx.";
   s.kit.kick_start_hz = 90, s.kit.kick_end_hz = 40, s.kit.kick_decay_s = 0.5;
-  s.kit.snare_tone_hz = 200, s.kit.snare_decay_s = 0.15, s.kit.clap_gain = 0.5;
+  s.kit.snare_tone_hz = 200, s.kit.snare_decay_s = 0.15, s.kit.clap_gain = 0.4;
   s.kit.hat_cutoff_hz = 8000, s.kit.hat_decay_s = 0.03, s.kit.hat_gain = 0.18;
-  s.bass_line = "R---5---R---3-5-";
+  s.bass_line = "R-----5-R---3-5-";
   s.bass = MakeTimbre(Wave::kSine, 300, 0.9, 0.8, 0.5);
   s.progression = {{{0, ChordQuality::kMajor7},
                     {2, ChordQuality::kMinor7},
                     {4, ChordQuality::kMinor7},
                     {5, ChordQuality::kMajor7}}};
-  s.chord_rhythm = "x-------x-------";
+  s.chord_rhythm = "x---------------";
   s.chords = MakeTimbre(Wave::kPad, 1800, 1.0, 0.8, 0.12);
   s.chords.attack_s = 0.15, s.chords.detune_cents = 12;
   return s;
@@ -185,15 +185,15 @@ MusicStyle Krump() {
   s.kit.kick_start_hz = 100, s.kit.kick_end_hz = 38, s.kit.kick_decay_s = 0.45,
   s.kit.kick_gain = 1.0;
   s.kit.snare_tone_hz = 160, s.kit.snare_decay_s = 0.25, s.kit.snare_noise = 1.0;
-  s.kit.snare_gain = 0.7, s.kit.clap_gain = 0.25, s.kit.hat_cutoff_hz = 5000;
-  s.bass_line = "R.R.R...R.R.R...";
+  s.kit.snare_gain = 0.8, s.kit.clap_gain = 0.4, s.kit.hat_cutoff_hz = 5000;
+  s.bass_line = "R.R.....R.R.....";
   s.bass = MakeTimbre(Wave::kSquare, 380, 0.3, 0.6, 0.3);
   s.bass.drive = 2.5;
   s.progression = {{{0, ChordQuality::kPower},
                     {1, ChordQuality::kPower},
                     {0, ChordQuality::kPower},
                     {10, ChordQuality::kPower}}};
-  s.chord_rhythm = "x---x---x---x---";
+  s.chord_rhythm = "x-------x-------";
   s.chords = MakeTimbre(Wave::kSaw, 700, 0.5, 0.6, 0.12);
   s.chords.drive = 1.5;
   return s;

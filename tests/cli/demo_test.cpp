@@ -1,5 +1,4 @@
-// `choreo demo`: makes the synthetic corpus in its work folder and runs the pipeline as far as
-// this build has it, saying where it stopped and where the outputs are.
+// `choreo demo`: synth -> index -> generate in its work folder, saying where the outputs are.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -11,7 +10,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::RunChoreo;
 
-TEST(CliDemo, MakesTheCorpusAndSaysWhatIsNext) {
+TEST(CliDemo, RunsThePipelineToADanceAndItsPreview) {
   const fs::path work = testing::ScratchDir() + "/demo";
   const auto r = RunChoreo({"demo", "-o", work.string()});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
@@ -21,10 +20,16 @@ TEST(CliDemo, MakesTheCorpusAndSaysWhatIsNext) {
   EXPECT_NE(r.out.find("song to dance to: " + (work / "corpus" / "music").string()),
             std::string::npos)
       << r.out;
-  // Until every step exists, it says where it stopped; afterwards it names a dance file.
-  EXPECT_TRUE(r.out.find("stopping here") != std::string::npos ||
-              r.out.find("dance") != std::string::npos)
-      << r.out;
+  EXPECT_NE(r.out.find("[3/3] generate"), std::string::npos) << r.out;
+  for (const char* name : {"dance.bvh", "dance.provenance.json", "dance.png", "preview.html"}) {
+    EXPECT_TRUE(fs::is_regular_file(work / name)) << name;
+    EXPECT_NE(r.out.find((work / name).string()), std::string::npos) << name << "\n" << r.out;
+  }
+  EXPECT_TRUE(fs::is_regular_file(work / "db" / "manifest.json"));
+  // The dance is as long as the song: the BVH's frame count matches the song at 60 fps.
+  const auto info = RunChoreo({"info", (work / "dance.bvh").string()});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("60"), std::string::npos) << info.out;
 }
 
 TEST(CliDemo, MissingSongIsAnErrorNamingIt) {

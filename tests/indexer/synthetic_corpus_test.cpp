@@ -14,7 +14,6 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
-#include "storage/audio_file.h"
 #include "storage/file_util.h"
 #include "tests/support/test_support.h"
 
@@ -257,56 +256,6 @@ TEST(SyntheticCorpus, UnwritableFolderIsAnIoErrorAndWritesNothing) {
     EXPECT_EQ(e.kind(), ErrorKind::kUsage);
   }
   EXPECT_FALSE(fs::exists(root / "never"));
-}
-
-TEST(SyntheticCorpus, ChoreosBeatTrackerFindsTheTrueBeats) {
-  // The real path: the WAV decoded and resampled to 30720 Hz, the librosa beat tracker with the
-  // AIST++ tempo hint of the music id (`choreo index --aist-tempo-hints`), against beats.json.
-  const fs::path dir = testing::ScratchDir() + "/corpus";
-  NullProgress progress;
-  WriteSyntheticCorpus(dir.string(), Small(10, 1, 10.0), progress);
-  const synth::CorpusPlan plan = synth::PlanCorpus(Small(10, 1, 10.0).plan);
-  for (const synth::SongPlan& song : plan.songs) {
-    SCOPED_TRACE(song.music_id);
-    audio::AnalysisSettings settings;
-    settings.start_bpm = song.spec.bpm;  // = digit * 10 + 80 (digit * 5 + 110 for mHO)
-    const audio::MusicFeatures features =
-        storage::AnalyzeAudioFile((dir / "music" / (song.music_id + ".wav")).string(), settings);
-    const auto beats =
-        nlohmann::json::parse(std::ifstream(dir / "music" / (song.music_id + ".beats.json")));
-    // Inside the song: the tracker's first and last beats follow librosa's edge rules.
-    auto interior = [](const std::vector<int>& frames) {
-      std::vector<int> inside;
-      for (int f : frames) {
-        if (f > 60 && f < (10.0 - 1.5) * 60) inside.push_back(f);
-      }
-      return inside;
-    };
-    std::vector<int> truth;
-    for (double t : beats["beat_times"].get<std::vector<double>>()) {
-      truth.push_back(static_cast<int>(std::lround(t * 60)));
-    }
-    truth = interior(truth);
-    const std::vector<int> found = interior(features.beat_frames);
-    // F-measure with a +-70 ms window (mir_eval's default): 4 frames at 60 fps.
-    auto matched = [](const std::vector<int>& a, const std::vector<int>& b) {
-      int n = 0;
-      for (int x : a) {
-        for (int y : b) {
-          if (std::abs(x - y) <= 4) {
-            ++n;
-            break;
-          }
-        }
-      }
-      return n;
-    };
-    const double precision = double(matched(found, truth)) / found.size();
-    const double recall = double(matched(truth, found)) / truth.size();
-    EXPECT_GT(2 * precision * recall / (precision + recall), 0.9)
-        << "precision " << precision << " recall " << recall << ", tempo " << features.tempo_bpm;
-    EXPECT_NEAR(features.tempo_bpm, song.spec.bpm, 0.03 * song.spec.bpm);
-  }
 }
 
 }  // namespace

@@ -1,0 +1,22 @@
+// The HTML preview of a generated dance (`--preview` on generate, batch and demo): the page of
+// storage/preview_html.h with the song, the beats the generation used, and its provenance.
+#pragma once
+
+#include <string>
+
+#include "search/generator.h"
+#include "storage/preview_html.h"
+
+namespace choreo::search {
+
+// Writes `html_path` for the dance `generation` made for `song_path` and written to
+// `motion_output` (whose provenance file, beside it, marks the segments and seams).
+storage::PreviewSummary WriteGenerationPreview(const std::string& html_path,
+                                               const std::string& song_path,
+                                               const std::string& motion_output,
+                                               const Generation& generation);
+
+// The preview path `choreo batch --preview` uses for a motion output: OUT-stem.html beside it.
+std::string PreviewPathFor(const std::string& motion_output);
+
+}  // namespace choreo::search

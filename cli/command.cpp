@@ -35,8 +35,12 @@ CommandScope::CommandScope(const CommonOptions& options) : limit_(options.thread
   }
 }
 
-void SetExitCode(int code) { g_exit_code = std::max(g_exit_code, code); }
-int ExitCode() { return g_exit_code; }
+void SetExitCode(int code) {
+  g_exit_code = std::max(g_exit_code, code);
+}
+int ExitCode() {
+  return g_exit_code;
+}
 
 bool RegisterCommand(CommandSpec spec) {
   Registry().push_back(std::move(spec));

@@ -7,11 +7,11 @@
 #include <sndfile.h>
 #include <soxr.h>
 
-#include <Eigen/Core>
 #include <flann/config.h>
+#include <tbb/version.h>
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <tbb/version.h>
 
 #include "choreo/build_info.h"
 

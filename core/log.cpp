@@ -10,9 +10,15 @@ std::atomic<Level> g_level{Level::kInfo};
 std::mutex g_mutex;
 }  // namespace
 
-void SetLevel(Level level) { g_level = level; }
-Level GetLevel() { return g_level; }
-bool Enabled(Level level) { return static_cast<int>(level) <= static_cast<int>(g_level.load()); }
+void SetLevel(Level level) {
+  g_level = level;
+}
+Level GetLevel() {
+  return g_level;
+}
+bool Enabled(Level level) {
+  return static_cast<int>(level) <= static_cast<int>(g_level.load());
+}
 
 void Write(Level level, const std::string& message) {
   if (!Enabled(level)) return;

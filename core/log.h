@@ -14,8 +14,14 @@ Level GetLevel();
 bool Enabled(Level level);
 void Write(Level level, const std::string& message);
 
-inline void Warn(const std::string& message) { Write(Level::kWarning, message); }
-inline void Info(const std::string& message) { Write(Level::kInfo, message); }
-inline void Debug(const std::string& message) { Write(Level::kDebug, message); }
+inline void Warn(const std::string& message) {
+  Write(Level::kWarning, message);
+}
+inline void Info(const std::string& message) {
+  Write(Level::kInfo, message);
+}
+inline void Debug(const std::string& message) {
+  Write(Level::kDebug, message);
+}
 
 }  // namespace choreo::log

@@ -5,7 +5,9 @@
 
 namespace choreo {
 
-int HardwareThreads() { return tbb::info::default_concurrency(); }
+int HardwareThreads() {
+  return tbb::info::default_concurrency();
+}
 
 struct ThreadLimit::Impl {
   explicit Impl(int threads)

@@ -1,9 +1,14 @@
 #!/usr/bin/env bash
-# The test command (README.md, and .ci/run through it): a warnings-as-errors release build with
-# every test, then an AddressSanitizer + UndefinedBehaviorSanitizer build with every test again.
+# The test command (README.md, and .ci/run through it): the formatting check, a warnings-as-errors
+# release build with every test, then an AddressSanitizer + UndefinedBehaviorSanitizer build with
+# every test again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
+
+echo "== clang-format (.clang-format) =="
+find core storage indexer search cli bench tests \( -name '*.cpp' -o -name '*.h' \) -print0 |
+  xargs -0 clang-format --dry-run --Werror
 
 echo "== release build (warnings are errors) =="
 cmake -S . -B build-check -DCMAKE_BUILD_TYPE=Release -DCHOREO_WERROR=ON

@@ -61,8 +61,8 @@ void WriteFileAtomically(const std::string& path, const std::string& bytes) {
   {
     std::FILE* out = std::fopen(temporary.c_str(), "wb");
     Require(out != nullptr, ErrorKind::kIo, path + ": cannot write: " + std::strerror(errno));
-    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), out) == bytes.size() &&
-                    std::fflush(out) == 0;
+    const bool ok =
+        std::fwrite(bytes.data(), 1, bytes.size(), out) == bytes.size() && std::fflush(out) == 0;
     const bool closed = std::fclose(out) == 0;
     if (!ok || !closed) {
       std::remove(temporary.c_str());

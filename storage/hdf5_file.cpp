@@ -47,15 +47,24 @@ class Handle {
 
 template <typename T>
 hid_t NativeType() {
-  if constexpr (std::is_same_v<T, float>) return H5T_NATIVE_FLOAT;
-  else if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
-  else if constexpr (std::is_same_v<T, std::int32_t>) return H5T_NATIVE_INT32;
-  else if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
-  else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_NATIVE_UINT8;
-  else if constexpr (std::is_same_v<T, std::uint16_t>) return H5T_NATIVE_UINT16;
-  else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_NATIVE_UINT32;
-  else if constexpr (std::is_same_v<T, std::uint64_t>) return H5T_NATIVE_UINT64;
-  else static_assert(sizeof(T) == 0, "unsupported HDF5 element type");
+  if constexpr (std::is_same_v<T, float>)
+    return H5T_NATIVE_FLOAT;
+  else if constexpr (std::is_same_v<T, double>)
+    return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, std::int32_t>)
+    return H5T_NATIVE_INT32;
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    return H5T_NATIVE_INT64;
+  else if constexpr (std::is_same_v<T, std::uint8_t>)
+    return H5T_NATIVE_UINT8;
+  else if constexpr (std::is_same_v<T, std::uint16_t>)
+    return H5T_NATIVE_UINT16;
+  else if constexpr (std::is_same_v<T, std::uint32_t>)
+    return H5T_NATIVE_UINT32;
+  else if constexpr (std::is_same_v<T, std::uint64_t>)
+    return H5T_NATIVE_UINT64;
+  else
+    static_assert(sizeof(T) == 0, "unsupported HDF5 element type");
 }
 
 // Object creation properties that keep files deterministic: no modification times.
@@ -77,8 +86,8 @@ Handle VariableLengthStringType() {
 }
 
 // Reads a string (fixed or variable length) from an attribute or dataset of one element or many.
-std::vector<std::string> ReadStringData(hid_t object, hid_t stored_type, hid_t space, bool is_attribute,
-                                        const std::string& where) {
+std::vector<std::string> ReadStringData(hid_t object, hid_t stored_type, hid_t space,
+                                        bool is_attribute, const std::string& where) {
   Require(H5Tget_class(stored_type) == H5T_STRING, ErrorKind::kFormat, where + " is not a string");
   const hssize_t count = H5Sget_simple_extent_npoints(space);
   std::vector<std::string> out;
@@ -86,9 +95,9 @@ std::vector<std::string> ReadStringData(hid_t object, hid_t stored_type, hid_t s
   if (H5Tis_variable_str(stored_type) > 0) {
     Handle mem_type = VariableLengthStringType();
     std::vector<char*> raw(static_cast<std::size_t>(count), nullptr);
-    const herr_t status = is_attribute ? H5Aread(object, mem_type.get(), raw.data())
-                                       : H5Dread(object, mem_type.get(), H5S_ALL, H5S_ALL,
-                                                 H5P_DEFAULT, raw.data());
+    const herr_t status =
+        is_attribute ? H5Aread(object, mem_type.get(), raw.data())
+                     : H5Dread(object, mem_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data());
     Require(status >= 0, ErrorKind::kFormat, where + ": cannot read strings");
     for (char* s : raw) out.emplace_back(s ? s : "");
     H5Dvlen_reclaim(mem_type.get(), space, H5P_DEFAULT, raw.data());
@@ -97,9 +106,9 @@ std::vector<std::string> ReadStringData(hid_t object, hid_t stored_type, hid_t s
     Handle mem_type(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem_type.get(), size);
     std::vector<char> raw(size * static_cast<std::size_t>(count));
-    const herr_t status = is_attribute ? H5Aread(object, mem_type.get(), raw.data())
-                                       : H5Dread(object, mem_type.get(), H5S_ALL, H5S_ALL,
-                                                 H5P_DEFAULT, raw.data());
+    const herr_t status =
+        is_attribute ? H5Aread(object, mem_type.get(), raw.data())
+                     : H5Dread(object, mem_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data());
     Require(status >= 0, ErrorKind::kFormat, where + ": cannot read strings");
     for (hssize_t i = 0; i < count; ++i) {
       const char* begin = raw.data() + i * size;
@@ -169,7 +178,9 @@ void H5File::Close() {
   Require(flushed >= 0 && closed >= 0, ErrorKind::kIo, path_ + ": cannot write HDF5 file");
 }
 
-std::string H5File::Where(const std::string& object) const { return path_ + ": " + object; }
+std::string H5File::Where(const std::string& object) const {
+  return path_ + ": " + object;
+}
 
 bool H5File::Exists(const std::string& object) const {
   std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
@@ -194,8 +205,8 @@ std::vector<std::string> H5File::Children(const std::string& group) const {
   Require(H5Gget_info(g.get(), &info) >= 0, ErrorKind::kFormat, Where(group) + ": unreadable");
   std::vector<std::string> names;
   for (hsize_t i = 0; i < info.nlinks; ++i) {
-    const ssize_t length = H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0,
-                                              H5P_DEFAULT);
+    const ssize_t length =
+        H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
     Require(length >= 0, ErrorKind::kFormat, Where(group) + ": unreadable member name");
     std::string name(static_cast<std::size_t>(length), '\0');
     H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size() + 1,
@@ -229,7 +240,8 @@ void H5File::Write(const std::string& name, const T* data, const Dims& dims,
     std::vector<hsize_t> chunk = h5dims;
     std::uint64_t row_elements = count / std::max<std::uint64_t>(dims[0], 1);
     std::uint64_t rows = options.chunk_rows;
-    if (rows == 0) rows = std::max<std::uint64_t>(1, (1u << 16) / std::max<std::uint64_t>(row_elements, 1));
+    if (rows == 0)
+      rows = std::max<std::uint64_t>(1, (1u << 16) / std::max<std::uint64_t>(row_elements, 1));
     chunk[0] = std::min<hsize_t>(std::max<hsize_t>(rows, 1), std::max<hsize_t>(h5dims[0], 1));
     H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
     H5Pset_shuffle(dcpl.get());
@@ -256,9 +268,9 @@ void H5File::WriteStrings(const std::string& name, const std::vector<std::string
   Handle dcpl = DeterministicObjectProperties(H5P_DATASET_CREATE);
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.get(), 1);
-  Handle dataset(H5Dcreate2(id_, name.c_str(), type.get(), space.get(), lcpl.get(), dcpl.get(),
-                            H5P_DEFAULT),
-                 H5Dclose);
+  Handle dataset(
+      H5Dcreate2(id_, name.c_str(), type.get(), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
+      H5Dclose);
   Require(dataset.valid(), ErrorKind::kIo, Where(name) + ": cannot create dataset");
   std::vector<const char*> raw;
   raw.reserve(values.size());
@@ -346,7 +358,8 @@ namespace {
 
 template <typename T>
 void WriteScalarAttribute(hid_t file, const std::string& object, const std::string& name,
-                          hid_t file_type, hid_t mem_type, const T* value, const std::string& where) {
+                          hid_t file_type, hid_t mem_type, const T* value,
+                          const std::string& where) {
   if (H5Aexists_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT) > 0) {
     H5Adelete_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT);
   }
@@ -382,7 +395,8 @@ void H5File::SetAttribute(const std::string& object, const std::string& name,
   WriteScalarAttribute(id_, object, name, type.get(), type.get(), &raw, Where(object));
 }
 
-std::vector<double> H5File::AttributeDoubles(const std::string& object, const std::string& name) const {
+std::vector<double> H5File::AttributeDoubles(const std::string& object,
+                                             const std::string& name) const {
   std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
   Require(HasAttribute(object, name), ErrorKind::kFormat, Where(object) + ": no attribute " + name);
   Handle attribute(H5Aopen_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
@@ -441,8 +455,9 @@ std::vector<std::string> H5File::AttributeStrings(const std::string& object,
                         Where(object) + " attribute " + name);
 }
 
-#define CHOREO_H5_INSTANTIATE(T)                                                              \
-  template void H5File::Write<T>(const std::string&, const T*, const Dims&, const DatasetOptions&); \
+#define CHOREO_H5_INSTANTIATE(T)                                            \
+  template void H5File::Write<T>(const std::string&, const T*, const Dims&, \
+                                 const DatasetOptions&);                    \
   template std::vector<T> H5File::Read<T>(const std::string&, Dims*) const;
 CHOREO_H5_INSTANTIATE(float)
 CHOREO_H5_INSTANTIATE(double)

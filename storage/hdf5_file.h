@@ -15,7 +15,7 @@ namespace choreo::storage {
 using Dims = std::vector<std::uint64_t>;
 
 struct DatasetOptions {
-  int gzip_level = 0;     // 0 = no compression; 1..9 = deflate with the shuffle filter
+  int gzip_level = 0;            // 0 = no compression; 1..9 = deflate with the shuffle filter
   std::uint64_t chunk_rows = 0;  // rows (first dimension) per chunk; 0 = choose automatically
 };
 
@@ -79,7 +79,8 @@ class H5File {
   std::int64_t AttributeInt(const std::string& object, const std::string& name) const;
   std::string AttributeString(const std::string& object, const std::string& name) const;
   // A string attribute of any length (e.g. h5py's array of str) as strings.
-  std::vector<std::string> AttributeStrings(const std::string& object, const std::string& name) const;
+  std::vector<std::string> AttributeStrings(const std::string& object,
+                                            const std::string& name) const;
   // A numeric attribute of any length (e.g. an array attribute) as doubles.
   std::vector<double> AttributeDoubles(const std::string& object, const std::string& name) const;
 

@@ -153,7 +153,8 @@ std::string TranscodeToVorbis(const std::string& path) {
     if (got <= 0) break;
     const bool finite = std::all_of(chunk.begin(), chunk.begin() + got * in_info.channels,
                                     [](float v) { return std::isfinite(v); });
-    Require(finite, ErrorKind::kInvalidInput, path + ": the audio contains NaN or infinite samples");
+    Require(finite, ErrorKind::kInvalidInput,
+            path + ": the audio contains NaN or infinite samples");
     Require(sf_writef_float(out.get(), chunk.data(), got) == got, ErrorKind::kInternal,
             path + ": the Ogg Vorbis encoder refused samples (" + sf_strerror(out.get()) + ")");
   }

@@ -131,8 +131,8 @@ void SetupDemo(CLI::App* command) {
     context.workdir = options->workdir;
     context.corpus = context.workdir / "corpus";
     context.database = context.workdir / "db";
-    context.preview = options->preview.empty() ? context.workdir / "preview.html"
-                                               : fs::path(options->preview);
+    context.preview =
+        options->preview.empty() ? context.workdir / "preview.html" : fs::path(options->preview);
     context.progress = &bar;
     if (!options->song.empty()) {
       Require(fs::is_regular_file(options->song), ErrorKind::kNotFound,

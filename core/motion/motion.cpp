@@ -32,10 +32,10 @@ void Motion::Validate(const std::string& what, double unit_tolerance) const {
                                                   " is NaN or infinite");
       }
       if (!(std::abs(q.norm() - 1.0) <= unit_tolerance)) {
-        throw Error(ErrorKind::kInvalidInput,
-                    what + ": rotation of joint " + std::to_string(j) + " at frame " +
-                        std::to_string(f) + " is not a unit quaternion (norm " +
-                        std::to_string(q.norm()) + ")");
+        throw Error(ErrorKind::kInvalidInput, what + ": rotation of joint " + std::to_string(j) +
+                                                  " at frame " + std::to_string(f) +
+                                                  " is not a unit quaternion (norm " +
+                                                  std::to_string(q.norm()) + ")");
       }
     }
   }

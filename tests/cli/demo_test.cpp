@@ -26,10 +26,11 @@ TEST(CliDemo, RunsThePipelineToADanceAndItsPreview) {
     EXPECT_NE(r.out.find((work / name).string()), std::string::npos) << name << "\n" << r.out;
   }
   EXPECT_TRUE(fs::is_regular_file(work / "db" / "manifest.json"));
-  // The dance is as long as the song: the BVH's frame count matches the song at 60 fps.
+  // The dance is as long as the song: the demo's songs last 12 s, 720 frames at 60 fps.
   const auto info = RunChoreo({"info", (work / "dance.bvh").string()});
   ASSERT_EQ(info.exit_code, 0) << info.err;
-  EXPECT_NE(info.out.find("60"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("frames        720\n"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("60 fps"), std::string::npos) << info.out;
 }
 
 TEST(CliDemo, MissingSongIsAnErrorNamingIt) {

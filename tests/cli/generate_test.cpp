@@ -5,6 +5,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -75,6 +76,31 @@ TEST(GenerateCommand, WritesTheDanceAndItsProvenance) {
       "/dance.pkl', 'rb')); print(d['smpl_poses'].shape[0], d['smpl_trans'].shape[1])\"");
   ASSERT_EQ(py.exit_code, 0) << py.err;
   EXPECT_EQ(py.out, std::to_string(p["frames"].get<int>()) + " 3\n");
+}
+
+// The page embeds the song, the motion and the provenance's segments: its size grows with them,
+// and it names the song and the source tracks.
+TEST(GenerateCommand, PreviewPageHoldsTheSongAndTheSegments) {
+  const CliDatabase& d = Shared();
+  const std::string dir = testing::ScratchDir();
+  auto r = RunChoreo({"generate", d.db, d.test_songs[0], "-o", dir + "/dance.bvh", "--preview",
+                      dir + "/page.html"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find(dir + "/page.html"), std::string::npos) << r.out;
+  const std::string page = storage::ReadFile(dir + "/page.html");
+  EXPECT_NE(page.find("<html"), std::string::npos);
+  EXPECT_NE(page.find(fs::path(d.test_songs[0]).filename().string()), std::string::npos);
+  EXPECT_NE(page.find("audio/ogg"), std::string::npos);  // the WAV, transcoded and embedded
+  const json p = json::parse(storage::ReadFile(dir + "/dance.provenance.json"));
+  EXPECT_NE(page.find(p["segments"][0]["track"].get<std::string>()), std::string::npos);
+  EXPECT_EQ(page.find("http://"), std::string::npos);  // nothing fetched at view time
+  EXPECT_EQ(page.find("https://"), std::string::npos);
+  // A preview that is not .html is a usage error before any work.
+  r = RunChoreo(
+      {"generate", d.db, d.test_songs[0], "-o", dir + "/b.bvh", "--preview", dir + "/page.png"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("page.png"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/b.bvh"));
 }
 
 TEST(GenerateCommand, SameBytesAtAnyThreadCount) {
@@ -170,6 +196,51 @@ TEST(BatchCommand, OneBadSongDoesNotStopTheRestAndARerunSkipsFinishedSongs) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   summary = json::parse(storage::ReadFile(dir + "/out/batch-summary.json"));
   EXPECT_EQ(summary["generated"], good);
+  // --preview: a rerun makes the missing pages (and nothing else); each is beside its dance.
+  r = RunChoreo({"batch", d.db, dir + "/songs", "-o", dir + "/out", "--format", "pkl", "--lambda",
+                 "2", "--preview", "-q"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  summary = json::parse(storage::ReadFile(dir + "/out/batch-summary.json"));
+  EXPECT_EQ(summary["generated"], good);
+  for (const json& s : summary["songs"]) {
+    const fs::path page = fs::path(s["output"].get<std::string>()).replace_extension(".html");
+    EXPECT_TRUE(fs::is_regular_file(page)) << page;
+  }
+  r = RunChoreo({"batch", d.db, dir + "/songs", "-o", dir + "/out", "--format", "pkl", "--lambda",
+                 "2", "--preview", "-q"});
+  summary = json::parse(storage::ReadFile(dir + "/out/batch-summary.json"));
+  EXPECT_EQ(summary["skipped"], good);
+}
+
+// The pipeline's last step: `choreo eval` on dances `choreo batch` generated, against the
+// database's own dances, with the songs for BeatAlign and the provenance for the seams.
+TEST(BatchCommand, GeneratedDancesEvaluateWithEveryMetric) {
+  const CliDatabase& d = Shared();
+  const std::string dir = testing::ScratchDir();
+  ASSERT_GE(d.test_songs.size(), 2u);
+  std::vector<std::string> args = {"batch", d.db};
+  args.insert(args.end(), d.test_songs.begin(), d.test_songs.end());
+  for (const char* a : {"-o", "", "--format", "pkl", "-q"}) args.push_back(a);
+  args[args.size() - 4] = dir + "/out";
+  auto r = RunChoreo(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string music = (fs::path(d.corpus) / "music").string();
+  r = RunChoreo({"eval", "--pred", dir + "/out", "--gt", d.db, "--music", music, "--crop", "0",
+                 "--json", dir + "/eval.json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  for (const char* word : {"FID_k", "FID_g", "Dist_k", "Dist_g", "BeatAlign", "PFC", "seams"}) {
+    EXPECT_NE(r.out.find(word), std::string::npos) << word << " missing from\n" << r.out;
+  }
+  const json j = json::parse(storage::ReadFile(dir + "/eval.json"));
+  for (const char* key :
+       {"fid_k", "fid_g", "dist_k", "dist_g", "dist_k_gt", "dist_g_gt", "beat_align", "pfc"}) {
+    ASSERT_TRUE(j[key].is_number()) << key << " = " << j[key];
+    EXPECT_TRUE(std::isfinite(j[key].get<double>())) << key;
+  }
+  EXPECT_EQ(j["pred"]["count"], static_cast<int>(d.test_songs.size()));
+  EXPECT_EQ(j["pred"]["beat_align_count"], static_cast<int>(d.test_songs.size()));
+  EXPECT_GT(j["beat_align"].get<double>(), 0.0);
+  EXPECT_FALSE(j["seams"].is_null());
 }
 
 TEST(BatchCommand, MissingInputsAndBadFormatsAreUsageOrNotFound) {

@@ -21,8 +21,7 @@ void WriteSample(const std::string& path) {
   H5File file = H5File::Create(path);
   file.Write<float>("/a/floats", std::vector<float>{1.5f, -2.0f, 3.25f, 4.0f, 5.0f, 6.0f}, {2, 3});
   file.Write<std::int64_t>("/b/ints", std::vector<std::int64_t>{7, 8, 9});
-  file.Write<double>("/compressed", std::vector<double>(1000, 0.5), {1000},
-                     DatasetOptions{4, 0});
+  file.Write<double>("/compressed", std::vector<double>(1000, 0.5), {1000}, DatasetOptions{4, 0});
   file.WriteStrings("/names", {"gBR_sBM_cAll_d04_mBR2_ch08", "", "ümlaut"});
   file.SetAttribute("/", "fps", 60.0);
   file.SetAttribute("/", "count", std::int64_t{42});

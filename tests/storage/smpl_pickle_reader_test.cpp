@@ -233,7 +233,9 @@ TEST(SmplPickleReader, ManyObjectsAndDeepMarksAreBounded) {
   EXPECT_NE(MessageOf(proto + std::string(1 << 18, '(') + ".").find("open MARKs"),
             std::string::npos);
   // A list appended to again and again with one memoised object: no new objects, but bounded.
-  std::string appends = proto + "]\x94N\x94" "0";  // the list, None memoised and popped
+  std::string appends = proto +
+                        "]\x94N\x94"
+                        "0";  // the list, None memoised and popped
   for (int i = 0; i < (1 << 20) + 8; ++i)
     appends += std::string(
         "h\x01"

@@ -11,7 +11,9 @@
 namespace choreo::testing {
 namespace fs = std::filesystem;
 
-std::string SourceDir() { return CHOREO_SOURCE_DIR; }
+std::string SourceDir() {
+  return CHOREO_SOURCE_DIR;
+}
 
 std::string SharedDir() {
   if (const char* env = std::getenv("CHOREO_SHARED"); env && *env) {
@@ -33,15 +35,19 @@ std::string ScratchDir() {
   return dir.string();
 }
 
-std::string ChoreoBinary() { return CHOREO_BINARY_PATH; }
+std::string ChoreoBinary() {
+  return CHOREO_BINARY_PATH;
+}
 
 namespace {
 
 std::string Quote(const std::string& arg) {
   std::string quoted = "'";
   for (char c : arg) {
-    if (c == '\'') quoted += "'\\''";
-    else quoted += c;
+    if (c == '\'')
+      quoted += "'\\''";
+    else
+      quoted += c;
   }
   return quoted + "'";
 }

@@ -32,8 +32,8 @@ RunResult RunPython(const std::string& script, const std::vector<std::string>& a
 }  // namespace choreo::testing
 
 // Skips the current test, saying why, when ../shared is not available.
-#define CHOREO_REQUIRE_SHARED()                                                        \
-  do {                                                                                 \
-    if (::choreo::testing::SharedDir().empty())                                        \
+#define CHOREO_REQUIRE_SHARED()                                                       \
+  do {                                                                                \
+    if (::choreo::testing::SharedDir().empty())                                       \
       GTEST_SKIP() << "../shared not found (set CHOREO_SHARED to the shared folder)"; \
   } while (0)

@@ -14,6 +14,12 @@ if(CHOREO_SANITIZE)
   target_compile_options(choreo_options INTERFACE -fsanitize=address,undefined
                                                   -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(choreo_options INTERFACE -fsanitize=address,undefined)
+  # GCC's flow analysis sees through ASan's instrumentation badly and reports uninitialised values
+  # in the standard library (<regex>, std::function) that the release build, where the warning
+  # stays an error, does not.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(choreo_options INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # choreo_library(<name> <folder>): one static library per top-level folder, from every .cpp in it.

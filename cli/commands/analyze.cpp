@@ -1,5 +1,5 @@
-// choreo analyze AUDIO [-o OUT.h5] [--fps 60|30] [--start-bpm X] [--json]: librosa-compatible
-// music features and beats of one audio file (docs/audio.md).
+// choreo analyze AUDIO [-o OUT.h5] [--fps 60|30] [--start-bpm X] [--bpm X] [--json]:
+// librosa-compatible music features and beats of one audio file (docs/audio.md).
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -19,6 +19,7 @@ struct AnalyzeOptions {
   std::string output;
   double fps = 60.0;
   double start_bpm = 120.0;
+  double bpm = 0.0;
   bool json = false;
 };
 
@@ -26,9 +27,11 @@ void RunAnalyze(const AnalyzeOptions& options) {
   Require(options.fps == 60.0 || options.fps == 30.0, ErrorKind::kUsage,
           "--fps must be 60 or 30, got " + std::to_string(options.fps));
   Require(options.start_bpm > 0, ErrorKind::kUsage, "--start-bpm must be positive");
+  Require(options.bpm >= 0, ErrorKind::kUsage, "--bpm must be positive");
   audio::AnalysisSettings settings;
   settings.fps = options.fps;
   settings.start_bpm = options.start_bpm;
+  settings.fixed_bpm = options.bpm;
   settings.source_name = options.input;
   const storage::DecodedAudio decoded =
       storage::LoadAudio(options.input, audio::AnalysisSampleRate(options.fps));
@@ -82,6 +85,9 @@ void SetupAnalyze(CLI::App* command) {
   command
       ->add_option("--start-bpm", options->start_bpm, "Centre of the tempo prior for beat tracking")
       ->capture_default_str();
+  command->add_option("--bpm", options->bpm,
+                      "Known tempo: track beats at this BPM instead of estimating it (librosa "
+                      "beat_track's bpm); `beats` and `tempo` stay the estimates");
   command->add_flag("--json", options->json, "Print tempo and beat times as JSON");
   command->callback([options, common] {
     CommandScope scope(*common);

@@ -51,6 +51,9 @@ void ValidateInput(const float* samples, std::size_t count, const AnalysisSettin
           "analysis fps must be positive, got " + std::to_string(settings.fps));
   Require(settings.start_bpm > 0 && std::isfinite(settings.start_bpm), ErrorKind::kInvalidInput,
           "start BPM must be positive, got " + std::to_string(settings.start_bpm));
+  Require(
+      settings.fixed_bpm >= 0 && std::isfinite(settings.fixed_bpm), ErrorKind::kInvalidInput,
+      "a fixed BPM must be positive (or 0 to estimate), got " + std::to_string(settings.fixed_bpm));
   Require(count > 0 && samples != nullptr, ErrorKind::kInvalidInput, "audio has no samples");
   for (std::size_t i = 0; i < count; ++i) {
     if (!std::isfinite(samples[i])) {
@@ -108,6 +111,7 @@ AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSe
   result.beats = std::move(beats.frames);
   result.beats_tempo_bpm = beats.tempo_bpm;
   beat_settings.tempo.start_bpm = settings.start_bpm;
+  beat_settings.fixed_bpm = settings.fixed_bpm;
   BeatTrackResult beats_default = BeatTrack(env, frames, sr, kHopLength, beat_settings, &tempogram);
   result.beats_default = std::move(beats_default.frames);
   result.beats_default_tempo_bpm = beats_default.tempo_bpm;

@@ -14,7 +14,10 @@ namespace choreo::audio {
 struct AnalysisSettings {
   double fps = 60.0;         // 60 (30720 Hz) or 30 (15360 Hz); hop is always 512 samples
   double start_bpm = 120.0;  // the tempo prior's centre for beat tracking (librosa's default)
-  std::string source_name;   // names the input in warnings (e.g. the file); may be empty
+  // > 0: track beats at this known tempo (librosa beat_track's `bpm`) instead of estimating it;
+  // `beats_default` and the features' beats then use it. 0: estimate (the default).
+  double fixed_bpm = 0.0;
+  std::string source_name;  // names the input in warnings (e.g. the file); may be empty
 };
 
 // Sample rate analysis runs at: fps * 512.

@@ -187,7 +187,9 @@ BeatTrackResult BeatTrack(const float* env, int frames, double sample_rate, int 
   for (int i = 0; i < frames && !any; ++i) any = env[i] != 0.0f;
   if (!any) return result;
   double bpm = 0.0;
-  if (mean_tempogram != nullptr) {
+  if (settings.fixed_bpm > 0.0) {
+    bpm = settings.fixed_bpm;
+  } else if (mean_tempogram != nullptr) {
     bpm = TempoFromTempogram(*mean_tempogram, sample_rate, hop, settings.tempo);
   } else {
     bpm = EstimateTempo(env, frames, sample_rate, hop, settings.tempo);

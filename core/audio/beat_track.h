@@ -15,6 +15,8 @@ struct BeatTrackSettings {
   TempoSettings tempo;       // tempo.start_bpm is the prior's centre (librosa start_bpm)
   double tightness = 100.0;  // > 0
   bool trim = true;
+  // > 0: the tempo is known (librosa beat_track's `bpm`); no tempo estimation, no prior.
+  double fixed_bpm = 0.0;
 };
 
 struct BeatTrackResult {

@@ -293,6 +293,19 @@ TEST(AudioFile, ClickTrackBeatsLandOnTheClicksAndMadmomOnItsAnnotations) {
         nearest = std::min(nearest, std::abs(b - std::round(t * ref.fps)));
       EXPECT_LE(nearest, 2.0) << "annotation " << t << " s, " << ref_name;
     }
+    // Given the tempo (librosa's `bpm` argument, `choreo analyze --bpm`), every annotation gets a
+    // beat within 2 frames.
+    settings.fixed_bpm =
+        60.0 * (annotations.size() - 1) / (annotations.back() - annotations.front());
+    const audio::MusicFeatures known = AnalyzeAudioFile(music + "madmom_sample.wav", settings);
+    EXPECT_DOUBLE_EQ(known.tempo_bpm, settings.fixed_bpm);
+    for (double t : annotations) {
+      double nearest = 1e9;
+      for (int b : known.beat_frames)
+        nearest = std::min(nearest, std::abs(b - std::round(t * ref.fps)));
+      EXPECT_LE(nearest, 2.0) << "annotation " << t << " s at " << settings.fixed_bpm << " BPM, "
+                              << ref_name;
+    }
   }
 }
 

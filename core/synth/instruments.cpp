@@ -122,14 +122,21 @@ void AddKick(AudioBuffer& out, double start_s, double velocity, const DrumKit& k
   const double click_step = std::exp(-1.0 / (0.002 * sr));
   double amp = kit.kick_gain * velocity, sweep = 1.0, click = 0.25 * kit.kick_gain * velocity;
   const std::size_t kClickSamples = static_cast<std::size_t>(0.02 * sr);  // 10 time constants
+  // The beater: high-passed noise that marks the onset across the spectrum, as the low body
+  // alone barely shows in a mel onset envelope beside a snare's.
+  constexpr double kBeaterDecay = 0.008;
+  const double beater_step = std::exp(-1.0 / (kBeaterDecay * sr));
+  const std::size_t beater_samples = static_cast<std::size_t>(8 * kBeaterDecay * sr);
+  HighPassNoise beater_noise(1000.0, sr);
+  double beater = kit.kick_click * velocity;
   double phase = 0.0;
   for (std::size_t i = span.first; i < span.last; ++i) {
     const double f = kit.kick_end_hz + (kit.kick_start_hz - kit.kick_end_hz) * sweep;
-    const double v =
-        amp * Sine(phase) + (i - span.first < kClickSamples ? click * noise.Next() : 0.0);
+    double v = amp * Sine(phase) + (i - span.first < kClickSamples ? click * noise.Next() : 0.0);
+    if (beater > 0.0 && i - span.first < beater_samples) v += beater * beater_noise.Next(noise);
     out.samples[i] += static_cast<float>(v);
     phase = Wrap(phase + f / sr);
-    amp *= amp_step, sweep *= sweep_step, click *= click_step;
+    amp *= amp_step, sweep *= sweep_step, click *= click_step, beater *= beater_step;
   }
 }
 

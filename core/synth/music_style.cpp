@@ -91,6 +91,7 @@ MusicStyle MiddleHipHop() {
   s.drums.snare = "....X.......X...";
   s.drums.closed_hat = "x.x.x.x.x.x.x.x.";
   s.kit.kick_start_hz = 110, s.kit.kick_end_hz = 48, s.kit.kick_decay_s = 0.3;
+  s.kit.kick_click = 0.5;
   s.kit.snare_tone_hz = 180, s.kit.snare_decay_s = 0.22, s.kit.snare_noise = 0.9;
   s.kit.hat_cutoff_hz = 6000, s.kit.hat_decay_s = 0.05;
   s.bass_line = "R-----R-5-------";
@@ -108,11 +109,12 @@ MusicStyle LaHipHop() {
   MusicStyle s;
   s.genre = "gLH", s.code = "LH", s.name = "LA hip-hop", s.music = "west-coast";
   s.swing = 0.08;
-  s.drums.kick = "X.....X...X.....";
+  s.drums.kick = "X.....X.X.......";
   s.drums.snare = "....X.......X...";
   s.drums.clap = "....x.......x...";
   s.drums.closed_hat = "xxx.xxx.xxx.xxx.";
   s.kit.kick_start_hz = 90, s.kit.kick_end_hz = 40, s.kit.kick_decay_s = 0.5;
+  s.kit.kick_click = 0.5;
   s.kit.snare_tone_hz = 200, s.kit.snare_decay_s = 0.15, s.kit.clap_gain = 0.4;
   s.kit.hat_cutoff_hz = 8000, s.kit.hat_decay_s = 0.03, s.kit.hat_gain = 0.18;
   s.bass_line = "R-----5-R---3-5-";
@@ -138,6 +140,7 @@ MusicStyle House() {
   s.drums.open_hat = "..x...x...x...x.";
   s.kit.kick_start_hz = 130, s.kit.kick_end_hz = 50, s.kit.kick_decay_s = 0.28,
   s.kit.kick_gain = 1.0;
+  s.kit.kick_click = 0.5;
   s.kit.snare_gain = 0.0, s.kit.clap_gain = 0.55;
   s.kit.hat_cutoff_hz = 9500, s.kit.hat_decay_s = 0.03, s.kit.open_hat_decay_s = 0.18;
   s.bass_line = "..R...R...R...r.";

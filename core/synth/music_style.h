@@ -41,6 +41,7 @@ struct Timbre {
 // The drum sounds of a style.
 struct DrumKit {
   double kick_start_hz = 150.0, kick_end_hz = 50.0, kick_decay_s = 0.25, kick_gain = 0.9;
+  double kick_click = 0.0;  // the beater's click (high-passed), so beats without a snare show
   double snare_tone_hz = 190.0, snare_decay_s = 0.16, snare_noise = 0.7, snare_gain = 0.6;
   double clap_gain = 0.0;
   double hat_cutoff_hz = 7000.0, hat_decay_s = 0.04, open_hat_decay_s = 0.25, hat_gain = 0.25;

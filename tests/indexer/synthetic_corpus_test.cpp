@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <sndfile.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -14,6 +16,7 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
+#include "storage/audio_file.h"
 #include "storage/file_util.h"
 #include "tests/support/test_support.h"
 
@@ -256,6 +259,68 @@ TEST(SyntheticCorpus, UnwritableFolderIsAnIoErrorAndWritesNothing) {
     EXPECT_EQ(e.kind(), ErrorKind::kUsage);
   }
   EXPECT_FALSE(fs::exists(root / "never"));
+}
+
+// Beat F-measure of `found` against `truth` (frames at 60 fps), both limited to the inside of a
+// song of `seconds`, where librosa's edge rules (the first beat after a lead-in, the trimmed
+// last beats) do not apply. The window is +-70 ms (mir_eval's default): 4 frames.
+double BeatFMeasure(const std::vector<int>& found_all, const std::vector<double>& truth_seconds,
+                    double seconds) {
+  auto interior = [seconds](const std::vector<int>& frames) {
+    std::vector<int> inside;
+    for (int f : frames) {
+      if (f > 60 && f < (seconds - 1.5) * 60) inside.push_back(f);
+    }
+    return inside;
+  };
+  std::vector<int> truth;
+  for (double t : truth_seconds) truth.push_back(static_cast<int>(std::lround(t * 60)));
+  truth = interior(truth);
+  const std::vector<int> found = interior(found_all);
+  auto matched = [](const std::vector<int>& a, const std::vector<int>& b) {
+    int n = 0;
+    for (int x : a) {
+      n += std::any_of(b.begin(), b.end(), [x](int y) { return std::abs(x - y) <= 4; });
+    }
+    return n;
+  };
+  if (found.empty() || truth.empty()) return 0.0;
+  const double precision = double(matched(found, truth)) / found.size();
+  const double recall = double(matched(truth, found)) / truth.size();
+  return precision + recall > 0 ? 2 * precision * recall / (precision + recall) : 0.0;
+}
+
+TEST(SyntheticCorpus, ChoreosBeatTrackerFindsTheTrueBeats) {
+  // The real path: the WAV decoded and resampled to 30720 Hz and choreo's librosa beat tracker,
+  // against beats.json; with the AIST++ tempo hint of the music id (`choreo index
+  // --aist-tempo-hints`) and with librosa's default prior (120 BPM), which is what `choreo
+  // generate` uses for a user's song. One song of each style, at tempos 80-170 BPM.
+  constexpr double kSeconds = 10.0;
+  const fs::path dir = testing::ScratchDir() + "/corpus";
+  NullProgress progress;
+  SyntheticCorpusSettings settings = Small(10, 1, kSeconds);
+  settings.plan.songs = 30;
+  settings.plan.dances_per_song = 1;
+  const synth::CorpusPlan plan = synth::PlanCorpus(settings.plan);
+  WriteSyntheticCorpus(dir.string(), settings, progress);
+  for (const synth::SongPlan& song : plan.songs) {
+    SCOPED_TRACE(song.music_id + " at " + std::to_string(song.spec.bpm) + " BPM");
+    const auto beats =
+        nlohmann::json::parse(std::ifstream(dir / "music" / (song.music_id + ".beats.json")));
+    const auto truth = beats["beat_times"].get<std::vector<double>>();
+    const std::string wav = (dir / "music" / (song.music_id + ".wav")).string();
+    for (const bool hinted : {true, false}) {
+      audio::AnalysisSettings analysis;
+      if (hinted) analysis.start_bpm = song.spec.bpm;  // digit * 10 + 80 (digit * 5 + 110 mHO)
+      const audio::MusicFeatures features = storage::AnalyzeAudioFile(wav, analysis);
+      const double f = BeatFMeasure(features.beat_frames, truth, kSeconds);
+      std::printf("PROBE %s bpm %.0f hinted %d F %.3f tempo %.1f\n", song.music_id.c_str(),
+                  song.spec.bpm, hinted, f, features.tempo_bpm);
+      EXPECT_GE(f, 0.9) << (hinted ? "hinted" : "unhinted") << ", tempo " << features.tempo_bpm;
+      EXPECT_NEAR(features.tempo_bpm, song.spec.bpm, 0.03 * song.spec.bpm)
+          << (hinted ? "hinted" : "unhinted");
+    }
+  }
 }
 
 }  // namespace

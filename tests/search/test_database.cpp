@@ -4,11 +4,14 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "core/progress.h"
+#include "core/synth/dance_synthesizer.h"
+#include "core/synth/music_synthesizer.h"
 #include "indexer/index_builder.h"
 #include "indexer/synthetic_corpus.h"
 #include "tests/support/test_support.h"
@@ -18,6 +21,35 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kVersion = "search-testdb-v1";
+
+// FNV-1a over bytes.
+void Hash(std::uint64_t* h, const void* data, std::size_t size) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < size; ++i) *h = (*h ^ bytes[i]) * 1099511628211ull;
+}
+
+// The cache's name: the version and a fingerprint of what the synthesizers make now (two
+// seconds of music and dance of every style, and the database schema), so a change to the
+// music, the dances or the schema builds a fresh database instead of reusing a stale one.
+std::string CacheName() {
+  std::uint64_t h = 14695981039346656037ull;
+  const int schema = storage::kDatabaseSchemaVersion;
+  Hash(&h, &schema, sizeof schema);
+  for (int style = 0; style < static_cast<int>(synth::MusicStyles().size()); ++style) {
+    synth::SongSpec song;
+    song.style = style, song.bpm = 100.0, song.seconds = 2.0, song.seed = 7;
+    const synth::Song music = synth::SynthesizeSong(song);
+    Hash(&h, music.samples.data(), music.samples.size() * sizeof(float));
+    synth::DanceSpec dance;
+    dance.style = style, dance.beat_times = music.beat_times, dance.seconds = 2.0, dance.seed = 7;
+    const motion::Motion m = synth::SynthesizeDance(dance).motion;
+    for (const Eigen::Vector3d& p : m.root_positions) Hash(&h, p.data(), 3 * sizeof(double));
+    for (const Eigen::Quaterniond& q : m.local_rotations) Hash(&h, q.coeffs().data(), 4 * sizeof(double));
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return std::string(kVersion) + "-" + hex;
+}
 
 // An exclusive lock on a file for the life of the object.
 class FileLock {
@@ -38,7 +70,8 @@ class FileLock {
 
 TestDatabase Make() {
   // The scratch area's root: the parent of a per-test scratch folder.
-  const fs::path root = fs::path(choreo::testing::ScratchDir()).parent_path() / kVersion;
+  const std::string name = CacheName();
+  const fs::path root = fs::path(choreo::testing::ScratchDir()).parent_path() / name;
   fs::create_directories(root);
   TestDatabase t;
   t.corpus = (root / "corpus").string();
@@ -62,7 +95,7 @@ TestDatabase Make() {
       index.codebook.clusters = 16;
       index.codebook.pca_dim = 12;
       indexer::BuildDatabase(index, progress);
-      std::ofstream(root / "done") << kVersion << "\n";
+      std::ofstream(root / "done") << name << "\n";
     }
   }
   const nlohmann::json manifest =

@@ -44,7 +44,8 @@ std::string CacheName() {
     dance.style = style, dance.beat_times = music.beat_times, dance.seconds = 2.0, dance.seed = 7;
     const motion::Motion m = synth::SynthesizeDance(dance).motion;
     for (const Eigen::Vector3d& p : m.root_positions) Hash(&h, p.data(), 3 * sizeof(double));
-    for (const Eigen::Quaterniond& q : m.local_rotations) Hash(&h, q.coeffs().data(), 4 * sizeof(double));
+    for (const Eigen::Quaterniond& q : m.local_rotations)
+      Hash(&h, q.coeffs().data(), 4 * sizeof(double));
   }
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));

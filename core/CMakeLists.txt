@@ -8,9 +8,9 @@ target_link_libraries(choreo_core ${CHOREO_LIBRARY_SCOPE} Eigen3::Eigen TBB::tbb
 target_compile_options(choreo_core PRIVATE -fno-math-errno -ffp-contract=off)
 # The pose-distance kernel is compiled once per instruction set and chosen at run time
 # (core/motion/pose_distance.cpp), so the binary stays portable. (GCC 12 warns falsely about its
-# own _mm512_undefined_ps in the AVX-512 intrinsics Eigen uses.)
+# own _mm512_undefined_ps (`__m512 __Y = __Y;`) in the AVX-512 intrinsics Eigen uses.)
 set_source_files_properties(motion/pose_distance_kernel_avx2.cpp PROPERTIES
                             COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(motion/pose_distance_kernel_avx512.cpp PROPERTIES
                             COMPILE_OPTIONS
-                            "-mavx512f;-mavx512dq;-mavx512vl;-mavx2;-mfma;-Wno-maybe-uninitialized")
+                            "-mavx512f;-mavx512dq;-mavx512vl;-mavx2;-mfma;-Wno-maybe-uninitialized;-Wno-uninitialized")

@@ -94,6 +94,9 @@ int RunChild(const Options& o) {
                             {"pass1", s.pass1_seconds},
                             {"codebook", s.codebook_seconds},
                             {"pass2", s.pass2_seconds},
+                            {"pass1_cpu", s.pass1_cpu},
+                            {"codebook_cpu", s.codebook_cpu},
+                            {"pass2_cpu", s.pass2_cpu},
                             {"problems", s.problems.size()}};
   std::printf("%s\n", j.dump().c_str());
   return 0;
@@ -200,7 +203,7 @@ int main(int argc, char** argv) {
         summary = r.summary;
         for (const char* key :
              {"pass1", "pass1_cpu", "codebook", "codebook_cpu", "pass2", "pass2_cpu"}) {
-          values[key].push_back(r.summary[key].get<double>());
+          values[key].push_back(r.summary.at(key).get<double>());
         }
         values["wall"].push_back(r.wall);
         values["cpu"].push_back(r.cpu);

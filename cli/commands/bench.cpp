@@ -91,8 +91,9 @@ void RunBench(const BenchOptions& o, int threads, ProgressSink& progress) {
     const auto start = Clock::now();
     const indexer::IndexSummary s = indexer::BuildDatabase(index, progress);
     const double seconds = Since(start);
-    rows.push_back({"indexing", 3600.0 * s.motion_hours / seconds, "s of motion per s",
-                    std::to_string(s.tracks) + " tracks in " + std::to_string(seconds) + " s"});
+    char note[64];
+    std::snprintf(note, sizeof note, "%d tracks in %.2f s", s.tracks, seconds);
+    rows.push_back({"indexing", 3600.0 * s.motion_hours / seconds, "s of motion per s", note});
     j["index"] = {{"seconds", seconds},
                   {"tracks", s.tracks},
                   {"motion_hours", s.motion_hours},

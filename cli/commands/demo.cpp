@@ -2,6 +2,7 @@
 // synthetic corpus: synth -> index -> generate (a dance, its provenance, an HTML preview and a
 // contact sheet). The demo is a list of steps (kSteps below); each prints what it made.
 #include <chrono>
+#include <cstdarg>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -36,8 +37,18 @@ struct DemoContext {
   std::string song;
   fs::path preview;  // the HTML page of the dance
   ProgressSink* progress = nullptr;
+  bool quiet = false;                // -q: errors only
   std::vector<std::string> outputs;  // "what: path" lines printed at the end
 };
+
+// What the demo tells the user on stdout; -q silences it (errors still reach stderr).
+__attribute__((format(printf, 2, 3))) void Say(const DemoContext& c, const char* format, ...) {
+  if (c.quiet) return;
+  std::va_list args;
+  va_start(args, format);
+  std::vprintf(format, args);
+  va_end(args);
+}
 
 // Step 1: a small synthetic corpus, one song per style and then some.
 void SynthStep(DemoContext& c) {
@@ -48,8 +59,8 @@ void SynthStep(DemoContext& c) {
   settings.plan.seed = 1;
   const indexer::SyntheticCorpusSummary s =
       indexer::WriteSyntheticCorpus(c.corpus.string(), settings, *c.progress);
-  std::printf("      %d songs, %d dances (%.1f min of motion) in %s\n", s.songs, s.dances,
-              s.dance_seconds / 60.0, c.corpus.string().c_str());
+  Say(c, "      %d songs, %d dances (%.1f min of motion) in %s\n", s.songs, s.dances,
+      s.dance_seconds / 60.0, c.corpus.string().c_str());
   c.outputs.push_back("synthetic corpus: " + c.corpus.string() + " (see synth.json)");
   if (c.song.empty()) {
     // The first song of the test split: music the database will not have seen paired with dance.
@@ -72,8 +83,8 @@ void IndexStep(DemoContext& c) {
   settings.output = c.database.string();
   settings.aist_tempo_hints = true;  // the synthetic music ids carry AIST++'s tempo rule
   const indexer::IndexSummary s = indexer::BuildDatabase(settings, *c.progress);
-  std::printf("      %d dances to %d songs, %d beat segments, in %s\n", s.tracks, s.music,
-              s.segments, c.database.string().c_str());
+  Say(c, "      %d dances to %d songs, %d beat segments, in %s\n", s.tracks, s.music, s.segments,
+      c.database.string().c_str());
   c.outputs.push_back("dance database: " + c.database.string());
 }
 
@@ -88,15 +99,14 @@ void GenerateStep(DemoContext& c) {
   const std::string dance = (c.workdir / "dance.bvh").string();
   search::WriteGeneration(dance, c.song, settings, &g, generator);
   const search::PhaseTimings& t = g.timings;
-  std::printf("      %.1f s of dance, %d beat intervals, from the dances to %s, in %.0f ms\n",
-              g.synthesis.motion.DurationSeconds(), static_cast<int>(g.synthesis.segments.size()),
-              g.music.empty() ? "?" : index->music[g.music.front().index].id.c_str(),
-              1e3 * t.Total());
+  Say(c, "      %.1f s of dance, %d beat intervals, from the dances to %s, in %.0f ms\n",
+      g.synthesis.motion.DurationSeconds(), static_cast<int>(g.synthesis.segments.size()),
+      g.music.empty() ? "?" : index->music[g.music.front().index].id.c_str(), 1e3 * t.Total());
   c.outputs.push_back("dance (BVH, opens in Blender): " + dance);
   c.outputs.push_back("where each beat's dance comes from: " + search::ProvenancePath(dance));
   const storage::PreviewSummary p =
       search::WriteGenerationPreview(c.preview.string(), c.song, dance, g);
-  std::printf("      preview page: %.1f MB\n", p.html_bytes / 1e6);
+  Say(c, "      preview page: %.1f MB\n", p.html_bytes / 1e6);
   const std::string sheet = (c.workdir / "dance.png").string();
   storage::ContactSheetOptions sheet_options;
   sheet_options.title = fs::path(c.song).filename().string();
@@ -134,25 +144,26 @@ void SetupDemo(CLI::App* command) {
     context.preview =
         options->preview.empty() ? context.workdir / "preview.html" : fs::path(options->preview);
     context.progress = &bar;
+    context.quiet = common->quiet;
     if (!options->song.empty()) {
       Require(fs::is_regular_file(options->song), ErrorKind::kNotFound,
               options->song + ": no such song file");
       context.song = options->song;
     }
-    std::printf("choreo demo: work folder %s\n", context.workdir.string().c_str());
+    Say(context, "choreo demo: work folder %s\n", context.workdir.string().c_str());
     const int count = static_cast<int>(std::size(kSteps));
     for (int i = 0; i < count; ++i) {
       const DemoStep& step = kSteps[i];
       const auto start = std::chrono::steady_clock::now();
-      std::printf("[%d/%d] %s\n", i + 1, count, step.name);
+      Say(context, "[%d/%d] %s\n", i + 1, count, step.name);
       std::fflush(stdout);
       step.run(context);
-      std::printf("      done in %.1f s\n",
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      Say(context, "      done in %.1f s\n",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
     storage::ReleaseContactSheetCaches();  // nothing draws after the last step
-    std::printf("outputs:\n");
-    for (const std::string& line : context.outputs) std::printf("  %s\n", line.c_str());
+    Say(context, "outputs:\n");
+    for (const std::string& line : context.outputs) Say(context, "  %s\n", line.c_str());
   });
 }
 

@@ -33,6 +33,14 @@ TEST(CliDemo, RunsThePipelineToADanceAndItsPreview) {
   EXPECT_NE(info.out.find("60 fps"), std::string::npos) << info.out;
 }
 
+TEST(CliDemo, QuietPrintsNothingAndStillMakesTheDance) {
+  const fs::path work = testing::ScratchDir() + "/demo";
+  const auto r = RunChoreo({"demo", "-o", work.string(), "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_TRUE(fs::is_regular_file(work / "preview.html"));
+}
+
 TEST(CliDemo, MissingSongIsAnErrorNamingIt) {
   const fs::path work = testing::ScratchDir() + "/demo";
   const auto r = RunChoreo({"demo", "-o", work.string(), "--song", (work / "nope.wav").string()});

@@ -71,6 +71,8 @@ TEST(Generator, RetrievesTheStyleOfHeldOutSongs) {
     ++total;
   }
   ASSERT_GE(total, 10);
+  RecordProperty("held_out_songs", total);
+  RecordProperty("retrieved_their_style", right);
   EXPECT_GE(double(right) / total, 0.9) << right << " of " << total << " held-out songs";
 }
 

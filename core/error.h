@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace choreo {
 
@@ -31,6 +32,14 @@ class Error : public std::runtime_error {
 // Throws Error(kind, message) unless `condition` holds.
 inline void Require(bool condition, ErrorKind kind, const std::string& message) {
   if (!condition) throw Error(kind, message);
+}
+
+// The same for checks inside loops over data: `make_message` (a callable returning the message)
+// runs only when the check fails, so a passing check costs a comparison, not a string.
+template <typename MakeMessage,
+          typename = std::enable_if_t<std::is_invocable_r_v<std::string, MakeMessage>>>
+inline void Require(bool condition, ErrorKind kind, MakeMessage&& make_message) {
+  if (!condition) throw Error(kind, make_message());
 }
 
 }  // namespace choreo

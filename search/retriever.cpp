@@ -49,8 +49,9 @@ class TopN {
 std::vector<float> LogsOf(const float* pdf, int bins) {
   std::vector<float> logs(bins);
   for (int b = 0; b < bins; ++b) {
-    Require(std::isfinite(pdf[b]) && pdf[b] > 0.0f, ErrorKind::kInvalidInput,
-            "retriever: query PDF bin " + std::to_string(b) + " is not positive and finite");
+    Require(std::isfinite(pdf[b]) && pdf[b] > 0.0f, ErrorKind::kInvalidInput, [&] {
+      return "retriever: query PDF bin " + std::to_string(b) + " is not positive and finite";
+    });
     logs[b] = LogPositive(pdf[b]);
   }
   return logs;
@@ -90,9 +91,10 @@ PdfTable::PdfTable(std::vector<float> pdfs, int bins) : bins_(bins), pdfs_(std::
   count_ = pdfs_.size() / bins;
   logs_.resize(pdfs_.size());
   for (std::size_t i = 0; i < pdfs_.size(); ++i) {
-    Require(std::isfinite(pdfs_[i]) && pdfs_[i] > 0.0f, ErrorKind::kInvalidInput,
-            "retriever: PDF " + std::to_string(i / bins) + " bin " + std::to_string(i % bins) +
-                " is not positive and finite (PDFs must be smoothed)");
+    Require(std::isfinite(pdfs_[i]) && pdfs_[i] > 0.0f, ErrorKind::kInvalidInput, [&] {
+      return "retriever: PDF " + std::to_string(i / bins) + " bin " + std::to_string(i % bins) +
+             " is not positive and finite (PDFs must be smoothed)";
+    });
     logs_[i] = LogPositive(pdfs_[i]);
   }
 }

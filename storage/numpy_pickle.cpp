@@ -81,10 +81,8 @@ class Machine {
 
   NumpyDict Run() {
     while (true) {
-      if (pos_ >= input_.size()) {
-        throw Error(ErrorKind::kFormat,
-                    name_ + ": pickle ends before its STOP opcode (truncated file?)");
-      }
+      Require(pos_ < input_.size(), ErrorKind::kFormat,
+              [&] { return name_ + ": pickle ends before its STOP opcode (truncated file?)"; });
       op_pos_ = pos_;
       const auto op = static_cast<unsigned char>(input_[pos_++]);
       if (op == '.') break;

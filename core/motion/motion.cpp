@@ -17,26 +17,22 @@ void Motion::Validate(const std::string& what, double unit_tolerance) const {
   Require(local_rotations.size() == root_positions.size() * kJointCount, ErrorKind::kInvalidInput,
           what + ": " + std::to_string(local_rotations.size()) + " joint rotations for " +
               std::to_string(root_positions.size()) + " frames of a 24-joint skeleton");
-  // The loop runs over every value of every motion the indexer reads: messages are built only
-  // when a check fails.
+  // Every value of every motion the indexer reads: messages are built only on failure.
   for (int f = 0; f < FrameCount(); ++f) {
-    if (!root_positions[f].allFinite()) {
-      throw Error(ErrorKind::kInvalidInput,
-                  what + ": root position of frame " + std::to_string(f) + " is NaN or infinite");
-    }
+    Require(root_positions[f].allFinite(), ErrorKind::kInvalidInput, [&] {
+      return what + ": root position of frame " + std::to_string(f) + " is NaN or infinite";
+    });
     for (int j = 0; j < kJointCount; ++j) {
       const Eigen::Quaterniond& q = Rotation(f, j);
-      if (!q.coeffs().allFinite()) {
-        throw Error(ErrorKind::kInvalidInput, what + ": rotation of joint " + std::to_string(j) +
-                                                  " at frame " + std::to_string(f) +
-                                                  " is NaN or infinite");
-      }
-      if (!(std::abs(q.norm() - 1.0) <= unit_tolerance)) {
-        throw Error(ErrorKind::kInvalidInput, what + ": rotation of joint " + std::to_string(j) +
-                                                  " at frame " + std::to_string(f) +
-                                                  " is not a unit quaternion (norm " +
-                                                  std::to_string(q.norm()) + ")");
-      }
+      Require(q.coeffs().allFinite(), ErrorKind::kInvalidInput, [&] {
+        return what + ": rotation of joint " + std::to_string(j) + " at frame " +
+               std::to_string(f) + " is NaN or infinite";
+      });
+      Require(std::abs(q.norm() - 1.0) <= unit_tolerance, ErrorKind::kInvalidInput, [&] {
+        return what + ": rotation of joint " + std::to_string(j) + " at frame " +
+               std::to_string(f) + " is not a unit quaternion (norm " + std::to_string(q.norm()) +
+               ")";
+      });
     }
   }
 }

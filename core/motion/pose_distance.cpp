@@ -188,9 +188,10 @@ std::vector<float> PosesForDistance(const JointPositions& joints, const std::vec
   std::vector<float> out;
   out.reserve(frames.size() * kPoseFloats);
   for (int f : frames) {
-    Require(
-        f >= 0 && f < joints.frames, ErrorKind::kInvalidInput,
-        "PosesForDistance: frame " + std::to_string(f) + " of " + std::to_string(joints.frames));
+    Require(f >= 0 && f < joints.frames, ErrorKind::kInvalidInput, [&] {
+      return "PosesForDistance: frame " + std::to_string(f) + " of " +
+             std::to_string(joints.frames);
+    });
     const double* p = joints.Frame(f);
     for (int j = 0; j < kJointCount; ++j) {
       for (int k = 0; k < 3; ++k) {

@@ -19,7 +19,7 @@ namespace {
 void RequireFinite(const std::vector<float>& values, const char* what) {
   for (float v : values) {
     Require(std::isfinite(v), ErrorKind::kInvalidInput,
-            std::string("codebook: ") + what + " holds a value that is not finite");
+            [&] { return std::string("codebook: ") + what + " holds a value that is not finite"; });
   }
 }
 
@@ -85,8 +85,9 @@ Codebook FitCodebook(const float* frames, std::size_t count, int feature_dim,
           "codebook: clusters " + std::to_string(settings.clusters) + " outside 2..65535");
   const std::size_t fd = static_cast<std::size_t>(feature_dim);
   for (std::size_t i = 0; i < count * fd; ++i) {
-    Require(std::isfinite(frames[i]), ErrorKind::kInvalidInput,
-            "codebook: frame " + std::to_string(i / fd) + " holds a value that is not finite");
+    Require(std::isfinite(frames[i]), ErrorKind::kInvalidInput, [&] {
+      return "codebook: frame " + std::to_string(i / fd) + " holds a value that is not finite";
+    });
   }
 
   // The frames to fit on: all, or a seeded sample.

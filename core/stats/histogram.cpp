@@ -10,8 +10,9 @@ namespace choreo::stats {
 void AccumulateLabelCounts(const std::uint16_t* labels, std::size_t count, int clusters,
                            float* counts) {
   for (std::size_t i = 0; i < count; ++i) {
-    Require(labels[i] < clusters, ErrorKind::kInvalidInput,
-            "label " + std::to_string(labels[i]) + " outside 0.." + std::to_string(clusters - 1));
+    Require(labels[i] < clusters, ErrorKind::kInvalidInput, [&] {
+      return "label " + std::to_string(labels[i]) + " outside 0.." + std::to_string(clusters - 1);
+    });
     counts[labels[i]] += 1.0f;
   }
 }

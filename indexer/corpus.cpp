@@ -8,23 +8,13 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "storage/audio_file.h"
 #include "storage/file_util.h"
 
 namespace choreo::indexer {
 namespace fs = std::filesystem;
 
 namespace {
-
-const std::vector<std::string>& AudioExtensions() {
-  static const std::vector<std::string> extensions = {"wav", "flac", "mp3", "ogg", "opus"};
-  return extensions;
-}
-
-bool IsAudioFile(const fs::path& path) {
-  const std::string ext = storage::LowerExtension(path.string());
-  const auto& all = AudioExtensions();
-  return std::find(all.begin(), all.end(), ext) != all.end();
-}
 
 std::string Trim(const std::string& s) {
   std::size_t b = 0, e = s.size();
@@ -140,14 +130,7 @@ Corpus DiscoverAist(const CorpusOptions& options) {
     }
     auto found = music_index.find(id);
     if (found == music_index.end()) {
-      fs::path audio;
-      for (const std::string& ext : AudioExtensions()) {
-        const fs::path candidate = music_folder / (id + "." + ext);
-        if (fs::is_regular_file(candidate)) {
-          audio = candidate;
-          break;
-        }
-      }
+      const fs::path audio = storage::FindAudioFile(music_folder.string(), id);
       if (audio.empty()) {
         corpus.problems.push_back(
             {display,
@@ -162,7 +145,8 @@ Corpus DiscoverAist(const CorpusOptions& options) {
 
   std::vector<fs::path> audio_files;
   for (const auto& entry : fs::directory_iterator(music_folder)) {
-    if (entry.is_regular_file() && IsAudioFile(entry.path())) audio_files.push_back(entry.path());
+    if (entry.is_regular_file() && storage::HasAudioFileExtension(entry.path().string()))
+      audio_files.push_back(entry.path());
   }
   std::sort(audio_files.begin(), audio_files.end());
   for (const fs::path& audio : audio_files) {

@@ -13,6 +13,7 @@
 #include "core/log.h"
 #include "search/generation_preview.h"
 #include "search/provenance.h"
+#include "storage/audio_file.h"
 #include "storage/file_util.h"
 
 namespace choreo::search {
@@ -20,12 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-bool IsAudioFile(const fs::path& path) {
-  static const std::set<std::string> kExtensions = {"wav", "flac", "ogg",  "oga", "opus",
-                                                    "mp3", "aif",  "aiff", "au",  "w64"};
-  return kExtensions.count(storage::LowerExtension(path.string())) > 0;
-}
 
 // A finished song: its provenance exists (written after the motion) for the same song and
 // settings, and so does its preview (written last) when one is asked for.
@@ -66,7 +61,8 @@ std::vector<std::string> FindSongs(const std::vector<std::string>& inputs) {
     if (fs::is_directory(input, ec)) {
       std::vector<std::string> found;
       for (const fs::directory_entry& e : fs::directory_iterator(input, ec)) {
-        if (e.is_regular_file(ec) && IsAudioFile(e.path())) found.push_back(e.path().string());
+        if (e.is_regular_file(ec) && storage::HasAudioFileExtension(e.path().string()))
+          found.push_back(e.path().string());
       }
       std::sort(found.begin(), found.end());
       if (found.empty()) log::Warn(input + ": no audio files in this folder");

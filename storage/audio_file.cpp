@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "storage/file_util.h"
 
 namespace choreo::storage {
 namespace {
@@ -174,6 +175,28 @@ audio::MusicFeatures AnalyzeAudioFile(const std::string& path,
   } catch (const Error& e) {
     throw Error(e.kind(), path + ": " + e.what());
   }
+}
+
+const std::vector<std::string>& AudioFileExtensions() {
+  static const std::vector<std::string> extensions = {"wav", "flac", "mp3",  "ogg", "opus",
+                                                      "oga", "aif",  "aiff", "au",  "w64"};
+  return extensions;
+}
+
+bool HasAudioFileExtension(const std::string& path) {
+  const std::string extension = LowerExtension(path);
+  const std::vector<std::string>& all = AudioFileExtensions();
+  return std::find(all.begin(), all.end(), extension) != all.end();
+}
+
+std::string FindAudioFile(const std::string& folder, const std::string& stem) {
+  for (const std::string& extension : AudioFileExtensions()) {
+    const std::filesystem::path candidate =
+        std::filesystem::path(folder) / (stem + "." + extension);
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
+  }
+  return {};
 }
 
 }  // namespace choreo::storage

@@ -23,6 +23,16 @@ struct DecodedAudio {
 // plus ~1 MB. Rates from 1 kHz to 768 kHz are accepted.
 DecodedAudio LoadAudio(const std::string& path, double target_rate);
 
+// The file extensions (lower case, no dot) choreo takes for songs when it lists a folder or looks
+// for `<name>.<ext>`, in the order it tries them: the formats of libsndfile music comes in.
+const std::vector<std::string>& AudioFileExtensions();
+
+// Whether `path` ends in one of AudioFileExtensions (any case).
+bool HasAudioFileExtension(const std::string& path);
+
+// `folder/<stem>.<ext>` for the first of AudioFileExtensions that exists as a file; "" if none.
+std::string FindAudioFile(const std::string& folder, const std::string& stem);
+
 // LoadAudio at the analysis rate, then audio::AnalyzeSamples.
 audio::MusicFeatures AnalyzeAudioFile(const std::string& path,
                                       const audio::AnalysisSettings& settings = {});

@@ -59,8 +59,6 @@ struct MotionEntry {
 // ---------------------------------------------------------------------------------------------
 // Finding the motions.
 
-constexpr const char* kAudioExtensions[] = {"wav", "flac", "ogg", "opus", "mp3"};
-
 // The provenance JSON `choreo generate` writes beside its output (docs/search.md); the first of
 // these names that exists.
 std::string FindProvenance(const fs::path& motion_file) {
@@ -265,15 +263,6 @@ std::string AistMusicId(const std::string& sequence) {
   return looks ? id : std::string();
 }
 
-std::string FindAudio(const fs::path& dir, const std::string& stem) {
-  for (const char* extension : kAudioExtensions) {
-    const fs::path candidate = dir / (stem + "." + extension);
-    std::error_code ec;
-    if (fs::is_regular_file(candidate, ec)) return candidate.string();
-  }
-  return {};
-}
-
 // Which audio file a motion's music beats come from (see docs/eval.md, "Music"): the song named
 // by its provenance, else --music DIR/<AIST++ music id>.<ext>, else --music DIR/<stem>.<ext>.
 // Database tracks use the beats stored in the database.
@@ -288,8 +277,8 @@ std::string MatchMusic(const MotionEntry& e, const Provenance* provenance,
   }
   if (music_dir.empty()) return {};
   const std::string id = AistMusicId(e.sequence);
-  std::string found = id.empty() ? std::string() : FindAudio(music_dir, id);
-  if (found.empty()) found = FindAudio(music_dir, e.sequence);
+  std::string found = id.empty() ? std::string() : storage::FindAudioFile(music_dir, id);
+  if (found.empty()) found = storage::FindAudioFile(music_dir, e.sequence);
   return found;
 }
 

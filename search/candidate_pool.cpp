@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/motion/pose_distance.h"
 
 namespace choreo::search {
 
@@ -51,16 +52,17 @@ CandidatePool MakeCandidatePool(const storage::DatabaseIndex& index, const std::
   pool.lengths.resize(C);
   pool.histograms.resize(std::size_t(C) * K);
   pool.predecessor.assign(C, -1);
-  pool.first_joints.resize(std::size_t(C) * 72);
-  pool.last_joints.resize(std::size_t(C) * 72);
+  pool.first_joints.resize(std::size_t(C) * motion::kPoseFloats);
+  pool.last_joints.resize(std::size_t(C) * motion::kPoseFloats);
   for (int c = 0; c < C; ++c) {
     const int s = kept[c];
     const storage::SegmentRecord& seg = index.segments[s];
     pool.lengths[c] = seg.last_frame - seg.first_frame;
     std::copy_n(index.SegmentHistogram(s), K, pool.histograms.begin() + std::ptrdiff_t(c) * K);
-    std::copy_n(index.SegmentFirstJoints(s), 72,
-                pool.first_joints.begin() + std::ptrdiff_t(c) * 72);
-    std::copy_n(index.SegmentLastJoints(s), 72, pool.last_joints.begin() + std::ptrdiff_t(c) * 72);
+    std::copy_n(index.SegmentFirstJoints(s), motion::kPoseFloats,
+                pool.first_joints.begin() + std::ptrdiff_t(c) * motion::kPoseFloats);
+    std::copy_n(index.SegmentLastJoints(s), motion::kPoseFloats,
+                pool.last_joints.begin() + std::ptrdiff_t(c) * motion::kPoseFloats);
     // Segments of a track are consecutive in the database, so the predecessor is s - 1.
     if (c > 0 && kept[c - 1] == s - 1 && index.segments[s - 1].track == seg.track &&
         index.segments[s - 1].last_frame == seg.first_frame) {

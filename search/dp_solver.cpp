@@ -415,7 +415,7 @@ std::vector<double> CumulativePathCosts(const DpProblem& p, const DpSettings& se
 void DpSettings::Validate() const {
   Require(std::isfinite(lambda) && lambda >= 0, ErrorKind::kUsage, "dp: lambda must be >= 0");
   Require(beam >= 0, ErrorKind::kUsage, "dp: beam must be >= 0 (0 = exact)");
-  Require(nearest >= -1, ErrorKind::kUsage, "dp: nearest must be >= 0 (or -1: beam / 4)");
+  Require(nearest >= -1, ErrorKind::kUsage, "dp: nearest must be >= 0 (or -1: max(4, beam / 3))");
   Require(min_stretch > 0 && min_stretch <= 1 && max_stretch >= 1 && std::isfinite(max_stretch),
           ErrorKind::kUsage, "dp: stretch limits must satisfy 0 < min <= 1 <= max");
   Require(pdf_epsilon > 0 && std::isfinite(pdf_epsilon), ErrorKind::kUsage,

@@ -102,8 +102,6 @@ Generation Generator::Generate(const audio::MusicFeatures& features,
     g.warnings.push_back("the song has " + std::to_string(g.song.beats.size()) +
                          " beat(s), so no beat interval: the dance is not beat-aligned");
   }
-
-  clock.Stop(&g.timings.analysis, &g.cpu_timings.analysis);  // the warning, if any
   g.music = retriever_->Query(g.song.pdf.data(), settings.n_music);
   std::vector<int> pieces;
   for (const Neighbor& n : g.music) pieces.push_back(n.index);

@@ -103,8 +103,9 @@ Synthesis Synthesize(const storage::DatabaseIndex& index, TrackCache& tracks,
     const auto source = tracks.Motion(seg.track);
     HorizontalTransform t;
     if (initial) {
-      t = motion::AlignPoses(ToDouble(initial->joints.data()).data(),
-                             ToDouble(pool.first_joints.data() + std::size_t(c) * 72).data())
+      t = motion::AlignPoses(
+              ToDouble(initial->joints.data()).data(),
+              ToDouble(pool.first_joints.data() + std::size_t(c) * kJointCount * 3).data())
               .transform;
     }
     FillAtOwnSpeed(*source, seg.first_frame, t, &out.motion, 0, F - 1);

@@ -147,8 +147,7 @@ TEST(SyntheticCorpus, PicklesLoadInPythonWithTheAistKeysShapesAndDtypes) {
       "np.pi + 1e-4\n"
       "    assert p.std(axis=0).max() > 0.01  # it moves\n"
       "print('ok')\n";
-  const auto result = testing::RunShell("/usr/bin/python3 -c \"$(cat <<'PY'\n" + script +
-                                        "PY\n)\" " + dir.string());
+  const auto result = testing::RunPython(script, {dir.string()});
   EXPECT_EQ(result.exit_code, 0) << result.out << result.err;
   EXPECT_EQ(result.out, "ok\n");
 }
@@ -172,8 +171,7 @@ TEST(SyntheticCorpus, PicklesHaveTheStructureOfARealAistPlusPlusPickle) {
       "print('ok')\n";
   const std::string real =
       testing::SharedDir() + "/data/motions/aistpp/gBR_sBM_cAll_d04_mBR2_ch08.pkl";
-  const auto result = testing::RunShell("/usr/bin/python3 -c \"$(cat <<'PY'\n" + script +
-                                        "PY\n)\" " + real + " " + dir.string());
+  const auto result = testing::RunPython(script, {real, dir.string()});
   EXPECT_EQ(result.exit_code, 0) << result.out << result.err;
 }
 

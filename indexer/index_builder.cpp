@@ -83,6 +83,7 @@ nlohmann::json SettingsJson(const IndexSettings& s, const Corpus& corpus) {
           {"pdf_epsilon", s.pdf_epsilon},
           {"aist_tempo_hints", s.aist_tempo_hints},
           {"default_start_bpm", audio::AnalysisSettings{}.start_bpm},
+          {"chroma_cqt", audio::CqtAlgorithmName(s.cqt)},
           {"segments", "beat to beat; a segment's last frame is the next one's first"},
           {"segment_histogram_frames", "[first_frame, last_frame)"},
           {"quaternion_order", "w x y z"},
@@ -100,6 +101,7 @@ audio::AnalysisSettings AnalysisFor(const MusicSource& music, const IndexSetting
   audio::AnalysisSettings analysis;
   analysis.fps = kFps;
   analysis.source_name = music.display;
+  analysis.cqt = settings.cqt;
   if (settings.aist_tempo_hints) {
     if (const auto bpm = AistStartBpm(music.id)) {
       analysis.start_bpm = *bpm;

@@ -10,9 +10,9 @@
 namespace choreo::indexer {
 
 std::string MusicAnalysisKey(const std::string& checksum, const audio::AnalysisSettings& analysis) {
-  char settings[96];
-  std::snprintf(settings, sizeof settings, "|fps=%.17g|start_bpm=%.17g|", analysis.fps,
-                analysis.start_bpm);
+  char settings[128];
+  std::snprintf(settings, sizeof settings, "|fps=%.17g|start_bpm=%.17g|cqt=%s|", analysis.fps,
+                analysis.start_bpm, audio::CqtAlgorithmName(analysis.cqt));
   return "music-analysis|" + checksum + settings + "choreo-" CHOREO_VERSION_STRING;
 }
 

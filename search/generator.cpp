@@ -158,6 +158,8 @@ Generation Generator::GenerateForFile(const std::string& song_path,
   PhaseClock clock;
   audio::AnalysisSettings analysis;
   analysis.fps = index_->settings.value("fps", 60.0);
+  // As the database's music was analysed; databases from before the setting used librosa's.
+  analysis.cqt = audio::ParseCqtAlgorithm(index_->settings.value("chroma_cqt", "librosa"));
   const audio::MusicFeatures features = storage::AnalyzeAudioFile(song_path, analysis);
   double wall = 0.0, cpu = 0.0;
   clock.Stop(&wall, &cpu);

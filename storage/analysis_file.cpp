@@ -75,6 +75,11 @@ void WriteAnalysisFile(const std::string& path, const audio::AnalysisResult& a,
                  "\"smoothing_window\": \"hann\", \"cqt_res_type\": \"soxr_hq\"}",
              "(n_chroma=12, n_frames), row 0 = C");
     file.SetAttribute("chroma_cens", "estimated_tuning", a.estimated_tuning);
+    file.SetAttribute("chroma_cens", "cqt_algorithm",
+                      settings.cqt == audio::CqtAlgorithm::kFullRate
+                          ? "full-rate: librosa's filters at the full rate, one FFT per block "
+                            "(choreo FullRateCqt)"
+                          : "librosa: octave by octave with soxr_hq halving (choreo ConstantQ)");
     const std::vector<double> tempo{a.tempo_bpm};
     file.Write("tempo", tempo, {1}, gzip);
     Describe(file, "tempo", "tempo(onset_envelope=onset_env, sr, hop_length=512)",

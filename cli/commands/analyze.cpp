@@ -1,4 +1,4 @@
-// choreo analyze AUDIO [-o OUT.h5] [--fps 60|30] [--start-bpm X] [--bpm X] [--json]:
+// choreo analyze AUDIO [-o OUT.h5] [--fps 60|30] [--start-bpm X] [--bpm X] [--cqt ALG] [--json]:
 // librosa-compatible music features and beats of one audio file (docs/audio.md).
 #include <cstdio>
 #include <memory>
@@ -20,6 +20,7 @@ struct AnalyzeOptions {
   double fps = 60.0;
   double start_bpm = 120.0;
   double bpm = 0.0;
+  std::string cqt = "full-rate";
   bool json = false;
 };
 
@@ -32,6 +33,7 @@ void RunAnalyze(const AnalyzeOptions& options) {
   settings.fps = options.fps;
   settings.start_bpm = options.start_bpm;
   settings.fixed_bpm = options.bpm;
+  settings.cqt = audio::ParseCqtAlgorithm(options.cqt);
   settings.source_name = options.input;
   const storage::DecodedAudio decoded =
       storage::LoadAudio(options.input, audio::AnalysisSampleRate(options.fps));
@@ -88,6 +90,12 @@ void SetupAnalyze(CLI::App* command) {
   command->add_option("--bpm", options->bpm,
                       "Known tempo: track beats at this BPM instead of estimating it (librosa "
                       "beat_track's bpm); `beats` and `tempo` stay the estimates");
+  command
+      ->add_option("--cqt", options->cqt,
+                   "CQT for chroma CENS: full-rate (fast; chroma within 0.9999 cosine of "
+                   "librosa's) or librosa (its octave-by-octave algorithm, 3x slower)")
+      ->check(CLI::IsMember({"full-rate", "librosa"}))
+      ->capture_default_str();
   command->add_flag("--json", options->json, "Print tempo and beat times as JSON");
   command->callback([options, common] {
     CommandScope scope(*common);

@@ -1,5 +1,6 @@
 // choreo index CORPUS -o DB [--music DIR] [--manifest FILE.csv] [--split S] [--clusters K]
-// [--pca D] [--aist-tempo-hints] [--strict] [-j N]: build a dance database (docs/indexer.md).
+// [--pca D] [--aist-tempo-hints] [--cqt ALG] [--strict] [-j N]: build a dance database
+// (docs/indexer.md).
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -98,13 +99,21 @@ void SetupIndex(CLI::App* command) {
                    "Deflate level of the per-frame datasets (0 = none, fastest)")
       ->check(CLI::Range(0, 9))
       ->capture_default_str();
+  auto cqt = std::make_shared<std::string>("full-rate");
+  command
+      ->add_option("--cqt", *cqt,
+                   "CQT for the chroma features: full-rate (fast) or librosa (its exact "
+                   "octave-by-octave algorithm); songs are analysed the same way at generation")
+      ->check(CLI::IsMember({"full-rate", "librosa"}))
+      ->capture_default_str();
   auto no_cache_flag = std::make_shared<bool>(false);
   command->add_flag("--no-cache", *no_cache_flag,
                     "Do not read or write DB/.cache (pass-1 results)");
-  command->callback([settings, common, no_cache_flag] {
+  command->callback([settings, common, no_cache_flag, cqt] {
     CommandScope scope(*common);
     indexer::IndexSettings s = *settings;
     s.use_cache = !*no_cache_flag;
+    s.cqt = audio::ParseCqtAlgorithm(*cqt);
     if (s.corpus.manifest.empty() && storage::LowerExtension(s.corpus.corpus) == "csv") {
       s.corpus.manifest = s.corpus.corpus;
       s.corpus.corpus.clear();

@@ -1,4 +1,5 @@
 #include "core/audio/analysis.h"
+#include "core/audio/simd.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include "core/audio/beat_track.h"
 #include "core/audio/chroma_cens.h"
 #include "core/audio/cqt.h"
+#include "core/audio/cqt_full_rate.h"
 #include "core/audio/mel_filterbank.h"
 #include "core/audio/mfcc.h"
 #include "core/audio/onset_strength.h"
@@ -46,6 +48,15 @@ class Stopwatch {
 
 constexpr int kNfft = 2048;
 
+// True if no sample is NaN or infinite (x - x is 0 only for finite x): one pass with no early
+// exit, so it vectorises.
+CHOREO_SIMD_CLONES
+bool AllFinite(const float* samples, std::size_t count) {
+  int bad = 0;
+  for (std::size_t i = 0; i < count; ++i) bad |= !(samples[i] - samples[i] == 0.0f);
+  return bad == 0;
+}
+
 void ValidateInput(const float* samples, std::size_t count, const AnalysisSettings& settings) {
   Require(settings.fps > 0 && std::isfinite(settings.fps), ErrorKind::kInvalidInput,
           "analysis fps must be positive, got " + std::to_string(settings.fps));
@@ -55,6 +66,7 @@ void ValidateInput(const float* samples, std::size_t count, const AnalysisSettin
       settings.fixed_bpm >= 0 && std::isfinite(settings.fixed_bpm), ErrorKind::kInvalidInput,
       "a fixed BPM must be positive (or 0 to estimate), got " + std::to_string(settings.fixed_bpm));
   Require(count > 0 && samples != nullptr, ErrorKind::kInvalidInput, "audio has no samples");
+  if (AllFinite(samples, count)) return;
   for (std::size_t i = 0; i < count; ++i) {
     if (!std::isfinite(samples[i])) {
       throw Error(ErrorKind::kInvalidInput,
@@ -66,6 +78,16 @@ void ValidateInput(const float* samples, std::size_t count, const AnalysisSettin
 }
 
 }  // namespace
+
+const char* CqtAlgorithmName(CqtAlgorithm algorithm) {
+  return algorithm == CqtAlgorithm::kFullRate ? "full-rate" : "librosa";
+}
+
+CqtAlgorithm ParseCqtAlgorithm(const std::string& name) {
+  if (name == "full-rate") return CqtAlgorithm::kFullRate;
+  if (name == "librosa") return CqtAlgorithm::kLibrosaOctaves;
+  throw Error(ErrorKind::kUsage, "unknown CQT algorithm '" + name + "' (full-rate or librosa)");
+}
 
 AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSettings& settings,
                        bool keep_melspec, AnalysisTimings* timings) {
@@ -125,14 +147,22 @@ AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSe
   result.estimated_tuning = tuning.Estimate();
   tuning = TuningEstimator(sr, kNfft);  // frees the pitch candidates before the CQT
   time.tuning = watch.Lap();
-  const ConstantQ cqt(sr, result.estimated_tuning);
   const ChromaCensSettings chroma_settings;
   result.chroma_cens.assign(static_cast<std::size_t>(chroma_settings.n_chroma) * frames, 0.0f);
-  const int cqt_frames = cqt.Frames(count);
-  Require(cqt_frames == frames, ErrorKind::kInternal, "CQT and STFT frame counts differ");
-  cqt.Magnitudes(samples, count, [&](int first_row, int rows, int n, const float* data) {
-    AccumulateChroma(data, first_row, rows, n, chroma_settings, result.chroma_cens.data());
-  });
+  float* chroma = result.chroma_cens.data();
+  if (settings.cqt == CqtAlgorithm::kFullRate) {
+    const FullRateCqt cqt(sr, result.estimated_tuning);
+    Require(cqt.Frames(count) == frames, ErrorKind::kInternal, "CQT and STFT frame counts differ");
+    cqt.Magnitudes(samples, count, [&](int t0, int n, const float* data) {
+      AccumulateChroma(data, 0, cqt.bins(), n, chroma_settings, chroma + t0, frames);
+    });
+  } else {
+    const ConstantQ cqt(sr, result.estimated_tuning);
+    Require(cqt.Frames(count) == frames, ErrorKind::kInternal, "CQT and STFT frame counts differ");
+    cqt.Magnitudes(samples, count, [&](int first_row, int rows, int n, const float* data) {
+      AccumulateChroma(data, first_row, rows, n, chroma_settings, chroma);
+    });
+  }
   time.cqt = watch.Lap();
   ChromaToCens(result.chroma_cens.data(), frames, chroma_settings);
   time.cens = watch.Lap();

@@ -11,12 +11,24 @@
 
 namespace choreo::audio {
 
+// How chroma CENS gets its constant-Q transform.
+enum class CqtAlgorithm {
+  kFullRate,        // FullRateCqt: one FFT per ~32 s block; chroma within 0.9999 cosine of librosa
+  kLibrosaOctaves,  // ConstantQ: librosa's octave-by-octave algorithm; chroma as librosa's
+};
+
+// "full-rate" or "librosa", as the CLI's --cqt and the database manifest spell them.
+const char* CqtAlgorithmName(CqtAlgorithm algorithm);
+// The algorithm a name spells; Error(kUsage) naming the choices otherwise.
+CqtAlgorithm ParseCqtAlgorithm(const std::string& name);
+
 struct AnalysisSettings {
   double fps = 60.0;         // 60 (30720 Hz) or 30 (15360 Hz); hop is always 512 samples
   double start_bpm = 120.0;  // the tempo prior's centre for beat tracking (librosa's default)
   // > 0: track beats at this known tempo (librosa beat_track's `bpm`) instead of estimating it;
   // `beats_default` and the features' beats then use it. 0: estimate (the default).
   double fixed_bpm = 0.0;
+  CqtAlgorithm cqt = CqtAlgorithm::kFullRate;
   std::string source_name;  // names the input in warnings (e.g. the file); may be empty
 };
 

@@ -1,6 +1,7 @@
 #include "core/audio/chroma_cens.h"
 #include "core/audio/simd.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -23,10 +24,22 @@ void AddKernel(const float* src, int count, float* dst) {
   for (int t = 0; t < count; ++t) dst[t] += src[t];
 }
 
+// out[t] = sum_i h[i] * src[t - i] for t = 0..frames-1, each sum over increasing i (numpy's
+// order); vectorised across t.
+CHOREO_SIMD_CLONES
+void SmoothKernel(const double* src, const double* h, int taps, int frames, double* out) {
+  for (int t = 0; t < frames; ++t) out[t] = 0.0;
+  for (int i = 0; i < taps; ++i) {
+    const double w = h[i];
+    const double* x = src - i;
+    for (int t = 0; t < frames; ++t) out[t] += w * x[t];
+  }
+}
+
 }  // namespace
 
 void AccumulateChroma(const float* cqt_rows, int first_row, int rows, int frames,
-                      const ChromaCensSettings& s, float* chroma) {
+                      const ChromaCensSettings& s, float* chroma, int chroma_stride) {
   Require(s.n_chroma >= 1 && s.bins_per_octave % s.n_chroma == 0 &&
               (s.bins_per_octave / s.n_chroma) % 2 == 1,
           ErrorKind::kInvalidInput,
@@ -34,7 +47,7 @@ void AccumulateChroma(const float* cqt_rows, int first_row, int rows, int frames
   for (int r = 0; r < rows; ++r) {
     const int c = ChromaOfRow(first_row + r, s);
     AddKernel(cqt_rows + static_cast<std::size_t>(r) * frames, frames,
-              chroma + static_cast<std::size_t>(c) * frames);
+              chroma + static_cast<std::size_t>(c) * (chroma_stride > 0 ? chroma_stride : frames));
   }
 }
 
@@ -70,17 +83,14 @@ void ChromaToCens(float* chroma, int frames, const ChromaCensSettings& s) {
   }
   for (double& v : h) v /= h_sum;
   const int origin = taps / 2;
+  // The row zero-padded by `taps` on each side, so the taps need no bounds test (the added
+  // products are +0, which leaves every sum as it was).
+  std::vector<double> padded(static_cast<std::size_t>(frames) + 2 * taps, 0.0);
   std::vector<double> row(frames);
   for (int c = 0; c < n; ++c) {
     float* q = chroma + static_cast<std::size_t>(c) * frames;
-    for (int t = 0; t < frames; ++t) {
-      double acc = 0.0;
-      for (int i = 0; i < taps; ++i) {
-        const int src = t + origin - i;
-        if (src >= 0 && src < frames) acc += h[i] * q[src];
-      }
-      row[t] = acc;
-    }
+    std::copy(q, q + frames, padded.begin() + taps);
+    SmoothKernel(padded.data() + taps + origin, h.data(), taps, frames, row.data());
     for (int t = 0; t < frames; ++t) q[t] = static_cast<float>(row[t]);
   }
   // 4. L2 per column (float64); columns below tiny stay zero.

@@ -105,10 +105,7 @@ std::shared_ptr<const ConstantQ::Basis> BuildBasis(double sample_rate, double fm
 ConstantQ::ConstantQ(double sample_rate, double tuning, const CqtSettings& settings)
     : settings_(settings), sample_rate_(sample_rate) {
   const int bpo = settings.bins_per_octave;
-  Require(bpo >= 1 && settings.n_bins >= 2 && settings.fmin > 0 && settings.filter_scale > 0 &&
-              settings.sparsity >= 0 && settings.sparsity < 1 && settings.hop >= 1 &&
-              sample_rate > 0,
-          ErrorKind::kInvalidInput, "invalid CQT settings");
+  Require(bpo >= 1 && settings.fmin > 0, ErrorKind::kInvalidInput, "invalid CQT settings");
   fmin_ = settings.fmin * std::pow(2.0, tuning / bpo);
   static std::mutex mutex;
   static std::map<BasisKey, std::shared_ptr<const Basis>> cache;
@@ -135,39 +132,17 @@ std::shared_ptr<const ConstantQ::Basis> BuildBasis(double sample_rate, double fm
                                                    const CqtSettings& settings) {
   const int bpo = settings.bins_per_octave;
   const int n_bins = settings.n_bins;
-  const int n_octaves = (n_bins + bpo - 1) / bpo;
+  const int n_octaves = CqtOctaveCount(settings);
   Require(settings.hop % (1 << (n_octaves - 1)) == 0, ErrorKind::kInvalidInput,
           "CQT hop " + std::to_string(settings.hop) + " must be divisible by 2^" +
               std::to_string(n_octaves - 1));
-  // Frequencies (2^o * 2^(b/bpo)) * fmin and their relative bandwidths alpha_k.
+  const std::vector<CqtFilter> filters = CqtFilterSet(sample_rate, fmin, settings);
   std::vector<double> freqs(n_bins);
-  for (int k = 0; k < n_bins; ++k) {
-    freqs[k] = (std::pow(2.0, k / bpo) * std::pow(2.0, static_cast<double>(k % bpo) / bpo)) * fmin;
-  }
-  std::vector<double> logf(n_bins);
-  for (int k = 0; k < n_bins; ++k) logf[k] = std::log2(freqs[k]);
   std::vector<double> q(n_bins);
   for (int k = 0; k < n_bins; ++k) {
-    double local_bpo;
-    if (k == 0) {
-      local_bpo = 1.0 / (logf[1] - logf[0]);
-    } else if (k == n_bins - 1) {
-      local_bpo = 1.0 / (logf[k] - logf[k - 1]);
-    } else {
-      local_bpo = 2.0 / (logf[k + 1] - logf[k - 1]);
-    }
-    const double r = std::pow(2.0, 2.0 / local_bpo);
-    q[k] = settings.filter_scale / ((r - 1) / (r + 1));
+    freqs[k] = filters[k].frequency;
+    q[k] = filters[k].q;
   }
-  // The Hann window's equivalent noise bandwidth, as librosa tabulates it.
-  constexpr double kHannBandwidth = 1.50018310546875;
-  double cutoff = 0.0;
-  for (int k = 0; k < n_bins; ++k) {
-    cutoff = std::max(cutoff, freqs[k] * (1 + 0.5 * kHannBandwidth / q[k]));
-  }
-  Require(cutoff <= sample_rate / 2, ErrorKind::kInvalidInput,
-          "CQT top filter reaches " + std::to_string(cutoff) + " Hz, above the Nyquist frequency " +
-              std::to_string(sample_rate / 2) + " Hz");
 
   auto basis = std::make_shared<ConstantQ::Basis>();
   double sr = sample_rate;

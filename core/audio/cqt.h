@@ -11,18 +11,9 @@
 #include <memory>
 #include <vector>
 
+#include "core/audio/cqt_filters.h"
+
 namespace choreo::audio {
-
-inline constexpr double kC1Hz = 32.70319566257483;  // 440 * 2^(-45/12)
-
-struct CqtSettings {
-  double fmin = kC1Hz;        // lowest bin before tuning, Hz
-  int n_bins = 252;           // 1.. ; filters above 0.91 * Nyquist are rejected
-  int bins_per_octave = 36;   // >= 1
-  double filter_scale = 1.0;  // > 0
-  double sparsity = 0.01;     // [0, 1): fraction of each filter's L1 mass dropped
-  int hop = 512;              // must be divisible by 2^(octaves - 1)
-};
 
 class ConstantQ {
  public:

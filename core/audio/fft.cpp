@@ -24,21 +24,27 @@ std::mutex& PlannerMutex() {
 // Plans for each size, made on first use and kept until the process exits.
 struct PlanCache {
   std::map<int, PlanPair> plans;
+  std::map<int, fftwf_plan> complex_inverse;
   ~PlanCache() {
     std::lock_guard<std::mutex> lock(PlannerMutex());
     for (auto& entry : plans) {
       fftwf_destroy_plan(entry.second.forward);
       fftwf_destroy_plan(entry.second.inverse);
     }
+    for (auto& entry : complex_inverse) fftwf_destroy_plan(entry.second);
     fftwf_cleanup();
   }
 };
 
-const PlanPair& PlansFor(int n) {
-  std::mutex& mutex = PlannerMutex();  // constructed first, so destroyed after the cache
+PlanCache& Cache() {
+  PlannerMutex();  // constructed first, so destroyed after the cache
   static PlanCache cache;
-  auto& plans = cache.plans;
-  std::lock_guard<std::mutex> lock(mutex);
+  return cache;
+}
+
+const PlanPair& PlansFor(int n) {
+  auto& plans = Cache().plans;
+  std::lock_guard<std::mutex> lock(PlannerMutex());
   auto it = plans.find(n);
   if (it != plans.end()) return it->second;
   AlignedVector<float> real(static_cast<std::size_t>(n));
@@ -52,7 +58,33 @@ const PlanPair& PlansFor(int n) {
   return plans.emplace(n, pair).first->second;
 }
 
+fftwf_plan ComplexInversePlanFor(int n) {
+  auto& plans = Cache().complex_inverse;
+  std::lock_guard<std::mutex> lock(PlannerMutex());
+  auto it = plans.find(n);
+  if (it != plans.end()) return it->second;
+  AlignedVector<std::complex<float>> in(static_cast<std::size_t>(n));
+  AlignedVector<std::complex<float>> out(static_cast<std::size_t>(n));
+  fftwf_plan plan =
+      fftwf_plan_dft_1d(n, reinterpret_cast<fftwf_complex*>(in.data()),
+                        reinterpret_cast<fftwf_complex*>(out.data()), FFTW_BACKWARD, FFTW_ESTIMATE);
+  Require(plan != nullptr, ErrorKind::kInternal,
+          "FFTW could not plan a complex FFT of size " + std::to_string(n));
+  return plans.emplace(n, plan).first->second;
+}
+
 }  // namespace
+
+ComplexFft::ComplexFft(int n) : n_(n) {
+  Require(n >= 1, ErrorKind::kInternal, "complex FFT size must be >= 1, got " + std::to_string(n));
+  inverse_ = ComplexInversePlanFor(n);
+}
+
+void ComplexFft::Inverse(const std::complex<float>* in, std::complex<float>* out) const {
+  fftwf_execute_dft(static_cast<fftwf_plan>(inverse_),
+                    reinterpret_cast<fftwf_complex*>(const_cast<std::complex<float>*>(in)),
+                    reinterpret_cast<fftwf_complex*>(out));
+}
 
 RealFft::RealFft(int n) : n_(n) {
   Require(n >= 2 && n % 2 == 0, ErrorKind::kInternal,

@@ -56,4 +56,17 @@ class RealFft {
   void* inverse_;
 };
 
+// A complex FFT of size n, backward (inverse) direction only: what the full-rate CQT needs.
+class ComplexFft {
+ public:
+  explicit ComplexFft(int n);
+  int size() const { return n_; }
+  // in, out: n complex from AlignedVector, distinct; unnormalised (n times the inverse DFT).
+  void Inverse(const std::complex<float>* in, std::complex<float>* out) const;
+
+ private:
+  int n_;
+  void* inverse_;
+};
+
 }  // namespace choreo::audio

@@ -3,7 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <tuple>
 
 #include "core/audio/stft.h"
 #include "core/error.h"
@@ -41,6 +45,25 @@ void FilterKernel(const float* w, int count, const float* power, int block, floa
       out[f] = out[f] + product;
     }
   }
+}
+
+// Filter banks by (rate, n_fft, settings), built once per process: MelPowerSpectrogram runs
+// once per song.
+std::shared_ptr<const MelFilterbank> CachedFilterbank(double sample_rate, int n_fft,
+                                                      const MelSettings& settings) {
+  using Key = std::tuple<double, int, int, double, double>;
+  static std::mutex mutex;
+  static std::map<Key, std::shared_ptr<const MelFilterbank>> cache;
+  const Key key{sample_rate, n_fft, settings.n_mels, settings.fmin, settings.fmax};
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
+  }
+  auto bank = std::make_shared<const MelFilterbank>(sample_rate, n_fft, settings);
+  std::lock_guard<std::mutex> lock(mutex);
+  if (cache.size() >= 64) cache.clear();  // bound it; a bank is ~10 KB
+  return cache.emplace(key, std::move(bank)).first->second;
 }
 
 }  // namespace
@@ -124,7 +147,8 @@ std::vector<float> MelPowerSpectrogram(const float* samples, std::size_t count, 
                                        const MagnitudeSink& on_magnitudes) {
   constexpr int kBlock = 64;
   const Stft stft(StftSettings{n_fft, hop, true});
-  const MelFilterbank mel(sample_rate, n_fft, settings);
+  const std::shared_ptr<const MelFilterbank> bank = CachedFilterbank(sample_rate, n_fft, settings);
+  const MelFilterbank& mel = *bank;
   const int frames = FrameCount(count, hop);
   const int bins = stft.bins();
   const int mels = mel.mels();

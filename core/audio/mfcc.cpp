@@ -10,10 +10,16 @@
 namespace choreo::audio {
 namespace {
 
-// acc[f] += c * src[f] over a block of frames, in double.
+// acc[q * block + f] += basis[q * n_mels] * src[f] for every coefficient q, over a block of
+// frames, in double: one mel row's contribution to all the coefficients.
 CHOREO_SIMD_CLONES
-void AccumulateKernel(double c, const float* src, int count, double* acc) {
-  for (int f = 0; f < count; ++f) acc[f] += c * src[f];
+void AccumulateKernel(const double* basis, int n_mels, int n_mfcc, const float* src, int count,
+                      int block, double* acc) {
+  for (int q = 0; q < n_mfcc; ++q) {
+    const double c = basis[static_cast<std::size_t>(q) * n_mels];
+    double* a = acc + static_cast<std::size_t>(q) * block;
+    for (int f = 0; f < count; ++f) a[f] += c * src[f];
+  }
 }
 
 }  // namespace
@@ -41,10 +47,7 @@ void Mfcc::Apply(const float* mel_db, int frames, int stride, float* out, int ou
     std::fill(acc.begin(), acc.end(), 0.0);
     for (int n = 0; n < n_mels_; ++n) {
       const float* src = mel_db + static_cast<std::size_t>(n) * stride + t0;
-      for (int q = 0; q < n_mfcc_; ++q) {
-        AccumulateKernel(basis_[static_cast<std::size_t>(q) * n_mels_ + n], src, count,
-                         acc.data() + static_cast<std::size_t>(q) * kBlock);
-      }
+      AccumulateKernel(basis_.data() + n, n_mels_, n_mfcc_, src, count, kBlock, acc.data());
     }
     for (int q = 0; q < n_mfcc_; ++q) {
       float* dst = out + static_cast<std::size_t>(q) * out_stride + t0;

@@ -1,4 +1,5 @@
 #include "core/audio/tuning.h"
+#include "core/audio/simd.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,16 +30,42 @@ TuningEstimator::TuningEstimator(double sample_rate, int n_fft, const TuningSett
   last_bin_ = std::min(last_bin_, bins_ - 2);
 }
 
+namespace {
+
+// max(s[0 .. n-1]) as a vector reduction; max is exact, so the order does not change it.
+CHOREO_SIMD_CLONES
+float ColumnMax(const float* s, int n) {
+  float best = s[0];
+#pragma omp simd reduction(max : best)
+  for (int k = 0; k < n; ++k) best = s[k] > best ? s[k] : best;
+  return best;
+}
+
+// peak[k] = 1 where z = s * [s > ref] has a local maximum (z[k] > z[k-1] and z[k] >= z[k+1]),
+// for k = 1 .. n - 2 of the run s[0 .. n-1].
+CHOREO_SIMD_CLONES
+void PeakMask(const float* s, int n, float ref, unsigned char* peak) {
+  for (int k = 1; k + 1 < n; ++k) {
+    const float z0 = s[k - 1] > ref ? s[k - 1] : 0.0f;
+    const float z1 = s[k] > ref ? s[k] : 0.0f;
+    const float z2 = s[k + 1] > ref ? s[k + 1] : 0.0f;
+    peak[k] = static_cast<unsigned char>((z1 > z0) & (z1 >= z2));
+  }
+}
+
+}  // namespace
+
 void TuningEstimator::Add(const float* magnitudes, int count) {
+  if (last_bin_ < first_bin_) return;
+  // The stencil reads one bin either side of first_bin_ .. last_bin_.
+  const int run = last_bin_ - first_bin_ + 3;
+  std::vector<unsigned char> peak(static_cast<std::size_t>(run), 0);
   for (int f = 0; f < count; ++f) {
     const float* s = magnitudes + static_cast<std::size_t>(f) * bins_;
-    float column_max = s[0];
-    for (int k = 1; k < bins_; ++k) column_max = std::max(column_max, s[k]);
-    const float ref = settings_.threshold * column_max;
-    auto z = [&](int k) { return s[k] > ref ? s[k] : 0.0f; };
+    const float ref = settings_.threshold * ColumnMax(s, bins_);
+    PeakMask(s + first_bin_ - 1, run, ref, peak.data());
     for (int k = first_bin_; k <= last_bin_; ++k) {
-      const float zk = z(k);
-      if (!(zk > z(k - 1) && zk >= z(k + 1))) continue;
+      if (!peak[k - first_bin_ + 1]) continue;
       // numba's stencil: the float32 sum, then float64 arithmetic.
       const double a = static_cast<double>(s[k + 1] + s[k - 1]) - 2.0 * static_cast<double>(s[k]);
       const double b = static_cast<double>(s[k + 1] - s[k - 1]) / 2.0;
@@ -87,15 +114,17 @@ double PitchTuning(const std::vector<float>& frequencies, double resolution, int
   for (float f : frequencies) {
     if (!(f > 0)) continue;
     any = true;
-    float residual =
-        std::fmod(static_cast<float>(bins_per_octave) * std::log2(f / octave_ref), 1.0f);
-    if (residual < 0) residual += 1.0f;
+    // numpy's float32 mod 1: x - floor(x) rounds the same exact value once, as fmod + 1 does.
+    const float x = static_cast<float>(bins_per_octave) * std::log2(f / octave_ref);
+    float residual = x - std::floor(x);
     if (residual >= 0.5f) residual -= 1.0f;
     const double r = residual;
     if (r < edges[0] || r > edges[n_bins]) continue;
     // numpy.histogram: [e_i, e_{i+1}), the last bin closed.
-    int i = static_cast<int>(std::upper_bound(edges.begin(), edges.end(), r) - edges.begin()) - 1;
-    i = std::min(std::max(i, 0), n_bins - 1);
+    // The bin by arithmetic, then moved onto the edges' exact test.
+    int i = std::min(std::max(static_cast<int>((r + 0.5) * n_bins), 0), n_bins - 1);
+    while (i > 0 && r < edges[i]) --i;
+    while (i < n_bins - 1 && r >= edges[i + 1]) ++i;
     ++counts[i];
   }
   if (!any) {

@@ -50,6 +50,31 @@ TEST(CliAnalyze, WritesTheHdf5AndPrintsASummary) {
   EXPECT_GE(file.Shape("beats_default").at(0), 14u);
 }
 
+TEST(CliAnalyze, EitherCqtGivesTheSameBeatsAndCloseChroma) {
+  const std::string dir = testing::ScratchDir();
+  const std::string wav = WriteClicks(dir);
+  ASSERT_EQ(RunChoreo({"analyze", wav, "-o", dir + "/fast.h5"}).exit_code, 0);
+  const auto librosa = RunChoreo({"analyze", wav, "-o", dir + "/librosa.h5", "--cqt", "librosa"});
+  ASSERT_EQ(librosa.exit_code, 0) << librosa.err;
+  const auto fast = storage::H5File::OpenReadOnly(dir + "/fast.h5");
+  const auto exact = storage::H5File::OpenReadOnly(dir + "/librosa.h5");
+  EXPECT_NE(fast.AttributeString("chroma_cens", "cqt_algorithm").find("full-rate"),
+            std::string::npos);
+  EXPECT_NE(exact.AttributeString("chroma_cens", "cqt_algorithm").find("librosa"),
+            std::string::npos);
+  EXPECT_EQ(fast.Read<std::int64_t>("beats_default"), exact.Read<std::int64_t>("beats_default"));
+  const std::vector<float> a = fast.Read<float>("chroma_cens");
+  const std::vector<float> b = exact.Read<float>("chroma_cens");
+  ASSERT_EQ(a.size(), b.size());
+  double dot = 0, aa = 0, bb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    dot += double(a[i]) * b[i];
+    aa += double(a[i]) * a[i];
+    bb += double(b[i]) * b[i];
+  }
+  EXPECT_GT(dot / std::sqrt(aa * bb), 0.999);
+}
+
 TEST(CliAnalyze, JsonHasTempoAndBeatTimesAndFps30Works) {
   const std::string dir = testing::ScratchDir();
   const std::string wav = WriteClicks(dir);
@@ -74,6 +99,9 @@ TEST(CliAnalyze, UsageAndInputErrorsHaveTheirExitCodes) {
   EXPECT_EQ(bad_fps.exit_code, 2);
   EXPECT_NE(bad_fps.err.find("--fps"), std::string::npos) << bad_fps.err;
   EXPECT_EQ(RunChoreo({"analyze", wav, "--start-bpm", "-3"}).exit_code, 2);
+  const auto bad_cqt = RunChoreo({"analyze", wav, "--cqt", "octaves"});
+  EXPECT_EQ(bad_cqt.exit_code, 2);
+  EXPECT_NE(bad_cqt.err.find("--cqt"), std::string::npos) << bad_cqt.err;
   const auto missing = RunChoreo({"analyze", dir + "/nope.flac", "-o", dir + "/nope.h5"});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("nope.flac"), std::string::npos) << missing.err;

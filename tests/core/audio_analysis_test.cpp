@@ -136,6 +136,27 @@ TEST(AudioAnalysis, ThirtyFpsRunsAt15360Hz) {
   EXPECT_GE(f.beat_frames.size(), 15u);
 }
 
+TEST(AudioAnalysis, LibrosaCqtOptionReproducesLibrosasChromaCells) {
+  CHOREO_REQUIRE_SHARED();
+  EXPECT_EQ(ParseCqtAlgorithm("full-rate"), CqtAlgorithm::kFullRate);
+  EXPECT_EQ(ParseCqtAlgorithm("librosa"), CqtAlgorithm::kLibrosaOctaves);
+  EXPECT_STREQ(CqtAlgorithmName(CqtAlgorithm::kLibrosaOctaves), "librosa");
+  EXPECT_THROW(ParseCqtAlgorithm("octaves"), Error);
+  for (const std::string& path : testing::ReferencePaths()) {
+    const testing::Reference& ref = testing::LoadReference(path);
+    if (ref.fps != 60) continue;
+    AnalysisSettings settings;
+    settings.cqt = CqtAlgorithm::kLibrosaOctaves;
+    const AnalysisResult a = Analyze(ref.audio.data(), ref.audio.size(), settings);
+    // REFERENCE.md 4's cell test, which only librosa's own algorithm passes.
+    EXPECT_LE(testing::MaxAbsDiff(ref.chroma_cens, a.chroma_cens), 0.03) << ref.name;
+    std::size_t close = 0;
+    for (std::size_t i = 0; i < a.chroma_cens.size(); ++i)
+      close += std::abs(a.chroma_cens[i] - ref.chroma_cens[i]) <= 1e-3;
+    EXPECT_GE(close, a.chroma_cens.size() * 99 / 100) << ref.name;
+  }
+}
+
 TEST(AudioAnalysis, SilenceGivesNoBeatsShortInputIsDefined) {
   const double sr = AnalysisSampleRate(60);
   std::vector<float> silence(static_cast<std::size_t>(sr * 3), 0.0f);

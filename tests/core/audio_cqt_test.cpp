@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "tests/support/audio_reference.h"
+
 namespace choreo::audio {
 namespace {
 
@@ -14,21 +16,13 @@ TEST(AudioCqt, SineLightsItsOwnBinInEveryOctave) {
   ASSERT_EQ(cqt.bins(), 252);
   for (int bin : {10, 60, 100, 150, 200, 245}) {
     const double freq = kC1Hz * std::pow(2.0, bin / 36.0);
-    std::vector<float> y(static_cast<std::size_t>(sr * 3));
-    for (std::size_t i = 0; i < y.size(); ++i)
-      y[i] = static_cast<float>(0.5 * std::sin(2 * M_PI * freq * i / sr));
+    const std::vector<float> y = testing::Sine(freq, sr, 3.0);
     const int frames = cqt.Frames(y.size());
     ASSERT_EQ(frames, 1 + static_cast<int>(y.size() / 512));
     const std::vector<float> c = cqt.Magnitudes(y.data(), y.size());
     ASSERT_EQ(c.size(), static_cast<std::size_t>(252) * frames);
     const int t = frames / 2;
-    int best = 0;
-    for (int k = 1; k < 252; ++k) {
-      if (c[static_cast<std::size_t>(k) * frames + t] >
-          c[static_cast<std::size_t>(best) * frames + t])
-        best = k;
-    }
-    EXPECT_EQ(best, bin) << freq << " Hz";
+    EXPECT_EQ(testing::LoudestRow(c, 252, frames, t), bin) << freq << " Hz";
     // Far bins are quiet (sparse basis, band-limited filters).
     const int far = bin > 126 ? bin - 72 : bin + 72;
     EXPECT_LT(c[static_cast<std::size_t>(far) * frames + t],

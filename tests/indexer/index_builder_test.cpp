@@ -255,6 +255,13 @@ TEST(IndexBuilder, ARerunKeepsFinishedShardsAndCachedAnalyses) {
   EXPECT_EQ(rebuilt.music_analysed, 3);
   EXPECT_EQ(storage::ReadDatabaseIndex(dir + "/db").clusters(), 6);
   EXPECT_EQ(storage::ReadDatabaseIndex(dir + "/db").settings["aist_tempo_hints"], true);
+  EXPECT_EQ(storage::ReadDatabaseIndex(dir + "/db").settings["chroma_cqt"], "full-rate");
+  // Another CQT: the music is analysed again (the cache keys differ) and every shard rebuilt.
+  changed.cqt = audio::CqtAlgorithm::kLibrosaOctaves;
+  const IndexSummary librosa = Build(changed);
+  EXPECT_EQ(librosa.shards_reused, 0);
+  EXPECT_EQ(librosa.music_analysed, 3);
+  EXPECT_EQ(storage::ReadDatabaseIndex(dir + "/db").settings["chroma_cqt"], "librosa");
   // Fewer shards than before: the old extra shard goes.
   changed.shard_frames = 100000;
   EXPECT_EQ(Build(changed).shards, 1);

@@ -62,6 +62,7 @@ TEST(IndexCommand, IndexesACorpusAndSummarises) {
   }
   EXPECT_EQ(j["bytes"], bytes);
   EXPECT_EQ(j["settings"]["clusters"], 6);
+  EXPECT_EQ(j["settings"]["chroma_cqt"], "full-rate");
   const testing::RunResult text = testing::RunChoreo({"info", dir + "/db"});
   EXPECT_NE(text.out.find("tracks        4 ("), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("shard-00003.h5"), std::string::npos) << text.out;

@@ -130,4 +130,21 @@ double MaxAbsDiff(const std::vector<float>& a, const std::vector<float>& b) {
   return worst;
 }
 
+std::vector<float> Sine(double freq, double sample_rate, double seconds) {
+  std::vector<float> y(static_cast<std::size_t>(sample_rate * seconds));
+  for (std::size_t i = 0; i < y.size(); ++i)
+    y[i] = static_cast<float>(0.5 * std::sin(2 * M_PI * freq * i / sample_rate));
+  return y;
+}
+
+int LoudestRow(const std::vector<float>& matrix, int rows, int frames, int t) {
+  int best = 0;
+  for (int k = 1; k < rows; ++k) {
+    if (matrix[static_cast<std::size_t>(k) * frames + t] >
+        matrix[static_cast<std::size_t>(best) * frames + t])
+      best = k;
+  }
+  return best;
+}
+
 }  // namespace choreo::audio::testing

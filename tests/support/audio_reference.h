@@ -47,4 +47,9 @@ double MaxAbsDiffAbove(const std::vector<float>& reference, const std::vector<fl
                        double range);
 double MaxAbsDiff(const std::vector<float>& a, const std::vector<float>& b);
 
+// A sine of `seconds` at `freq` and amplitude 0.5, sampled at `sample_rate`.
+std::vector<float> Sine(double freq, double sample_rate, double seconds);
+// The row of a (rows, frames) matrix with the largest value in column t.
+int LoudestRow(const std::vector<float>& matrix, int rows, int frames, int t);
+
 }  // namespace choreo::audio::testing

@@ -1,0 +1,339 @@
+#include "core/audio/cqt_full_rate.h"
+#include "core/audio/simd.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "core/audio/fft.h"
+#include "core/audio/halfband_decimator.h"
+#include "core/error.h"
+
+namespace choreo::audio {
+namespace {
+
+// The smallest n' >= n of the form 2^a 3^b 5^c: sizes FFTW transforms fast.
+int NextFftFriendly(int n) {
+  for (int size = std::max(n, 1);; ++size) {
+    int rest = size;
+    for (int p : {2, 3, 5}) {
+      while (rest % p == 0) rest /= p;
+    }
+    if (rest == 1) return size;
+  }
+}
+
+// The band of FFT bins (of an M-point transform) a filter's spectrum is kept on.
+struct Band {
+  long long first = 0;
+  long long count = 0;
+};
+
+// acc[r] += z[r] * g[r] over `count` interleaved complex values.
+CHOREO_SIMD_CLONES
+void FoldKernel(const float* z, const float* g, int count, float* acc) {
+  for (int r = 0; r < count; ++r) {
+    const float zr = z[2 * r];
+    const float zi = z[2 * r + 1];
+    const float gr = g[2 * r];
+    const float gi = g[2 * r + 1];
+    acc[2 * r] += zr * gr - zi * gi;
+    acc[2 * r + 1] += zr * gi + zi * gr;
+  }
+}
+
+// |x| * scale for `count` interleaved complex values.
+CHOREO_SIMD_CLONES
+void ScaledAbsKernel(const float* x, int count, float scale, float* dst) {
+  for (int u = 0; u < count; ++u) {
+    const float re = x[2 * u];
+    const float im = x[2 * u + 1];
+    dst[u] = std::sqrt(re * re + im * im) * scale;
+  }
+}
+
+constexpr int kLanes = 8;
+
+// The spectrum of one filter at bin j of an M-point DFT. For a periodic Hann of P samples
+// starting at `first_sample`, times exp(i omega n):
+//   G = exp(i D a) * A(a),  a = (omega - 2 pi j / M) / 2,  D = 2 first_sample + P,
+//   A(a) = sin(b)^2 sin(P a) cos(a) / (2 sin(a) (sin(b)^2 - sin(a)^2)),  b = pi / P,
+// which is real (the window is symmetric about its peak) and tends to P/2 at a = 0 and to P/4
+// at a = +-b.
+struct FilterShape {
+  double omega;
+  double p;
+  double d;
+  double sin2_b;
+};
+
+FilterShape ShapeOf(double omega, long long period, long long first_sample) {
+  const double p = static_cast<double>(period);
+  const double sin_b = std::sin(M_PI / p);
+  return {omega, p, static_cast<double>(2 * first_sample + period), sin_b * sin_b};
+}
+
+// G at one bin straight from the formula, with the limits at the removable singularities.
+std::complex<float> SpectrumAt(const FilterShape& s, long long m_total, long long j) {
+  const double a = 0.5 * s.omega - M_PI * static_cast<double>(j) / static_cast<double>(m_total);
+  const double sin_a = std::sin(a);
+  const double gap = s.sin2_b - sin_a * sin_a;
+  double amplitude;
+  if (std::fabs(sin_a) <= 1e-9) {
+    amplitude = 0.5 * s.p;
+  } else if (std::fabs(gap) <= 1e-7 * s.sin2_b) {
+    amplitude = 0.25 * s.p;
+  } else {
+    amplitude = s.sin2_b * std::sin(s.p * a) * std::cos(a) / (2.0 * sin_a * gap);
+  }
+  return {static_cast<float>(amplitude * std::cos(s.d * a)),
+          static_cast<float>(amplitude * std::sin(s.d * a))};
+}
+
+// G on bins first .. first + count - 1, interleaved complex, written in whole groups of kLanes
+// (`out` has room for count rounded up). exp(i a), exp(i P a) and exp(i D a) advance by a fixed
+// rotation per bin, in double, in kLanes interleaved recurrences so the loop vectorises; after
+// 20,000 steps they are still good to ~1e-12. The formula is evaluated without guards here; the
+// few bins next to its removable singularities are recomputed by SpectrumAt afterwards.
+CHOREO_SIMD_CLONES
+void FilterSpectrumKernel(const FilterShape& s, long long m_total, long long first, long long count,
+                          float* out) {
+  double er[kLanes], ei[kLanes], pr[kLanes], pi[kLanes], dr[kLanes], di[kLanes];
+  const double step = M_PI / static_cast<double>(m_total);  // a decreases by this per bin
+  for (int l = 0; l < kLanes; ++l) {
+    const double a = 0.5 * s.omega - step * static_cast<double>(first + l);
+    er[l] = std::cos(a);
+    ei[l] = std::sin(a);
+    pr[l] = std::cos(s.p * a);
+    pi[l] = std::sin(s.p * a);
+    dr[l] = std::cos(s.d * a);
+    di[l] = std::sin(s.d * a);
+  }
+  const double big = kLanes * step;
+  const double re_r = std::cos(big), re_i = -std::sin(big);
+  const double rp_r = std::cos(s.p * big), rp_i = -std::sin(s.p * big);
+  const double rd_r = std::cos(s.d * big), rd_i = -std::sin(s.d * big);
+  const double sin2_b = s.sin2_b;
+  for (long long j0 = 0; j0 < count; j0 += kLanes) {
+    float* dst = out + 2 * j0;
+    for (int l = 0; l < kLanes; ++l) {
+      const double sin_a = ei[l];
+      const double amplitude = sin2_b * pi[l] * er[l] / (2.0 * sin_a * (sin2_b - sin_a * sin_a));
+      dst[2 * l] = static_cast<float>(amplitude * dr[l]);
+      dst[2 * l + 1] = static_cast<float>(amplitude * di[l]);
+      const double e_r = er[l] * re_r - ei[l] * re_i;
+      ei[l] = er[l] * re_i + ei[l] * re_r;
+      er[l] = e_r;
+      const double p_r = pr[l] * rp_r - pi[l] * rp_i;
+      pi[l] = pr[l] * rp_i + pi[l] * rp_r;
+      pr[l] = p_r;
+      const double d_r = dr[l] * rd_r - di[l] * rd_i;
+      di[l] = dr[l] * rd_i + di[l] * rd_r;
+      dr[l] = d_r;
+    }
+  }
+}
+
+// The whole band: the kernel, then the two bins either side of each singularity (a = 0, +-b).
+// w[i] *= taper(|u|) for the bins whose distance u from the centre, in Hann bins, exceeds
+// halfwidth - 1: a quintic smoothstep from 1 down to 0 at the band's edge. A hard cut would
+// give the filter a slowly decaying time response that wraps around the block.
+CHOREO_SIMD_CLONES
+void TaperKernel(double first_u, double du, double halfwidth, long long count, float* out) {
+  for (long long i = 0; i < count; ++i) {
+    const double u = std::fabs(first_u + du * static_cast<double>(i));
+    const double x = std::min(1.0, std::max(0.0, u - (halfwidth - 1.0)));
+    const double taper = 1.0 - x * x * x * (10.0 - 15.0 * x + 6.0 * x * x);
+    out[2 * i] = static_cast<float>(out[2 * i] * taper);
+    out[2 * i + 1] = static_cast<float>(out[2 * i + 1] * taper);
+  }
+}
+
+void FilterSpectrum(double omega, long long period, long long first_sample, long long m_total,
+                    long long first, long long count, double halfwidth, float* out) {
+  const FilterShape shape = ShapeOf(omega, period, first_sample);
+  FilterSpectrumKernel(shape, m_total, first, count, out);
+  const double centre = omega / (2 * M_PI) * static_cast<double>(m_total);
+  const double side = static_cast<double>(m_total) / static_cast<double>(period);
+  // The singular bins (below) are within +-1.5 Hann bins of the centre: never tapered.
+  const double du = 1.0 / side;
+  const auto inner = static_cast<long long>((halfwidth - 1.0) * side);  // bins from the centre
+  const long long lo_end =
+      std::clamp<long long>(static_cast<long long>(centre) - inner - first, 0, count);
+  const long long hi_begin =
+      std::clamp<long long>(static_cast<long long>(centre) + inner - first, lo_end, count);
+  TaperKernel((static_cast<double>(first) - centre) * du, du, halfwidth, lo_end, out);
+  TaperKernel((static_cast<double>(first + hi_begin) - centre) * du, du, halfwidth,
+              count - hi_begin, out + 2 * hi_begin);
+  for (double at : {centre, centre - side, centre + side}) {
+    const auto below = static_cast<long long>(std::floor(at));
+    for (long long j = below - 1; j <= below + 2; ++j) {
+      if (j < first || j >= first + count) continue;
+      const std::complex<float> g = SpectrumAt(shape, m_total, j);
+      out[2 * (j - first)] = g.real();
+      out[2 * (j - first) + 1] = g.imag();
+    }
+  }
+}
+
+// Buffers kept per thread between calls (about 20 MB at most, since blocks are capped), so
+// analysing song after song does not fault fresh pages in for every one.
+struct Workspace {
+  AlignedVector<float> block;
+  AlignedVector<std::complex<float>> spectrum;
+  AlignedVector<std::complex<float>> folded;
+  AlignedVector<std::complex<float>> response;
+  std::vector<float> spectra;
+  std::vector<float> out;
+  std::vector<float> decimation;
+};
+
+Workspace& ThreadWorkspace() {
+  thread_local Workspace workspace;
+  return workspace;
+}
+
+}  // namespace
+
+FullRateCqt::FullRateCqt(double sample_rate, double tuning, const CqtSettings& settings)
+    : settings_(settings), sample_rate_(sample_rate) {
+  Require(settings.bins_per_octave >= 1 && std::isfinite(tuning), ErrorKind::kInvalidInput,
+          "invalid CQT settings");
+  fmin_ = settings.fmin * std::pow(2.0, tuning / settings.bins_per_octave);
+  const std::vector<CqtFilter> filters = CqtFilterSet(sample_rate, fmin_, settings);
+  rows_.resize(filters.size());
+  for (std::size_t k = 0; k < filters.size(); ++k) {
+    const CqtFilter& f = filters[k];
+    // The filter librosa builds for this row in its octave (at sample_rate / 2^octave), as it
+    // reads the full-rate signal: every sample 2^octave apart.
+    const long long stride = 1LL << f.octave;
+    double octave_rate = sample_rate;
+    for (int i = 0; i < f.octave; ++i) octave_rate /= 2.0;
+    const double octave_length = f.q * octave_rate / f.frequency;
+    const auto first = static_cast<long long>(std::floor(-octave_length / 2));
+    const auto count = static_cast<long long>(std::floor(octave_length / 2)) - first;
+    Row& row = rows_[k];
+    row.omega = 2.0 * M_PI * f.frequency / sample_rate;
+    row.period = count * stride;
+    row.first = first * stride;
+    // librosa: L1-normalised window (sum count/2), times l / n_fft, times n_fft from the
+    // FFT-domain product, then 1 / sqrt(L_k) at the original rate.
+    row.scale = 2.0 * octave_length / static_cast<double>(count) / std::sqrt(f.length);
+    // Keeping only the band makes the filter's time response ring beyond its window: about
+    // 0.5% of its L1 mass lies outside it, 0.1% more than half a window further out. Blocks
+    // overlap by that much more, so the ringing never wraps around a block.
+    const long long ringing = row.period / 2;
+    reach_before_ = std::max(reach_before_, row.first + row.period - 1 + ringing);
+    reach_after_ = std::max(reach_after_, -row.first + ringing);
+  }
+}
+
+void FullRateCqt::Magnitudes(const float* samples, std::size_t n, const BlockSink& sink) const {
+  const long long hop = settings_.hop;
+  const int frames = Frames(n);
+  const int n_bins = bins();
+  // A block of F frames reads h frames' worth of samples before its first centre and e after
+  // its last; an M = hop * m point circular convolution is linear over it when m >= F + h + e - 1.
+  const int before = static_cast<int>((reach_before_ + hop - 1) / hop);
+  const int after = static_cast<int>((reach_after_ + 1 + hop - 1) / hop);
+  const int margin = before + after - 1;
+  const int m_cap = std::max(2048, NextFftFriendly(4 * margin));
+  const int blocks = (frames + (m_cap - margin) - 1) / (m_cap - margin);
+  const int block_frames = (frames + blocks - 1) / blocks;
+  const int m = NextFftFriendly(block_frames + margin);
+  const long long m_total = hop * m;
+  Require(m_total <= (1LL << 30), ErrorKind::kInvalidInput,
+          "CQT filters too long for hop " + std::to_string(hop));
+
+  // Every filter's spectrum on its band of the M-point grid: positive frequencies only.
+  Workspace& work = ThreadWorkspace();
+  std::vector<Band> bands(rows_.size());
+  std::size_t total = 0;
+  long long top_bin = 0;
+  for (std::size_t k = 0; k < rows_.size(); ++k) {
+    const Row& row = rows_[k];
+    const double centre = row.omega / (2 * M_PI) * static_cast<double>(m_total);
+    const double half =
+        settings_.band_halfwidth * static_cast<double>(m_total) / static_cast<double>(row.period);
+    const long long lo = std::max<long long>(0, static_cast<long long>(std::ceil(centre - half)));
+    const long long hi =
+        std::min<long long>(m_total / 2, static_cast<long long>(std::floor(centre + half)));
+    bands[k].first = lo;
+    bands[k].count = std::max<long long>(0, hi - lo + 1);
+    top_bin = std::max(top_bin, hi);
+    total += static_cast<std::size_t>((bands[k].count + kLanes - 1) / kLanes * kLanes);
+  }
+  work.spectra.resize(2 * total);
+  std::vector<std::size_t> offsets(rows_.size());
+  for (std::size_t k = 0, offset = 0; k < rows_.size(); ++k) {
+    offsets[k] = offset;
+    FilterSpectrum(rows_[k].omega, rows_[k].period, rows_[k].first, m_total, bands[k].first,
+                   bands[k].count, settings_.band_halfwidth, work.spectra.data() + 2 * offset);
+    offset += static_cast<std::size_t>((bands[k].count + kLanes - 1) / kLanes * kLanes);
+  }
+
+  // When every band lies below the halfband filter's passband, the block is decimated by 2
+  // first: the M/2-point FFT of the result holds bins 0 .. M/4 of the M-point one, halved.
+  const bool halve = m_total % 4 == 0 && static_cast<double>(top_bin) <=
+                                             kHalfbandPassband * static_cast<double>(m_total);
+  const long long fft_size = halve ? m_total / 2 : m_total;
+  const RealFft forward(static_cast<int>(fft_size));
+  const ComplexFft inverse(m);
+  work.block.resize(static_cast<std::size_t>(fft_size));
+  work.spectrum.resize(static_cast<std::size_t>(fft_size / 2 + 1));
+  work.folded.resize(static_cast<std::size_t>(m));
+  work.response.resize(static_cast<std::size_t>(m));
+  work.out.resize(static_cast<std::size_t>(n_bins) * block_frames);
+  const float inv_m = static_cast<float>((halve ? 2.0 : 1.0) / static_cast<double>(m_total));
+  for (int t0 = 0; t0 < frames; t0 += block_frames) {
+    const int count = std::min(block_frames, frames - t0);
+    // Samples s .. s + M - 1, zero outside the signal.
+    const long long start = static_cast<long long>(t0) * hop - static_cast<long long>(before) * hop;
+    if (halve) {
+      HalfbandDecimate(samples, static_cast<long long>(n), start, fft_size, work.block.data(),
+                       &work.decimation);
+    } else {
+      const long long lo = std::clamp<long long>(-start, 0, m_total);
+      const long long hi = std::clamp<long long>(static_cast<long long>(n) - start, lo, m_total);
+      std::fill(work.block.begin(), work.block.begin() + lo, 0.0f);
+      std::copy(samples + start + lo, samples + start + hi, work.block.begin() + lo);
+      std::fill(work.block.begin() + hi, work.block.end(), 0.0f);
+    }
+    forward.Forward(work.block.data(), work.spectrum.data());
+    const float* z = reinterpret_cast<const float*>(work.spectrum.data());
+    for (int k = 0; k < n_bins; ++k) {
+      std::fill(work.folded.begin(), work.folded.end(), std::complex<float>(0.0f, 0.0f));
+      const Band& band = bands[k];
+      const float* g = work.spectra.data() + 2 * offsets[k];
+      for (long long j = 0; j < band.count;) {
+        const long long bin = band.first + j;
+        const long long r = bin % m;
+        const long long run = std::min<long long>(band.count - j, m - r);
+        FoldKernel(z + 2 * bin, g + 2 * j, static_cast<int>(run),
+                   reinterpret_cast<float*>(work.folded.data()) + 2 * r);
+        j += run;
+      }
+      inverse.Inverse(work.folded.data(), work.response.data());
+      ScaledAbsKernel(reinterpret_cast<const float*>(work.response.data() + before), count,
+                      static_cast<float>(rows_[k].scale) * inv_m,
+                      work.out.data() + static_cast<std::size_t>(k) * count);
+    }
+    sink(t0, count, work.out.data());
+  }
+}
+
+std::vector<float> FullRateCqt::Magnitudes(const float* samples, std::size_t n) const {
+  const int frames = Frames(n);
+  std::vector<float> all(static_cast<std::size_t>(bins()) * frames);
+  Magnitudes(samples, n, [&](int t0, int count, const float* data) {
+    for (int k = 0; k < bins(); ++k) {
+      std::copy(data + static_cast<std::size_t>(k) * count,
+                data + static_cast<std::size_t>(k + 1) * count,
+                all.begin() + static_cast<std::ptrdiff_t>(k) * frames + t0);
+    }
+  });
+  return all;
+}
+
+}  // namespace choreo::audio

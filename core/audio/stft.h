@@ -47,7 +47,7 @@ class Stft {
 
   StftSettings settings_;
   RealFft fft_;
-  std::vector<double> window_;  // periodic Hann or ones; sample * window is taken in double
+  std::vector<float> window_;  // periodic Hann or ones
 };
 
 }  // namespace choreo::audio

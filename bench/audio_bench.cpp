@@ -5,6 +5,8 @@
 //   bench_audio --hour [--keep]              peak memory of an hour-long file (1 h, 44.1 kHz)
 // Target (issue 3): the analysis of a 30 s clip in <= 20 ms on one thread; librosa 0.10.2 took
 // 1.0-1.3 s warm (its timings are stored in the reference files, timing_run2_total_s).
+// Baseline in the same run: the CQT stage with librosa's octave-by-octave algorithm
+// (`cqt-lib`, what --cqt librosa runs) next to the default full-rate one (`cqt`).
 #include <sndfile.h>
 #include <sys/resource.h>
 #include <tbb/global_control.h>
@@ -21,6 +23,8 @@
 #include <vector>
 
 #include "core/audio/analysis.h"
+#include "core/audio/chroma_cens.h"
+#include "core/audio/cqt.h"
 #include "core/parallel.h"
 #include "storage/audio_file.h"
 #include "storage/hdf5_file.h"
@@ -101,17 +105,19 @@ int RunTable(const std::string& folder, int runs) {
       "music analysis, 60 fps, one thread, median of %d runs, ms of thread CPU time\n"
       "(total = decode + resample + analysis; wall = its wall time on this machine now;\n"
       " librosa = its warm wall time for the whole feature set from the reference file;\n"
-      " ratio = librosa / analysis)\n\n",
+      " ratio = librosa / analysis; cqt = the default full-rate CQT stage, cqt-lib = the same\n"
+      " stage with librosa's octave-by-octave algorithm (--cqt librosa), the baseline)\n\n",
       runs);
-  std::printf("%-26s %6s %6s %6s %6s %6s %6s %6s %6s %6s %6s %6s %7s %7s %8s %6s\n", "clip",
+  std::printf("%-26s %6s %6s %6s %6s %6s %6s %6s %6s %6s %7s %6s %6s %7s %7s %8s %6s\n", "clip",
               "decode", "resamp", "spect", "mfcc", "onset", "tempo", "beats", "tuning", "cqt",
-              "cens", "analy", "total", "wall", "librosa", "ratio");
+              "cqt-lib", "cens", "analy", "total", "wall", "librosa", "ratio");
   std::vector<double> totals;
   std::vector<double> analyses;
+  std::vector<double> cqt_speedups;
   {
     const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     for (const Clip& clip : clips) {
-      std::vector<double> decode, resample, total, analysis, wall;
+      std::vector<double> decode, resample, total, analysis, wall, librosa_cqt;
       std::vector<AnalysisTimings> stages;
       for (int r = 0; r < runs; ++r) {
         const auto w0 = Clock::now();
@@ -132,6 +138,16 @@ int RunTable(const std::string& folder, int runs) {
         wall.push_back(Since(w0));
         stages.push_back(timings);
         if (result.frame_count <= 0 || native.samples.empty()) return 1;
+        // The baseline: the same CQT stage (filters, transform, fold to chroma) as librosa does it.
+        c0 = ThreadCpu();
+        const choreo::audio::ConstantQ octaves(rate, result.estimated_tuning);
+        std::vector<float> chroma(static_cast<std::size_t>(12) * result.frame_count, 0.0f);
+        octaves.Magnitudes(decoded.samples.data(), decoded.samples.size(),
+                           [&](int first_row, int rows, int n, const float* data) {
+                             choreo::audio::AccumulateChroma(data, first_row, rows, n, {},
+                                                             chroma.data());
+                           });
+        librosa_cqt.push_back(ThreadCpu() - c0);
       }
       auto med = [&](double AnalysisTimings::*field) {
         std::vector<double> v;
@@ -142,21 +158,22 @@ int RunTable(const std::string& folder, int runs) {
       const double t = Median(total);
       totals.push_back(t);
       analyses.push_back(Median(analysis));
+      cqt_speedups.push_back(1e3 * Median(librosa_cqt) / med(&AnalysisTimings::cqt));
       std::printf(
-          "%-26s %6.1f %6.1f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %6.1f %7.1f %8.0f "
-          "%6.0fx\n",
+          "%-26s %6.1f %6.1f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %7.2f %6.2f %6.1f %7.1f "
+          "%7.1f %8.0f %6.0fx\n",
           fs::path(clip.path).filename().string().substr(0, 26).c_str(), 1e3 * Median(decode),
           1e3 * Median(resample), med(&AnalysisTimings::spectrogram), med(&AnalysisTimings::mfcc),
           med(&AnalysisTimings::onset), med(&AnalysisTimings::tempo), med(&AnalysisTimings::beats),
-          med(&AnalysisTimings::tuning), med(&AnalysisTimings::cqt), med(&AnalysisTimings::cens),
-          1e3 * Median(analysis), 1e3 * t, 1e3 * librosa,
-          librosa > 0 ? librosa / Median(analysis) : 0.0);
+          med(&AnalysisTimings::tuning), med(&AnalysisTimings::cqt), 1e3 * Median(librosa_cqt),
+          med(&AnalysisTimings::cens), 1e3 * Median(analysis), 1e3 * t, 1e3 * Median(wall),
+          1e3 * librosa, librosa > 0 ? librosa / Median(analysis) : 0.0);
     }
   }
   std::printf(
       "\nmedian over clips: analysis %.1f ms, decode-to-beats %.1f ms per clip "
-      "(target <= 20 ms analysis)\n",
-      1e3 * Median(analyses), 1e3 * Median(totals));
+      "(target <= 20 ms analysis); full-rate CQT %.2fx faster than librosa's octave CQT\n",
+      1e3 * Median(analyses), 1e3 * Median(totals), Median(cqt_speedups));
 
   // Folder throughput on all cores: every clip analysed `copies` times, one task per file.
   const int threads = choreo::HardwareThreads();

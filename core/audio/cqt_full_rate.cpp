@@ -197,7 +197,7 @@ Workspace& ThreadWorkspace() {
 }  // namespace
 
 FullRateCqt::FullRateCqt(double sample_rate, double tuning, const CqtSettings& settings)
-    : settings_(settings), sample_rate_(sample_rate) {
+    : settings_(settings) {
   Require(settings.bins_per_octave >= 1 && std::isfinite(tuning), ErrorKind::kInvalidInput,
           "invalid CQT settings");
   fmin_ = settings.fmin * std::pow(2.0, tuning / settings.bins_per_octave);

@@ -54,7 +54,6 @@ class FullRateCqt {
     double scale = 0;  // librosa's L1 norm, l/n_fft factor and 1/sqrt(L_k), combined
   };
   CqtSettings settings_;
-  double sample_rate_;
   double fmin_;
   std::vector<Row> rows_;
   long long reach_before_ = 0;  // samples before a frame centre that some filter reads

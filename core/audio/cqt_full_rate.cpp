@@ -30,14 +30,14 @@ struct Band {
   long long count = 0;
 };
 
-// acc[r] += z[r] * g[r] over `count` interleaved complex values.
+// acc[r] += z[r] * g[r] over `count` complex values: z and acc interleaved, g split in re, im.
 CHOREO_SIMD_CLONES
-void FoldKernel(const float* z, const float* g, int count, float* acc) {
+void FoldKernel(const float* z, const float* g_re, const float* g_im, int count, float* acc) {
   for (int r = 0; r < count; ++r) {
     const float zr = z[2 * r];
     const float zi = z[2 * r + 1];
-    const float gr = g[2 * r];
-    const float gi = g[2 * r + 1];
+    const float gr = g_re[r];
+    const float gi = g_im[r];
     acc[2 * r] += zr * gr - zi * gi;
     acc[2 * r + 1] += zr * gi + zi * gr;
   }
@@ -91,18 +91,24 @@ std::complex<float> SpectrumAt(const FilterShape& s, long long m_total, long lon
           static_cast<float>(amplitude * std::sin(s.d * a))};
 }
 
-// G on bins first .. first + count - 1, interleaved complex, written in whole groups of kLanes
+// G on bins first .. first + count - 1 as real and imaginary parts, written in whole groups of
+// kLanes
 // (`out` has room for count rounded up). exp(i a), exp(i P a) and exp(i D a) advance by a fixed
 // rotation per bin, in double, in kLanes interleaved recurrences so the loop vectorises; after
 // 20,000 steps they are still good to ~1e-12. The formula is evaluated without guards here; the
 // few bins next to its removable singularities are recomputed by SpectrumAt afterwards.
-CHOREO_SIMD_CLONES
+//
+// Over the outermost Hann bin of the band (|u| from halfwidth - 1 to halfwidth, u = a P / pi)
+// the spectrum is tapered to 0 by a quintic smoothstep: a hard cut would give the filter a
+// slowly decaying time response that wraps around the block.
+CHOREO_SIMD_CLONES_WIDE
 void FilterSpectrumKernel(const FilterShape& s, long long m_total, long long first, long long count,
-                          float* out) {
-  double er[kLanes], ei[kLanes], pr[kLanes], pi[kLanes], dr[kLanes], di[kLanes];
+                          double halfwidth, float* out_re, float* out_im) {
+  double er[kLanes], ei[kLanes], pr[kLanes], pi[kLanes], dr[kLanes], di[kLanes], al[kLanes];
   const double step = M_PI / static_cast<double>(m_total);  // a decreases by this per bin
   for (int l = 0; l < kLanes; ++l) {
     const double a = 0.5 * s.omega - step * static_cast<double>(first + l);
+    al[l] = a;
     er[l] = std::cos(a);
     ei[l] = std::sin(a);
     pr[l] = std::cos(s.p * a);
@@ -115,13 +121,22 @@ void FilterSpectrumKernel(const FilterShape& s, long long m_total, long long fir
   const double rp_r = std::cos(s.p * big), rp_i = -std::sin(s.p * big);
   const double rd_r = std::cos(s.d * big), rd_i = -std::sin(s.d * big);
   const double sin2_b = s.sin2_b;
+  const double u_per_a = s.p / M_PI;
+  const double taper_start = halfwidth - 1.0;
   for (long long j0 = 0; j0 < count; j0 += kLanes) {
-    float* dst = out + 2 * j0;
+    float* dst_re = out_re + j0;
+    float* dst_im = out_im + j0;
     for (int l = 0; l < kLanes; ++l) {
       const double sin_a = ei[l];
       const double amplitude = sin2_b * pi[l] * er[l] / (2.0 * sin_a * (sin2_b - sin_a * sin_a));
-      dst[2 * l] = static_cast<float>(amplitude * dr[l]);
-      dst[2 * l + 1] = static_cast<float>(amplitude * di[l]);
+      const double u = std::fabs(al[l]) * u_per_a - taper_start;
+      // x = clamp(u, 0, 1) by |.| alone, which keeps the loop free of branches.
+      const double positive = 0.5 * (u + std::fabs(u));
+      const double x = 1.0 - 0.5 * ((1.0 - positive) + std::fabs(1.0 - positive));
+      const double taper = 1.0 - x * x * x * (10.0 - 15.0 * x + 6.0 * x * x);
+      dst_re[l] = static_cast<float>(amplitude * taper * dr[l]);
+      dst_im[l] = static_cast<float>(amplitude * taper * di[l]);
+      al[l] -= big;
       const double e_r = er[l] * re_r - ei[l] * re_i;
       ei[l] = er[l] * re_i + ei[l] * re_r;
       er[l] = e_r;
@@ -136,48 +151,26 @@ void FilterSpectrumKernel(const FilterShape& s, long long m_total, long long fir
 }
 
 // The whole band: the kernel, then the two bins either side of each singularity (a = 0, +-b).
-// w[i] *= taper(|u|) for the bins whose distance u from the centre, in Hann bins, exceeds
-// halfwidth - 1: a quintic smoothstep from 1 down to 0 at the band's edge. A hard cut would
-// give the filter a slowly decaying time response that wraps around the block.
-CHOREO_SIMD_CLONES
-void TaperKernel(double first_u, double du, double halfwidth, long long count, float* out) {
-  for (long long i = 0; i < count; ++i) {
-    const double u = std::fabs(first_u + du * static_cast<double>(i));
-    const double x = std::min(1.0, std::max(0.0, u - (halfwidth - 1.0)));
-    const double taper = 1.0 - x * x * x * (10.0 - 15.0 * x + 6.0 * x * x);
-    out[2 * i] = static_cast<float>(out[2 * i] * taper);
-    out[2 * i + 1] = static_cast<float>(out[2 * i + 1] * taper);
-  }
-}
-
 void FilterSpectrum(double omega, long long period, long long first_sample, long long m_total,
-                    long long first, long long count, double halfwidth, float* out) {
+                    long long first, long long count, double halfwidth, float* out_re,
+                    float* out_im) {
   const FilterShape shape = ShapeOf(omega, period, first_sample);
-  FilterSpectrumKernel(shape, m_total, first, count, out);
+  FilterSpectrumKernel(shape, m_total, first, count, halfwidth, out_re, out_im);
   const double centre = omega / (2 * M_PI) * static_cast<double>(m_total);
   const double side = static_cast<double>(m_total) / static_cast<double>(period);
-  // The singular bins (below) are within +-1.5 Hann bins of the centre: never tapered.
-  const double du = 1.0 / side;
-  const auto inner = static_cast<long long>((halfwidth - 1.0) * side);  // bins from the centre
-  const long long lo_end =
-      std::clamp<long long>(static_cast<long long>(centre) - inner - first, 0, count);
-  const long long hi_begin =
-      std::clamp<long long>(static_cast<long long>(centre) + inner - first, lo_end, count);
-  TaperKernel((static_cast<double>(first) - centre) * du, du, halfwidth, lo_end, out);
-  TaperKernel((static_cast<double>(first + hi_begin) - centre) * du, du, halfwidth,
-              count - hi_begin, out + 2 * hi_begin);
+  // The singular bins are within 1.5 Hann bins of the centre, where the taper is 1.
   for (double at : {centre, centre - side, centre + side}) {
     const auto below = static_cast<long long>(std::floor(at));
     for (long long j = below - 1; j <= below + 2; ++j) {
       if (j < first || j >= first + count) continue;
       const std::complex<float> g = SpectrumAt(shape, m_total, j);
-      out[2 * (j - first)] = g.real();
-      out[2 * (j - first) + 1] = g.imag();
+      out_re[j - first] = g.real();
+      out_im[j - first] = g.imag();
     }
   }
 }
 
-// Buffers kept per thread between calls (about 20 MB at most, since blocks are capped), so
+// Buffers kept per thread between calls (about 10 MB at most, since blocks are capped), so
 // analysing song after song does not fault fresh pages in for every one.
 struct Workspace {
   AlignedVector<float> block;
@@ -246,10 +239,10 @@ void FullRateCqt::Magnitudes(const float* samples, std::size_t n, const BlockSin
   Require(m_total <= (1LL << 30), ErrorKind::kInvalidInput,
           "CQT filters too long for hop " + std::to_string(hop));
 
-  // Every filter's spectrum on its band of the M-point grid: positive frequencies only.
+  // Each filter's band of the M-point grid: positive frequencies only.
   Workspace& work = ThreadWorkspace();
   std::vector<Band> bands(rows_.size());
-  std::size_t total = 0;
+  long long widest = 0;
   long long top_bin = 0;
   for (std::size_t k = 0; k < rows_.size(); ++k) {
     const Row& row = rows_[k];
@@ -262,16 +255,12 @@ void FullRateCqt::Magnitudes(const float* samples, std::size_t n, const BlockSin
     bands[k].first = lo;
     bands[k].count = std::max<long long>(0, hi - lo + 1);
     top_bin = std::max(top_bin, hi);
-    total += static_cast<std::size_t>((bands[k].count + kLanes - 1) / kLanes * kLanes);
+    widest = std::max(widest, bands[k].count);
   }
-  work.spectra.resize(2 * total);
-  std::vector<std::size_t> offsets(rows_.size());
-  for (std::size_t k = 0, offset = 0; k < rows_.size(); ++k) {
-    offsets[k] = offset;
-    FilterSpectrum(rows_[k].omega, rows_[k].period, rows_[k].first, m_total, bands[k].first,
-                   bands[k].count, settings_.band_halfwidth, work.spectra.data() + 2 * offset);
-    offset += static_cast<std::size_t>((bands[k].count + kLanes - 1) / kLanes * kLanes);
-  }
+  // A row's spectrum is recomputed for every block rather than kept for all rows: 160 kB that
+  // stay in cache instead of 9 MB that do not, for the same arithmetic on a one-block song.
+  const std::size_t padded = static_cast<std::size_t>((widest + kLanes - 1) / kLanes * kLanes);
+  work.spectra.resize(2 * padded);  // re then im
 
   // When every band lies below the halfband filter's passband, the block is decimated by 2
   // first: the M/2-point FFT of the result holds bins 0 .. M/4 of the M-point one, halved.
@@ -305,12 +294,16 @@ void FullRateCqt::Magnitudes(const float* samples, std::size_t n, const BlockSin
     for (int k = 0; k < n_bins; ++k) {
       std::fill(work.folded.begin(), work.folded.end(), std::complex<float>(0.0f, 0.0f));
       const Band& band = bands[k];
-      const float* g = work.spectra.data() + 2 * offsets[k];
+      FilterSpectrum(rows_[k].omega, rows_[k].period, rows_[k].first, m_total, band.first,
+                     band.count, settings_.band_halfwidth, work.spectra.data(),
+                     work.spectra.data() + padded);
+      const float* g_re = work.spectra.data();
+      const float* g_im = work.spectra.data() + padded;
       for (long long j = 0; j < band.count;) {
         const long long bin = band.first + j;
         const long long r = bin % m;
         const long long run = std::min<long long>(band.count - j, m - r);
-        FoldKernel(z + 2 * bin, g + 2 * j, static_cast<int>(run),
+        FoldKernel(z + 2 * bin, g_re + j, g_im + j, static_cast<int>(run),
                    reinterpret_cast<float*>(work.folded.data()) + 2 * r);
         j += run;
       }

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+#include <random>
 #include <vector>
 
 namespace choreo::audio {
@@ -33,6 +36,29 @@ TEST(AudioPowerToDb, SilenceIsMinus100AndTopDbCanBeDisabled) {
   ref10.ref = 10.0f;
   PowerToDb(y.data(), y.size(), ref10);
   EXPECT_FLOAT_EQ(y[0], 0.0f);
+}
+
+TEST(AudioPowerToDb, Log10IsCorrectlyRoundedAndEdgesAreDefined) {
+  // The vectorised log10 rounds to the float nearest the exact value, over the whole range.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> exponent(-10.0, 38.0);
+  std::vector<float> x(100000);
+  for (float& v : x) v = static_cast<float>(std::pow(10.0, exponent(rng)));
+  std::vector<float> db = x;
+  PowerToDbSettings no_clip;
+  no_clip.top_db = -1;
+  PowerToDb(db.data(), db.size(), no_clip);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    ASSERT_EQ(db[i], 10.0f * static_cast<float>(std::log10(static_cast<double>(x[i])))) << x[i];
+  }
+  // Below amin, NaN: amin (-100 dB); infinity: the float maximum's 385.3 dB.
+  std::vector<float> edges{0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(),
+                           std::numeric_limits<float>::infinity()};
+  PowerToDb(edges.data(), edges.size(), no_clip);
+  EXPECT_NEAR(edges[0], -100.0f, 1e-4);
+  EXPECT_NEAR(edges[1], -100.0f, 1e-4);
+  EXPECT_NEAR(edges[2], -100.0f, 1e-4);
+  EXPECT_NEAR(edges[3], 385.3f, 0.05);
 }
 
 }  // namespace

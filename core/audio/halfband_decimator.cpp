@@ -43,7 +43,7 @@ std::vector<double> DesignTaps() {
 
 // out[m] = h0 even[m] + sum_j h_j (odd[m - j - 1] + odd[m + j]), with odd[] offset by `half`.
 // In chunks of 64 outputs, so the accumulators stay in L1 while the taps run.
-CHOREO_SIMD_CLONES
+CHOREO_SIMD_CLONES_WIDE
 void HalfbandKernel(const float* even, const float* odd, const float* odd_taps, float centre,
                     long long count, float* out) {
   constexpr int kChunk = 64;

@@ -6,8 +6,8 @@
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define CHOREO_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
-// The same, plus an AVX-512 clone, for the compute-bound double-precision kernels where eight
-// lanes beat four (the full-rate CQT's filter spectra). Still no FMA, so every clone agrees.
+// The same, plus an AVX-512 clone, for compute-bound kernels where wider lanes pay (the
+// full-rate CQT's filter spectra and its halfband filter). Still no FMA, so every clone agrees.
 #define CHOREO_SIMD_CLONES_WIDE __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define CHOREO_SIMD_CLONES

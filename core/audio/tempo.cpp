@@ -24,17 +24,25 @@ void AddPowerKernel(const float* re_im, int bins, double scale, double* sum) {
   }
 }
 
-// column = float(src * window) and the window's energy sum (src * window)^2 in double, summed in
-// four interleaved partial sums (a fixed order).
+// column = src * window in float (within an ulp of librosa's float64 product) and its energy,
+// sum column^2, in double in kPartials interleaved partial sums (a fixed order) so it vectorises.
+constexpr int kPartials = 8;
+
 CHOREO_SIMD_CLONES
-double WindowKernel(const float* src, const double* window, int w, float* column) {
-  double partial[4] = {0, 0, 0, 0};
-  for (int m = 0; m < w; ++m) {
-    const double u = src[m] * window[m];
-    column[m] = static_cast<float>(u);
-    partial[m & 3] += u * u;
+double WindowKernel(const float* src, const float* window, int w, float* column) {
+  for (int m = 0; m < w; ++m) column[m] = src[m] * window[m];
+  double partial[kPartials] = {};
+  int m = 0;
+  for (; m + kPartials <= w; m += kPartials) {
+    for (int l = 0; l < kPartials; ++l) {
+      const double u = column[m + l];
+      partial[l] += u * u;
+    }
   }
-  return (partial[0] + partial[1]) + (partial[2] + partial[3]);
+  for (int l = 0; m < w; ++m, ++l) partial[l] += static_cast<double>(column[m]) * column[m];
+  double energy = 0.0;
+  for (double p : partial) energy += p;
+  return energy;
 }
 
 }  // namespace
@@ -73,7 +81,8 @@ std::vector<double> MeanTempogram(const float* env, int frames, int win_length) 
   }
   std::copy(env, env + frames, padded.begin() + pad);
 
-  const std::vector<double> window = PeriodicHann(w);
+  const std::vector<double> hann = PeriodicHann(w);
+  const std::vector<float> window(hann.begin(), hann.end());
 
   // Linear autocorrelation by FFT: any size >= 2w - 1 is exact; a power of two is fastest.
   // The mean of the normalised columns is linear in their power spectra, so it needs one

@@ -91,12 +91,11 @@ std::complex<float> SpectrumAt(const FilterShape& s, long long m_total, long lon
           static_cast<float>(amplitude * std::sin(s.d * a))};
 }
 
-// G on bins first .. first + count - 1 as real and imaginary parts, written in whole groups of
-// kLanes
-// (`out` has room for count rounded up). exp(i a), exp(i P a) and exp(i D a) advance by a fixed
-// rotation per bin, in double, in kLanes interleaved recurrences so the loop vectorises; after
-// 20,000 steps they are still good to ~1e-12. The formula is evaluated without guards here; the
-// few bins next to its removable singularities are recomputed by SpectrumAt afterwards.
+// G on bins first .. first + count - 1, real and imaginary parts apart, written in whole groups
+// of kLanes (both outputs have room for count rounded up). exp(i a), exp(i P a) and exp(i D a)
+// advance by a fixed rotation per bin, in double, in kLanes interleaved recurrences so the loop
+// vectorises; after 20,000 steps they are still good to ~1e-12. The formula is evaluated without
+// guards here; the few bins next to its removable singularities are recomputed by SpectrumAt.
 //
 // Over the outermost Hann bin of the band (|u| from halfwidth - 1 to halfwidth, u = a P / pi)
 // the spectrum is tapered to 0 by a quintic smoothstep: a hard cut would give the filter a

@@ -3,13 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <mutex>
 #include <string>
 #include <tuple>
 
 #include "core/audio/fft.h"
 #include "core/audio/octave_halving.h"
+#include "core/audio/shared_cache.h"
 #include "core/audio/stft.h"
 #include "core/audio/window.h"
 #include "core/error.h"
@@ -105,25 +104,12 @@ std::shared_ptr<const ConstantQ::Basis> BuildBasis(double sample_rate, double fm
 ConstantQ::ConstantQ(double sample_rate, double tuning, const CqtSettings& settings)
     : settings_(settings), sample_rate_(sample_rate) {
   const int bpo = settings.bins_per_octave;
-  Require(bpo >= 1 && settings.fmin > 0, ErrorKind::kInvalidInput, "invalid CQT settings");
-  fmin_ = settings.fmin * std::pow(2.0, tuning / bpo);
-  static std::mutex mutex;
-  static std::map<BasisKey, std::shared_ptr<const Basis>> cache;
+  fmin_ = TunedFmin(settings, tuning);
+  static SharedCache<BasisKey, Basis> cache(1024);  // entries are ~40 KB
   const BasisKey key{sample_rate,       fmin_,       settings.fmin,
                      settings.n_bins,   bpo,         settings.filter_scale,
                      settings.sparsity, settings.hop};
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    auto it = cache.find(key);
-    if (it != cache.end()) {
-      basis_ = it->second;
-      return;
-    }
-  }
-  std::shared_ptr<const Basis> basis = BuildBasis(sample_rate, fmin_, settings);
-  std::lock_guard<std::mutex> lock(mutex);
-  if (cache.size() >= 1024) cache.clear();  // bound the cache; entries are ~40 KB
-  basis_ = cache.emplace(key, std::move(basis)).first->second;
+  basis_ = cache.Get(key, [&] { return BuildBasis(sample_rate, fmin_, settings); });
 }
 
 namespace {
@@ -137,12 +123,6 @@ std::shared_ptr<const ConstantQ::Basis> BuildBasis(double sample_rate, double fm
           "CQT hop " + std::to_string(settings.hop) + " must be divisible by 2^" +
               std::to_string(n_octaves - 1));
   const std::vector<CqtFilter> filters = CqtFilterSet(sample_rate, fmin, settings);
-  std::vector<double> freqs(n_bins);
-  std::vector<double> q(n_bins);
-  for (int k = 0; k < n_bins; ++k) {
-    freqs[k] = filters[k].frequency;
-    q[k] = filters[k].q;
-  }
 
   auto basis = std::make_shared<ConstantQ::Basis>();
   double sr = sample_rate;
@@ -154,12 +134,8 @@ std::shared_ptr<const ConstantQ::Basis> BuildBasis(double sample_rate, double fm
     oct.first_row = lo;
     oct.rows = hi - lo;
     oct.hop = hop;
-    std::vector<double> lengths(hi - lo);
     double max_len = 0.0;
-    for (int k = lo; k < hi; ++k) {
-      lengths[k - lo] = q[k] * sr / freqs[k];
-      max_len = std::max(max_len, lengths[k - lo]);
-    }
+    for (int k = lo; k < hi; ++k) max_len = std::max(max_len, filters[k].octave_length);
     const int n_fft = 1 << static_cast<int>(std::ceil(std::log2(max_len)));
     oct.n_fft = n_fft;
     std::vector<std::complex<double>> twiddle(n_fft / 2);
@@ -167,16 +143,16 @@ std::shared_ptr<const ConstantQ::Basis> BuildBasis(double sample_rate, double fm
     const float rate_scale = static_cast<float>(std::sqrt(sample_rate / sr));
     std::vector<std::vector<std::pair<int, std::complex<float>>>> rows;
     for (int k = lo; k < hi; ++k) {
-      const double len = lengths[k - lo];
-      // Time-domain filter on n = floor(-len/2) .. floor(len/2) - 1, periodic Hann, L1 norm.
-      const auto n_first = static_cast<long long>(std::floor(-len / 2));
-      const auto n_end = static_cast<long long>(std::floor(len / 2));
-      const int count = static_cast<int>(n_end - n_first);
+      const CqtFilter& filter = filters[k];
+      const double len = filter.octave_length;
+      // Time-domain filter at the octave's positions, periodic Hann, L1 norm.
+      const long long n_first = filter.octave_first;
+      const int count = static_cast<int>(filter.octave_count);
       const std::vector<double> hann = PeriodicHann(count);
       std::vector<std::complex<double>> sig(count);
       double l1 = 0.0;
       for (int j = 0; j < count; ++j) {
-        const double angle = static_cast<double>(n_first + j) * 2 * M_PI * freqs[k] / sr;
+        const double angle = static_cast<double>(n_first + j) * 2 * M_PI * filter.frequency / sr;
         sig[j] = std::complex<double>(std::cos(angle), std::sin(angle)) * hann[j];
         l1 += std::abs(sig[j]);
       }
@@ -218,7 +194,7 @@ std::shared_ptr<const ConstantQ::Basis> BuildBasis(double sample_rate, double fm
         }
       }
       rows.push_back(std::move(row));
-      oct.inv_sqrt_length.push_back(1.0 / std::sqrt(q[k] * sample_rate / freqs[k]));
+      oct.inv_sqrt_length.push_back(1.0 / std::sqrt(filter.length));
     }
     int bin_lo = n_fft;
     int bin_hi = -1;

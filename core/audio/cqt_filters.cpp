@@ -8,6 +8,12 @@
 
 namespace choreo::audio {
 
+double TunedFmin(const CqtSettings& settings, double tuning) {
+  Require(settings.bins_per_octave >= 1 && settings.fmin > 0 && std::isfinite(tuning),
+          ErrorKind::kInvalidInput, "invalid CQT settings or tuning");
+  return settings.fmin * std::pow(2.0, tuning / settings.bins_per_octave);
+}
+
 int CqtOctaveCount(const CqtSettings& settings) {
   return (settings.n_bins + settings.bins_per_octave - 1) / settings.bins_per_octave;
 }
@@ -43,6 +49,12 @@ std::vector<CqtFilter> CqtFilterSet(double sample_rate, double tuned_fmin,
     filters[k].q = settings.filter_scale / ((r - 1) / (r + 1));
     filters[k].length = filters[k].q * sample_rate / filters[k].frequency;
     filters[k].octave = (n_bins - 1 - k) / bpo;
+    double octave_rate = sample_rate;
+    for (int i = 0; i < filters[k].octave; ++i) octave_rate /= 2.0;
+    const double l = filters[k].q * octave_rate / filters[k].frequency;
+    filters[k].octave_length = l;
+    filters[k].octave_first = static_cast<long long>(std::floor(-l / 2));
+    filters[k].octave_count = static_cast<long long>(std::floor(l / 2)) - filters[k].octave_first;
   }
   // The Hann window's equivalent noise bandwidth, as librosa tabulates it.
   constexpr double kHannBandwidth = 1.50018310546875;

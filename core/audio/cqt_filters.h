@@ -26,7 +26,17 @@ struct CqtFilter {
   double q = 0;          // quality factor: frequency / bandwidth
   double length = 0;     // L_k = q * sample_rate / frequency, samples at the original rate
   int octave = 0;        // 0 = the top octave: librosa computes row k at sample_rate / 2^octave
+  // The time-domain filter librosa builds at its octave's rate: length l = q * rate / frequency,
+  // a periodic Hann of `octave_count` samples at positions octave_first .. octave_first +
+  // octave_count - 1 (floor(-l/2) .. floor(l/2) - 1).
+  double octave_length = 0;
+  long long octave_first = 0;
+  long long octave_count = 0;
 };
+
+// settings.fmin shifted by `tuning` (fractions of a bin, librosa's estimate_tuning):
+// fmin * 2^(tuning / bins_per_octave). Error(kInvalidInput) for bad settings or tuning.
+double TunedFmin(const CqtSettings& settings, double tuning);
 
 // Rows 0 .. n_bins - 1, lowest first. `tuned_fmin` is settings.fmin shifted by the tuning.
 // Errors: Error(kInvalidInput) for settings out of range or a top filter above Nyquist.

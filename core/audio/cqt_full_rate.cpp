@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <string>
 
 #include "core/audio/fft.h"
@@ -190,9 +189,7 @@ Workspace& ThreadWorkspace() {
 
 FullRateCqt::FullRateCqt(double sample_rate, double tuning, const CqtSettings& settings)
     : settings_(settings) {
-  Require(settings.bins_per_octave >= 1 && std::isfinite(tuning), ErrorKind::kInvalidInput,
-          "invalid CQT settings");
-  fmin_ = settings.fmin * std::pow(2.0, tuning / settings.bins_per_octave);
+  fmin_ = TunedFmin(settings, tuning);
   const std::vector<CqtFilter> filters = CqtFilterSet(sample_rate, fmin_, settings);
   rows_.resize(filters.size());
   for (std::size_t k = 0; k < filters.size(); ++k) {
@@ -200,18 +197,13 @@ FullRateCqt::FullRateCqt(double sample_rate, double tuning, const CqtSettings& s
     // The filter librosa builds for this row in its octave (at sample_rate / 2^octave), as it
     // reads the full-rate signal: every sample 2^octave apart.
     const long long stride = 1LL << f.octave;
-    double octave_rate = sample_rate;
-    for (int i = 0; i < f.octave; ++i) octave_rate /= 2.0;
-    const double octave_length = f.q * octave_rate / f.frequency;
-    const auto first = static_cast<long long>(std::floor(-octave_length / 2));
-    const auto count = static_cast<long long>(std::floor(octave_length / 2)) - first;
     Row& row = rows_[k];
     row.omega = 2.0 * M_PI * f.frequency / sample_rate;
-    row.period = count * stride;
-    row.first = first * stride;
+    row.period = f.octave_count * stride;
+    row.first = f.octave_first * stride;
     // librosa: L1-normalised window (sum count/2), times l / n_fft, times n_fft from the
     // FFT-domain product, then 1 / sqrt(L_k) at the original rate.
-    row.scale = 2.0 * octave_length / static_cast<double>(count) / std::sqrt(f.length);
+    row.scale = 2.0 * f.octave_length / static_cast<double>(f.octave_count) / std::sqrt(f.length);
     // Keeping only the band makes the filter's time response ring beyond its window: about
     // 0.5% of its L1 mass lies outside it, 0.1% more than half a window further out. Blocks
     // overlap by that much more, so the ringing never wraps around a block.

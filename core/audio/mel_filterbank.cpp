@@ -3,12 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <tuple>
 
+#include "core/audio/shared_cache.h"
 #include "core/audio/stft.h"
 #include "core/error.h"
 
@@ -52,18 +51,10 @@ void FilterKernel(const float* w, int count, const float* power, int block, floa
 std::shared_ptr<const MelFilterbank> CachedFilterbank(double sample_rate, int n_fft,
                                                       const MelSettings& settings) {
   using Key = std::tuple<double, int, int, double, double>;
-  static std::mutex mutex;
-  static std::map<Key, std::shared_ptr<const MelFilterbank>> cache;
-  const Key key{sample_rate, n_fft, settings.n_mels, settings.fmin, settings.fmax};
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    auto it = cache.find(key);
-    if (it != cache.end()) return it->second;
-  }
-  auto bank = std::make_shared<const MelFilterbank>(sample_rate, n_fft, settings);
-  std::lock_guard<std::mutex> lock(mutex);
-  if (cache.size() >= 64) cache.clear();  // bound it; a bank is ~10 KB
-  return cache.emplace(key, std::move(bank)).first->second;
+  static SharedCache<Key, MelFilterbank> cache(64);  // a bank is ~10 KB
+  return cache.Get(Key{sample_rate, n_fft, settings.n_mels, settings.fmin, settings.fmax}, [&] {
+    return std::make_shared<const MelFilterbank>(sample_rate, n_fft, settings);
+  });
 }
 
 }  // namespace

@@ -23,8 +23,6 @@
 #include <vector>
 
 #include "core/audio/analysis.h"
-#include "core/audio/chroma_cens.h"
-#include "core/audio/cqt.h"
 #include "core/parallel.h"
 #include "storage/audio_file.h"
 #include "storage/hdf5_file.h"
@@ -35,6 +33,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using choreo::audio::AnalysisSettings;
 using choreo::audio::AnalysisTimings;
+using choreo::audio::CqtAlgorithm;
 
 double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -140,14 +139,11 @@ int RunTable(const std::string& folder, int runs) {
         if (result.frame_count <= 0 || native.samples.empty()) return 1;
         // The baseline: the same CQT stage (filters, transform, fold to chroma) as librosa does it.
         c0 = ThreadCpu();
-        const choreo::audio::ConstantQ octaves(rate, result.estimated_tuning);
-        std::vector<float> chroma(static_cast<std::size_t>(12) * result.frame_count, 0.0f);
-        octaves.Magnitudes(decoded.samples.data(), decoded.samples.size(),
-                           [&](int first_row, int rows, int n, const float* data) {
-                             choreo::audio::AccumulateChroma(data, first_row, rows, n, {},
-                                                             chroma.data());
-                           });
+        const std::vector<float> chroma =
+            choreo::audio::CqtChroma(decoded.samples.data(), decoded.samples.size(), rate,
+                                     result.estimated_tuning, CqtAlgorithm::kLibrosaOctaves);
         librosa_cqt.push_back(ThreadCpu() - c0);
+        if (chroma.empty()) return 1;
       }
       auto med = [&](double AnalysisTimings::*field) {
         std::vector<double> v;

@@ -94,7 +94,7 @@ void SetupAnalyze(CLI::App* command) {
       ->add_option("--cqt", options->cqt,
                    "CQT for chroma CENS: full-rate (fast; chroma within 0.9999 cosine of "
                    "librosa's) or librosa (its octave-by-octave algorithm, 3x slower)")
-      ->check(CLI::IsMember({"full-rate", "librosa"}))
+      ->check(CLI::IsMember(audio::CqtAlgorithmNames()))
       ->capture_default_str();
   command->add_flag("--json", options->json, "Print tempo and beat times as JSON");
   command->callback([options, common] {

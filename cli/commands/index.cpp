@@ -104,7 +104,7 @@ void SetupIndex(CLI::App* command) {
       ->add_option("--cqt", *cqt,
                    "CQT for the chroma features: full-rate (fast) or librosa (its exact "
                    "octave-by-octave algorithm); songs are analysed the same way at generation")
-      ->check(CLI::IsMember({"full-rate", "librosa"}))
+      ->check(CLI::IsMember(audio::CqtAlgorithmNames()))
       ->capture_default_str();
   auto no_cache_flag = std::make_shared<bool>(false);
   command->add_flag("--no-cache", *no_cache_flag,

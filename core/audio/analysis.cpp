@@ -79,14 +79,42 @@ void ValidateInput(const float* samples, std::size_t count, const AnalysisSettin
 
 }  // namespace
 
+const std::vector<std::string>& CqtAlgorithmNames() {
+  static const std::vector<std::string> names = {"full-rate", "librosa"};
+  return names;
+}
+
 const char* CqtAlgorithmName(CqtAlgorithm algorithm) {
-  return algorithm == CqtAlgorithm::kFullRate ? "full-rate" : "librosa";
+  return CqtAlgorithmNames()[static_cast<std::size_t>(algorithm)].c_str();
 }
 
 CqtAlgorithm ParseCqtAlgorithm(const std::string& name) {
-  if (name == "full-rate") return CqtAlgorithm::kFullRate;
-  if (name == "librosa") return CqtAlgorithm::kLibrosaOctaves;
+  const std::vector<std::string>& names = CqtAlgorithmNames();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return static_cast<CqtAlgorithm>(i);
+  }
   throw Error(ErrorKind::kUsage, "unknown CQT algorithm '" + name + "' (full-rate or librosa)");
+}
+
+std::vector<float> CqtChroma(const float* samples, std::size_t count, double sample_rate,
+                             double tuning, CqtAlgorithm algorithm) {
+  const ChromaCensSettings settings;
+  const int frames = FrameCount(count, kHopLength);
+  std::vector<float> chroma(static_cast<std::size_t>(settings.n_chroma) * frames, 0.0f);
+  if (algorithm == CqtAlgorithm::kFullRate) {
+    const FullRateCqt cqt(sample_rate, tuning);
+    Require(cqt.Frames(count) == frames, ErrorKind::kInternal, "CQT and STFT frame counts differ");
+    cqt.Magnitudes(samples, count, [&](int t0, int n, const float* data) {
+      AccumulateChroma(data, 0, cqt.bins(), n, settings, chroma.data() + t0, frames);
+    });
+  } else {
+    const ConstantQ cqt(sample_rate, tuning);
+    Require(cqt.Frames(count) == frames, ErrorKind::kInternal, "CQT and STFT frame counts differ");
+    cqt.Magnitudes(samples, count, [&](int first_row, int rows, int n, const float* data) {
+      AccumulateChroma(data, first_row, rows, n, settings, chroma.data());
+    });
+  }
+  return chroma;
 }
 
 AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSettings& settings,
@@ -147,24 +175,9 @@ AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSe
   result.estimated_tuning = tuning.Estimate();
   tuning = TuningEstimator(sr, kNfft);  // frees the pitch candidates before the CQT
   time.tuning = watch.Lap();
-  const ChromaCensSettings chroma_settings;
-  result.chroma_cens.assign(static_cast<std::size_t>(chroma_settings.n_chroma) * frames, 0.0f);
-  float* chroma = result.chroma_cens.data();
-  if (settings.cqt == CqtAlgorithm::kFullRate) {
-    const FullRateCqt cqt(sr, result.estimated_tuning);
-    Require(cqt.Frames(count) == frames, ErrorKind::kInternal, "CQT and STFT frame counts differ");
-    cqt.Magnitudes(samples, count, [&](int t0, int n, const float* data) {
-      AccumulateChroma(data, 0, cqt.bins(), n, chroma_settings, chroma + t0, frames);
-    });
-  } else {
-    const ConstantQ cqt(sr, result.estimated_tuning);
-    Require(cqt.Frames(count) == frames, ErrorKind::kInternal, "CQT and STFT frame counts differ");
-    cqt.Magnitudes(samples, count, [&](int first_row, int rows, int n, const float* data) {
-      AccumulateChroma(data, first_row, rows, n, chroma_settings, chroma);
-    });
-  }
+  result.chroma_cens = CqtChroma(samples, count, sr, result.estimated_tuning, settings.cqt);
   time.cqt = watch.Lap();
-  ChromaToCens(result.chroma_cens.data(), frames, chroma_settings);
+  ChromaToCens(result.chroma_cens.data(), frames);
   time.cens = watch.Lap();
   return result;
 }

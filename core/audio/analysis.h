@@ -17,7 +17,9 @@ enum class CqtAlgorithm {
   kLibrosaOctaves,  // ConstantQ: librosa's octave-by-octave algorithm; chroma as librosa's
 };
 
-// "full-rate" or "librosa", as the CLI's --cqt and the database manifest spell them.
+// "full-rate" and "librosa", in CqtAlgorithm order: how the CLI's --cqt and the database
+// manifest spell them.
+const std::vector<std::string>& CqtAlgorithmNames();
 const char* CqtAlgorithmName(CqtAlgorithm algorithm);
 // The algorithm a name spells; Error(kUsage) naming the choices otherwise.
 CqtAlgorithm ParseCqtAlgorithm(const std::string& name);
@@ -75,6 +77,11 @@ struct AnalysisTimings {
 // of range. Silence gives empty beat lists and a warning.
 AnalysisResult Analyze(const float* samples, std::size_t count, const AnalysisSettings& settings,
                        bool keep_melspec = false, AnalysisTimings* timings = nullptr);
+
+// The CQT stage of Analyze (timed as `cqt`): the 252-bin CQT of `count` samples at
+// `sample_rate` with `tuning`, folded to 12 pitch classes (12, 1 + count / 512), before CENS.
+std::vector<float> CqtChroma(const float* samples, std::size_t count, double sample_rate,
+                             double tuning, CqtAlgorithm algorithm);
 
 // The paper's per-frame matrix and beats from a full analysis: beat_frames = beats_default.
 MusicFeatures ToMusicFeatures(const AnalysisResult& analysis, double fps);

@@ -6,6 +6,7 @@
 #include <random>
 #include <thread>
 
+#include "core/audio/analysis.h"
 #include "core/audio/chroma_cens.h"
 #include "core/audio/cqt.h"
 #include "tests/support/audio_reference.h"
@@ -160,11 +161,10 @@ TEST(AudioCqtFullRate, ChromaCensMatchesLibrosaOnEveryReference) {
   CHOREO_REQUIRE_SHARED();
   for (const std::string& path : testing::ReferencePaths()) {
     const testing::Reference& ref = testing::LoadReference(path);
-    const FullRateCqt cqt(ref.sample_rate, ref.tuning);
-    std::vector<float> chroma(static_cast<std::size_t>(12) * ref.frames, 0.0f);
-    cqt.Magnitudes(ref.audio.data(), ref.audio.size(), [&](int t0, int n, const float* data) {
-      AccumulateChroma(data, 0, 252, n, ChromaCensSettings{}, chroma.data() + t0, ref.frames);
-    });
+    // FullRateCqt block by block through Analyze's CQT stage.
+    std::vector<float> chroma = CqtChroma(ref.audio.data(), ref.audio.size(), ref.sample_rate,
+                                          ref.tuning, CqtAlgorithm::kFullRate);
+    ASSERT_EQ(chroma.size(), ref.chroma_cens.size()) << ref.name;
     ChromaToCens(chroma.data(), ref.frames);
     const testing::CosineStats cos = testing::ColumnCosine(ref.chroma_cens, chroma, 12, ref.frames);
     // Issue 3 asks for a mean of 0.99 and 0.97 on every file; measured >= 0.99993 per file and

@@ -207,4 +207,8 @@ void WriteGeneration(const std::string& output, const std::string& song_path,
   clock.Stop(&generation->timings.writing, &generation->cpu_timings.writing);
 }
 
+GenerateSettings PaperSettings() {
+  return GenerateSettings{};
+}
+
 }  // namespace choreo::search

@@ -33,6 +33,9 @@ struct GenerateSettings {
   void Validate() const;  // Error(kUsage)
 };
 
+// The paper's method exactly as choreo implemented it before issue 12 (for Table II comparisons).
+GenerateSettings PaperSettings();
+
 // Seconds spent in each phase.
 struct PhaseTimings {
   double analysis = 0.0;   // decode + features + labels (0 when features were given)

@@ -26,6 +26,8 @@ add_subdirectory(storage)
 add_subdirectory(eval)
 add_subdirectory(indexer)
 add_subdirectory(search)
+# The quality suite is a library `choreo bench --quality` links, so it builds without the benchmarks.
+add_subdirectory(bench/quality)
 add_subdirectory(cli)
 if(CHOREO_BUILD_BENCH)
   add_subdirectory(bench)

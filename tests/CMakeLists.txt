@@ -13,7 +13,7 @@ target_compile_definitions(choreo_test_support PRIVATE
 function(choreo_test_executable target sources)
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE choreo_test_support choreo_core choreo_storage
-                                          choreo_indexer choreo_eval choreo_search
+                                          choreo_indexer choreo_eval choreo_search choreo_bench_quality
                                           GTest::gtest_main GTest::gmock
                                           nlohmann_json::nlohmann_json)
   add_dependencies(${target} choreo)
@@ -31,7 +31,7 @@ function(choreo_test_suite folder)
   endif()
 endfunction()
 
-foreach(folder core storage eval indexer search cli)
+foreach(folder core storage eval indexer search bench cli)
   choreo_test_suite(${folder})
 endforeach()
 file(GLOB browser_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_browser_test.cpp)

@@ -2,6 +2,8 @@
 // data it synthesises, for users to run on their own hardware (docs/search.md):
 //   analysis real-time factor, index rate, generation latency per phase, batch songs per
 //   second, retrieval queries per second and recall@10.
+// choreo bench --quality [--db DB [--corpus DIR]] [--songs DIR] [--quick] ...: the quality suite
+// instead (bench/quality/quality_suite.h, docs/eval.md).
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "bench/quality/quality_report.h"
+#include "bench/quality/quality_suite.h"
 #include "cli/command.h"
 #include "cli/progress_bar.h"
 #include "core/error.h"
@@ -31,6 +35,8 @@ struct BenchOptions {
   bool quick = false;
   std::string json;
   std::string workdir = "choreo-bench";
+  bool quality = false;  // the quality suite; its own inputs:
+  std::string database, corpus, songs;
 };
 
 double Since(Clock::time_point start) {
@@ -168,6 +174,22 @@ void RunBench(const BenchOptions& o, int threads, ProgressSink& progress) {
   }
 }
 
+void RunQualityBench(const BenchOptions& o, ProgressSink& progress) {
+  bench::QualitySettings settings;
+  settings.workdir = o.workdir;
+  settings.quick = o.quick;
+  settings.database = o.database;
+  settings.corpus = o.corpus;
+  settings.songs = o.songs;
+  if (!o.json.empty()) storage::EnsureParentFolder(o.json);
+  const bench::QualityResult result = bench::RunQualitySuite(settings, progress);
+  std::printf("\n%s", bench::QualityTable(result).c_str());
+  if (!o.json.empty()) {
+    storage::WriteFileAtomically(o.json, bench::QualityJson(result).dump(2) + "\n");
+    std::printf("json: %s\n", o.json.c_str());
+  }
+}
+
 void SetupBench(CLI::App* command) {
   auto common = AddCommonOptions(command);
   auto options = std::make_shared<BenchOptions>();
@@ -175,10 +197,31 @@ void SetupBench(CLI::App* command) {
   command->add_option("--json", options->json, "Also write every figure to this JSON file");
   command->add_option("-o,--output", options->workdir, "Work folder for the synthetic data")
       ->capture_default_str();
+  CLI::Option* quality = command->add_flag(
+      "--quality", options->quality,
+      "The quality suite: dances for held-out and real songs, scored against the database's own "
+      "(docs/eval.md)");
+  command
+      ->add_option("--db", options->database, "With --quality: this database, not a synthetic one")
+      ->needs(quality);
+  command
+      ->add_option("--corpus", options->corpus,
+                   "With --quality --db: the AIST++-layout corpus of its test split (default: the "
+                   "one the database was indexed from)")
+      ->needs(quality);
+  command
+      ->add_option("--songs", options->songs,
+                   "With --quality: a folder of real songs (default: ../shared/data/music "
+                   "without the click tracks)")
+      ->needs(quality);
   command->callback([common, options] {
     CommandScope scope(*common);
     ProgressBar bar(!common->quiet);
-    RunBench(*options, scope.threads(), bar);
+    if (options->quality) {
+      RunQualityBench(*options, bar);
+    } else {
+      RunBench(*options, scope.threads(), bar);
+    }
   });
 }
 

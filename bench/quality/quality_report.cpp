@@ -1,0 +1,147 @@
+#include "bench/quality/quality_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <optional>
+#include <vector>
+
+namespace choreo::bench {
+namespace {
+using nlohmann::json;
+
+// A control's FID can reach 1e16 (a predicate the database never fires): those in %.3g.
+std::string Format(const std::optional<double>& value, const char* format) {
+  if (!value) return "-";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, std::abs(*value) < 1e6 ? format : "%.3g", *value);
+  return buffer;
+}
+
+std::string Percent(const std::optional<double>& share) {
+  return share ? Format(100.0 * *share, "%.1f%%") : "-";
+}
+
+// One row: a label, a cell per column, and the database's cell.
+struct Row {
+  const char* label;
+  std::function<std::string(const QualityColumn&)> cell;
+  std::string database;
+};
+
+std::vector<Row> Rows(const DatabaseFigures& d) {
+  using C = const QualityColumn&;
+  const auto number = [](const char* format, std::optional<double> QualityColumn::*field) {
+    return [format, field](C c) { return Format(c.*field, format); };
+  };
+  const auto share = [](std::optional<double> QualityColumn::*field) {
+    return [field](C c) { return Percent(c.*field); };
+  };
+  return {
+      {"dances", [](C c) { return std::to_string(c.dances); }, std::to_string(d.dances)},
+      {"songs", [](C c) { return std::to_string(c.songs); }, ""},
+      {"FID_k, corrected", number("%.2f", &QualityColumn::fid_k_corrected), ""},
+      {"FID_k, published", number("%.2f", &QualityColumn::fid_k_published), ""},
+      {"FID_g", number("%.2f", &QualityColumn::fid_g), ""},
+      {"Dist_k, corrected", number("%.2f", &QualityColumn::dist_k), Format(d.dist_k, "%.2f")},
+      {"Dist_g", number("%.2f", &QualityColumn::dist_g), Format(d.dist_g, "%.2f")},
+      {"BeatAlign", number("%.3f", &QualityColumn::beat_align), Format(d.beat_align, "%.3f")},
+      {"PFC", [](C c) { return Format(c.pfc, "%.4f"); }, Format(d.pfc, "%.4f")},
+      {"speed ratio", [](C c) { return Format(c.speed_ratio, "%.3f"); },
+       Format(d.mean_joint_speed, "%.3f m/s")},
+      {"hands' p99 speed ratio", [](C c) { return Format(c.hand_p99_ratio, "%.3f"); },
+       Format(d.hand_p99_speed, "%.3f m/s")},
+      {"stretch in [0.8, 1.25]", share(&QualityColumn::stretch_in_range), ""},
+      {"median stretch", number("%.3f", &QualityColumn::median_stretch), ""},
+      {"junctions blended", share(&QualityColumn::transition_share), ""},
+      {"seams above p99 jump", share(&QualityColumn::jump_outlier_share),
+       Format(d.jump_p99, "%.4f m/fr")},
+      {"seams above p99 jerk", share(&QualityColumn::jerk_outlier_share),
+       Format(d.jerk_p99, "%.0f m/s^3")},
+      {"pelvis from start, max (m)", [](C c) { return Format(c.pelvis_max_distance, "%.2f"); },
+       Format(d.pelvis_max_distance, "%.2f")},
+      {"pelvis from start, median (m)",
+       [](C c) { return Format(c.pelvis_median_distance, "%.2f"); }, ""},
+  };
+}
+
+void Append(std::string& out, const char* format, const std::string& a) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer, format, a.c_str());
+  out += buffer;
+}
+
+json Optional(const std::optional<double>& value) {
+  return value ? json(*value) : json(nullptr);
+}
+
+}  // namespace
+
+std::string QualityTable(const QualityResult& r) {
+  std::string out = "choreo bench --quality: every set against the dances of " + r.database.folder +
+                    " (whole dances, zero start)\n\n";
+  Append(out, "%-30s", "");
+  for (const QualityColumn& c : r.columns) Append(out, " %14s", c.set);
+  Append(out, " %14s\n", "database");
+  Append(out, "%-30s", "");
+  for (const QualityColumn& c : r.columns) Append(out, " %14s", c.method);
+  Append(out, " %14s\n", "(its own)");
+  for (const Row& row : Rows(r.database)) {
+    Append(out, "%-30s", row.label);
+    for (const QualityColumn& c : r.columns) Append(out, " %14s", row.cell(c));
+    Append(out, " %14s\n", row.database.empty() ? "-" : row.database);
+  }
+  for (const std::string& note : r.notes) out += "note: " + note + "\n";
+  char line[96];
+  std::snprintf(line, sizeof line, "wall time %.1f s\n", r.seconds);
+  return out + line;
+}
+
+json QualityJson(const QualityResult& r) {
+  const DatabaseFigures& d = r.database;
+  json sets = json::array();
+  for (const QualityColumn& c : r.columns) {
+    sets.push_back({{"set", c.set},
+                    {"method", c.method},
+                    {"songs", c.songs},
+                    {"dances", c.dances},
+                    {"fid_k_corrected", Optional(c.fid_k_corrected)},
+                    {"fid_k_published", Optional(c.fid_k_published)},
+                    {"fid_g", Optional(c.fid_g)},
+                    {"dist_k_corrected", Optional(c.dist_k)},
+                    {"dist_g", Optional(c.dist_g)},
+                    {"beat_align", Optional(c.beat_align)},
+                    {"pfc", c.pfc},
+                    {"speed_ratio", c.speed_ratio},
+                    {"hand_p99_speed_ratio", c.hand_p99_ratio},
+                    {"stretch_in_range_share", Optional(c.stretch_in_range)},
+                    {"median_stretch", Optional(c.median_stretch)},
+                    {"junctions", c.junctions ? json(*c.junctions) : json(nullptr)},
+                    {"transition_share", Optional(c.transition_share)},
+                    {"jump_outlier_share", Optional(c.jump_outlier_share)},
+                    {"jerk_outlier_share", Optional(c.jerk_outlier_share)},
+                    {"pelvis_max_distance", c.pelvis_max_distance},
+                    {"pelvis_median_distance", c.pelvis_median_distance},
+                    {"generation_seconds", c.generation_seconds}});
+  }
+  return {
+      {"database",
+       {{"folder", d.folder},
+        {"dances", d.dances},
+        {"dist_k_corrected", d.dist_k},
+        {"dist_g", d.dist_g},
+        {"beat_align", Optional(d.beat_align)},
+        {"pfc", d.pfc},
+        {"mean_joint_speed", d.mean_joint_speed},
+        {"hand_p99_speed", d.hand_p99_speed},
+        {"pelvis_max_distance", d.pelvis_max_distance},
+        {"jump_p99", d.jump_p99},
+        {"jerk_p99", d.jerk_p99},
+        {"units", {{"speed", "m/s"}, {"distance", "m"}, {"jump", "m/frame"}, {"jerk", "m/s^3"}}}}},
+      {"stretch_range", {0.8, 1.25}},
+      {"sets", sets},
+      {"notes", r.notes},
+      {"seconds", r.seconds}};
+}
+
+}  // namespace choreo::bench

@@ -1,0 +1,419 @@
+#include "bench/quality/quality_suite.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+
+#include "bench/quality/motion_measures.h"
+#include "core/error.h"
+#include "core/metrics/evaluation.h"
+#include "core/motion/forward_kinematics.h"
+#include "core/stats/random.h"
+#include "eval/entry_source.h"
+#include "eval/evaluation_run.h"
+#include "eval/music_match.h"
+#include "eval/seam_junctions.h"
+#include "indexer/index_builder.h"
+#include "indexer/synthetic_corpus.h"
+#include "search/generator.h"
+#include "storage/audio_file.h"
+#include "storage/motion_io.h"
+
+namespace choreo::bench {
+namespace {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using metrics::EvaluationMotion;
+
+// Stretches inside this range play a segment at nearly the speed it was danced (issue 12).
+constexpr double kMinGoodStretch = 0.8, kMaxGoodStretch = 1.25;
+constexpr int kControlBlockFrames = 30;  // the control's shuffled blocks: half a second at 60 fps
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+bool IsDirectory(const fs::path& path) {
+  std::error_code ec;
+  return fs::is_directory(path, ec);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The database and the corpus whose test split is held out.
+
+struct Data {
+  std::string database, corpus, music;
+};
+
+// The AIST++-sized synthetic corpus of issue 12 (`choreo synth --songs 60 --dances-per-song 23
+// --seconds 13 --seed 7`), its train split indexed (`choreo index C -o DB --split train`).
+Data BuildSyntheticData(const QualitySettings& s, ProgressSink& progress) {
+  const fs::path work = fs::path(s.workdir) / "quality";
+  indexer::SyntheticCorpusSettings corpus;
+  corpus.plan.songs = s.quick ? 6 : 60;
+  corpus.plan.dances_per_song = s.quick ? 6 : 23;
+  corpus.plan.seconds = s.quick ? 8.0 : 13.0;
+  corpus.plan.seed = 7;
+  indexer::WriteSyntheticCorpus((work / "corpus").string(), corpus, progress);
+  indexer::IndexSettings index;
+  index.corpus.corpus = (work / "corpus").string();
+  index.corpus.split = "train";
+  index.output = (work / "db").string();
+  fs::remove_all(index.output);  // a database of other settings would be finished, not rebuilt
+  indexer::BuildDatabase(index, progress);
+  return {index.output, index.corpus.corpus, (work / "corpus" / "music").string()};
+}
+
+// --db DB: its corpus is --corpus, else the folder its manifest names.
+Data GivenData(const QualitySettings& s, const storage::DatabaseIndex& db) {
+  Data data{s.database, s.corpus, ""};
+  const nlohmann::json corpus = db.settings.value("corpus", nlohmann::json::object());
+  if (data.corpus.empty()) data.corpus = corpus.value("folder", std::string());
+  Require(!data.corpus.empty() && IsDirectory(data.corpus), ErrorKind::kNotFound,
+          s.database + ": its corpus folder '" + data.corpus +
+              "' is not a folder; give the AIST++-layout corpus with --corpus DIR");
+  const std::string music = s.corpus.empty() ? corpus.value("music_folder", "") : "";
+  data.music = music.empty() ? (fs::path(data.corpus) / "music").string() : music;
+  return data;
+}
+
+// The sequences of CORPUS/splits/crossmodal_test.txt without ignore-listed ones.
+std::vector<std::string> TestSequences(const std::string& corpus) {
+  const fs::path list = fs::path(corpus) / "splits" / "crossmodal_test.txt";
+  std::ifstream in(list);
+  Require(bool(in), ErrorKind::kNotFound,
+          list.string() + ": not found (the quality suite needs the corpus's test split)");
+  const std::set<std::string> ignored = eval::IgnoreList(corpus);
+  std::vector<std::string> names;
+  for (std::string line; std::getline(in, line);) {
+    line.erase(std::remove_if(line.begin(), line.end(), [](unsigned char c) { return c <= ' '; }),
+               line.end());
+    if (!line.empty() && !ignored.count(line)) names.push_back(line);
+  }
+  Require(!names.empty(), ErrorKind::kInvalidInput, list.string() + ": no sequences");
+  return names;
+}
+
+// `count` of `items`, evenly spread (all of them when there are fewer).
+std::vector<std::string> EvenlySpread(const std::vector<std::string>& items, int count) {
+  if (int(items.size()) <= count) return items;
+  std::vector<std::string> out;
+  for (int i = 0; i < count; ++i) out.push_back(items[std::size_t(i) * items.size() / count]);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sets of dances.
+
+struct DanceSet {
+  std::string name, method;
+  int songs = 0;
+  std::vector<EvaluationMotion> motions;
+  std::vector<double> stretches;  // every beat interval's (generated sets)
+  double seconds = 0.0;
+};
+
+EvaluationMotion FromGeneration(const search::Generation& g, const storage::DatabaseIndex& db,
+                                std::string name) {
+  EvaluationMotion m;
+  m.name = std::move(name);
+  m.fps = g.synthesis.motion.fps;
+  m.joints = motion::ForwardKinematics(g.synthesis.motion);
+  m.music_beats = g.song.beats;
+  std::vector<eval::SourcePiece> pieces;
+  for (const auto* list : {&g.synthesis.segments, &g.synthesis.fills}) {
+    for (const search::PlacedSegment& p : *list) {
+      pieces.push_back({p.start_frame, p.track >= 0 ? db.tracks[std::size_t(p.track)].name : "",
+                        p.source_first_frame, p.source_last_frame, p.transition ? 1 : 0});
+    }
+  }
+  m.junctions = eval::JunctionsOf(std::move(pieces));
+  return m;
+}
+
+// `per_song` dances for every song, seeds 1..per_song (each its own random initial pose).
+DanceSet GenerateSet(const search::Generator& generator, const std::string& name,
+                     const std::string& method, const search::GenerateSettings& settings,
+                     const std::vector<std::string>& songs, int per_song, ProgressSink& progress) {
+  const auto start = Clock::now();
+  const std::size_t jobs = songs.size() * std::size_t(per_song);
+  std::vector<EvaluationMotion> motions(jobs);
+  std::vector<std::vector<double>> stretches(jobs);
+  std::atomic<std::size_t> done{0};
+  progress.Begin("generate " + name + " (" + method + ")", jobs);
+  tbb::parallel_for(std::size_t(0), jobs, [&](std::size_t job) {
+    const std::string& song = songs[job / std::size_t(per_song)];
+    const int seed = int(job % std::size_t(per_song)) + 1;
+    search::GenerateSettings s = settings;
+    s.seed = std::uint64_t(seed);
+    s.init_pose = "random";
+    const search::InitialPose initial = generator.LoadInitialPose("random", s.seed);
+    const search::Generation g = generator.GenerateForFile(song, s, &initial);
+    motions[job] = FromGeneration(g, generator.index(),
+                                  fs::path(song).stem().string() + " seed " + std::to_string(seed));
+    for (const search::PlacedSegment& p : g.synthesis.segments) stretches[job].push_back(p.stretch);
+    progress.Advance(++done);
+  });
+  progress.End();
+  DanceSet set{name, method, int(songs.size()), std::move(motions), {}, Since(start)};
+  for (const std::vector<double>& s : stretches) {
+    set.stretches.insert(set.stretches.end(), s.begin(), s.end());
+  }
+  return set;
+}
+
+// The held-out dances with the beats of their music (the floor).
+DanceSet HeldOutSet(const Data& data, const std::vector<std::string>& sequences,
+                    ProgressSink& progress) {
+  std::vector<eval::MotionEntry> entries;
+  std::set<std::string> music;
+  for (const std::string& name : sequences) {
+    std::string file;
+    for (const char* ext : {".pkl", ".npz", ".bvh", ".h5"}) {
+      const fs::path path = fs::path(data.corpus) / "motions" / (name + ext);
+      if (file.empty() && fs::is_regular_file(path)) file = path.string();
+    }
+    Require(!file.empty(), ErrorKind::kNotFound,
+            data.corpus + "/motions/" + name + ": the test split's motion is missing");
+    entries.push_back(eval::FileEntry(file));
+  }
+  eval::PreparedSet prepared = eval::PrepareSet(std::move(entries), data.music);
+  std::vector<std::string> songs;
+  for (const eval::MotionEntry& e : prepared.entries) {
+    if (!e.music.empty()) songs.push_back(e.music), music.insert(e.music);
+  }
+  const eval::EntrySource source(std::move(prepared.entries), std::move(prepared.provenance),
+                                 eval::BeatsOfSongs(songs, progress));
+  DanceSet set{"held-out", "(floor)", int(music.size()), {}, {}, 0.0};
+  for (int i = 0; i < source.size(); ++i) set.motions.push_back(source.Load(i));
+  return set;
+}
+
+// The floor's dances cut into half-second blocks in a seeded random order: every metric must
+// score them worse than the floor, and nearly every seam above the sources' p99.
+DanceSet ShuffledControl(const DanceSet& floor) {
+  DanceSet set{"shuffled", "(control)", floor.songs, {}, {}, 0.0};
+  for (std::size_t d = 0; d < floor.motions.size(); ++d) {
+    const EvaluationMotion& source = floor.motions[d];
+    const int blocks = (source.joints.frames + kControlBlockFrames - 1) / kControlBlockFrames;
+    std::vector<int> order(static_cast<std::size_t>(blocks));
+    for (int b = 0; b < blocks; ++b) order[std::size_t(b)] = b;
+    stats::Random random(1000 + d);
+    for (int b = blocks - 1; b > 0; --b) {
+      std::swap(order[std::size_t(b)], order[random.Below(std::uint64_t(b) + 1)]);
+    }
+    EvaluationMotion m = source;
+    m.name = source.name + " shuffled";
+    m.joints.xyz.clear();
+    std::vector<metrics::Junction> junctions;
+    for (int b = 0; b < blocks; ++b) {
+      const int first = order[std::size_t(b)] * kControlBlockFrames;
+      const int last = std::min(source.joints.frames, first + kControlBlockFrames);
+      if (b > 0) {
+        const int frame = int(m.joints.xyz.size() / (motion::kJointCount * 3));
+        junctions.push_back({frame, order[std::size_t(b)] != order[std::size_t(b) - 1] + 1});
+      }
+      m.joints.xyz.insert(
+          m.joints.xyz.end(), source.joints.Frame(first),
+          source.joints.Frame(first) + std::size_t(last - first) * motion::kJointCount * 3);
+    }
+    m.junctions = std::move(junctions);
+    set.motions.push_back(std::move(m));
+  }
+  return set;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scores.
+
+struct DatabaseMeasures {
+  MotionSummary motion;
+  metrics::SeamReference seams;
+};
+
+DatabaseMeasures MeasureDatabase(const eval::EntrySource& db, ProgressSink& progress) {
+  std::vector<MotionMeasures> measures(std::size_t(db.size()));
+  std::vector<metrics::FrameMeasures> frames(std::size_t(db.size()));
+  std::atomic<std::size_t> done{0};
+  progress.Begin("measure the database's dances", measures.size());
+  tbb::parallel_for(0, db.size(), [&](int i) {
+    const EvaluationMotion m = db.Load(i);
+    measures[std::size_t(i)] = MeasureMotion(m.joints, m.fps);
+    frames[std::size_t(i)] = metrics::MeasureFrames(m.joints, m.fps);
+    progress.Advance(++done);
+  });
+  progress.End();
+  DatabaseMeasures out;
+  out.motion = SummarizeMotions(measures);
+  for (const metrics::FrameMeasures& f : frames) out.seams.Add(f);
+  out.seams.Finish();
+  return out;
+}
+
+metrics::EvaluationReport EvaluateSet(const DanceSet& set, const eval::EntrySource& db,
+                                      metrics::MetricsMode mode, ProgressSink& progress) {
+  metrics::EvaluationSettings settings;
+  settings.mode = mode;
+  settings.crop_frames = 0;  // whole dances: the sets' songs have different lengths
+  const metrics::InMemoryMotions pred(set.motions);
+  return metrics::Evaluate(pred, db, settings, &progress);
+}
+
+std::optional<double> FidOf(const std::optional<metrics::FidResult>& fid) {
+  return fid ? std::optional<double>(fid->fid) : std::nullopt;
+}
+
+QualityColumn ScoreSet(const DanceSet& set, const eval::EntrySource& db,
+                       const DatabaseMeasures& reference, ProgressSink& progress,
+                       DatabaseFigures* figures) {
+  const metrics::EvaluationReport corrected =
+      EvaluateSet(set, db, metrics::MetricsMode::kCorrected, progress);
+  const metrics::EvaluationReport published =
+      EvaluateSet(set, db, metrics::MetricsMode::kPublished, progress);
+  if (figures) {
+    figures->dist_k = corrected.dist_k_gt, figures->dist_g = corrected.dist_g_gt;
+    figures->beat_align = corrected.gt.beat_align, figures->pfc = corrected.gt.pfc;
+  }
+  QualityColumn c;
+  c.set = set.name, c.method = set.method, c.songs = set.songs;
+  c.dances = int(set.motions.size());
+  c.fid_k_corrected = FidOf(corrected.fid_k), c.fid_k_published = FidOf(published.fid_k);
+  c.fid_g = FidOf(corrected.fid_g);
+  c.dist_k = corrected.dist_k, c.dist_g = corrected.dist_g;
+  c.beat_align = corrected.pred.beat_align, c.pfc = corrected.pred.pfc;
+  std::vector<MotionMeasures> measures;
+  for (const EvaluationMotion& m : set.motions) measures.push_back(MeasureMotion(m.joints, m.fps));
+  const MotionSummary motion = SummarizeMotions(measures);
+  c.speed_ratio = motion.mean_joint_speed / reference.motion.mean_joint_speed;
+  c.hand_p99_ratio = motion.hand_p99_speed / reference.motion.hand_p99_speed;
+  c.pelvis_max_distance = motion.pelvis_max_distance;
+  c.pelvis_median_distance = motion.pelvis_median_distance;
+  if (!set.stretches.empty()) {
+    const auto good = std::count_if(set.stretches.begin(), set.stretches.end(), [](double s) {
+      return s >= kMinGoodStretch && s <= kMaxGoodStretch;
+    });
+    c.stretch_in_range = double(good) / double(set.stretches.size());
+    c.median_stretch = PercentileOf(set.stretches, 50.0);
+  }
+  if (corrected.seams) {
+    c.junctions = corrected.seams->junctions;
+    c.transition_share = corrected.seams->transition_share;
+    c.jump_outlier_share = corrected.seams->jump_outlier_share;
+    c.jerk_outlier_share = corrected.seams->jerk_outlier_share;
+  }
+  c.generation_seconds = set.seconds;
+  return c;
+}
+
+}  // namespace
+
+void QualitySettings::Validate() const {
+  Require(dances_per_set >= 2, ErrorKind::kUsage,
+          "the quality suite needs at least 2 dances per set (FID)");
+  Require(!workdir.empty(), ErrorKind::kUsage, "-o: the work folder is empty");
+}
+
+std::string DefaultSongsFolder() {
+  const char* env = std::getenv("CHOREO_SHARED");
+  const fs::path shared =
+      env && *env ? fs::path(env) : fs::path(CHOREO_SOURCE_DIR).parent_path() / "shared";
+  const fs::path music = shared / "data" / "music";
+  return IsDirectory(music) ? music.string() : std::string();
+}
+
+std::vector<std::string> SongsIn(const std::string& folder, const char* option) {
+  Require(IsDirectory(folder), ErrorKind::kNotFound,
+          folder + ": no such folder (" + std::string(option) + ")");
+  std::vector<std::string> songs;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
+    const std::string stem = entry.path().stem().string();
+    if (entry.is_regular_file() && storage::HasAudioFileExtension(entry.path().string()) &&
+        stem.rfind("click", 0) != 0) {
+      songs.push_back(entry.path().string());
+    }
+  }
+  std::sort(songs.begin(), songs.end());
+  Require(!songs.empty(), ErrorKind::kInvalidInput,
+          folder + ": no songs (audio files other than click tracks) in this folder (" +
+              std::string(option) + ")");
+  return songs;
+}
+
+QualityResult RunQualitySuite(const QualitySettings& s, ProgressSink& progress) {
+  s.Validate();
+  const auto start = Clock::now();
+  std::string songs_folder = s.songs;
+  if (songs_folder.empty()) {
+    songs_folder = DefaultSongsFolder();
+    Require(!songs_folder.empty(), ErrorKind::kNotFound,
+            "no real songs: ../shared/data/music (beside the source tree, or under "
+            "CHOREO_SHARED) is not a folder; give --songs DIR");
+  }
+  const std::vector<std::string> real_songs = SongsIn(songs_folder, "--songs");
+  const int per_set = s.quick ? std::min(12, s.dances_per_set) : s.dances_per_set;
+
+  const Data built = s.database.empty() ? BuildSyntheticData(s, progress) : Data{};
+  const std::string db_folder = s.database.empty() ? built.database : s.database;
+  auto index =
+      std::make_shared<const storage::DatabaseIndex>(storage::ReadDatabaseIndex(db_folder));
+  const Data data = s.database.empty() ? built : GivenData(s, *index);
+
+  QualityResult result;
+  const std::string split =
+      index->settings.value("corpus", nlohmann::json::object()).value("split", "");
+  if (split != "train") {
+    result.notes.push_back(db_folder + " was indexed from split '" + split +
+                           "', not 'train': the held-out dances may be in it");
+  }
+  const std::vector<std::string> test_sequences = TestSequences(data.corpus);
+  std::vector<std::string> test_songs;
+  for (const std::string& name : test_sequences) {
+    const std::string song = storage::FindAudioFile(data.music, eval::AistMusicId(name));
+    Require(!song.empty(), ErrorKind::kNotFound,
+            data.music + ": no music for the test sequence " + name);
+    if (std::find(test_songs.begin(), test_songs.end(), song) == test_songs.end()) {
+      test_songs.push_back(song);
+    }
+  }
+  const eval::EntrySource db(eval::DatabaseEntries(db_folder), {}, {});
+  const DatabaseMeasures reference = MeasureDatabase(db, progress);
+  const search::Generator generator(index);
+
+  std::vector<DanceSet> sets;
+  const auto per_song = [&](std::size_t songs) { return int((per_set + songs - 1) / songs); };
+  for (const auto& [name, songs] : {std::pair{std::string("test-split"), test_songs},
+                                    std::pair{std::string("real songs"), real_songs}}) {
+    sets.push_back(GenerateSet(generator, name, "default", search::GenerateSettings{}, songs,
+                               per_song(songs.size()), progress));
+    sets.push_back(GenerateSet(generator, name, "paper", search::PaperSettings(), songs,
+                               per_song(songs.size()), progress));
+  }
+  sets.push_back(HeldOutSet(data, EvenlySpread(test_sequences, per_set), progress));
+  sets.push_back(ShuffledControl(sets.back()));
+
+  DatabaseFigures& figures = result.database;
+  figures.folder = db_folder;
+  figures.dances = db.size();
+  figures.mean_joint_speed = reference.motion.mean_joint_speed;
+  figures.hand_p99_speed = reference.motion.hand_p99_speed;
+  figures.pelvis_max_distance = reference.motion.pelvis_max_distance;
+  const double percentile = metrics::SeamSettings{}.outlier_percentile;
+  figures.jump_p99 = reference.seams.JumpPercentile(percentile);
+  figures.jerk_p99 = reference.seams.JerkPercentile(percentile);
+  for (const DanceSet& set : sets) {
+    result.columns.push_back(
+        ScoreSet(set, db, reference, progress, result.columns.empty() ? &figures : nullptr));
+  }
+  result.seconds = Since(start);
+  return result;
+}
+
+}  // namespace choreo::bench

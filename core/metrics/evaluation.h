@@ -1,6 +1,6 @@
 // The evaluation protocol behind `choreo eval` (DESIGN.md section 7, docs/eval.md): features of a
 // predicted (generated) set and a ground-truth set, then FID_k/FID_g, Dist_k/Dist_g (both sets),
-// BeatAlign, PFC and, for stitched dances, the seam metrics. The CLI only loads files and prints.
+// BeatAlign, PFC and, for stitched dances, the seam metrics. eval/ finds and loads the motions.
 //
 // Bailando's protocol: both sets get the zero start; the predicted motions' features use their
 // first `crop_frames` frames (1200), the ground truth whole sequences; features are z-scored with

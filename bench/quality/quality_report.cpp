@@ -78,8 +78,13 @@ json Optional(const std::optional<double>& value) {
 }  // namespace
 
 std::string QualityTable(const QualityResult& r) {
+  const QualityInputs& in = r.inputs;
   std::string out = "choreo bench --quality: every set against the dances of " + r.database.folder +
-                    " (whole dances, zero start)\n\n";
+                    " (whole dances, zero start)\n";
+  out += "  test split of " + in.corpus + ": " + std::to_string(in.test_dances_per_song) +
+         " dances per song; real songs of " + in.songs_folder + ": " +
+         std::to_string(in.real_dances_per_song) +
+         " per song (random initial poses, seeds 1..K)\n\n";
   Append(out, "%-30s", "");
   for (const QualityColumn& c : r.columns) Append(out, " %14s", c.set);
   Append(out, " %14s\n", "database");
@@ -124,7 +129,15 @@ json QualityJson(const QualityResult& r) {
                     {"pelvis_median_distance", c.pelvis_median_distance},
                     {"generation_seconds", c.generation_seconds}});
   }
+  const QualityInputs& in = r.inputs;
   return {
+      {"inputs",
+       {{"corpus", in.corpus},
+        {"songs_folder", in.songs_folder},
+        {"quick", in.quick},
+        {"dances_per_set", in.dances_per_set},
+        {"test_dances_per_song", in.test_dances_per_song},
+        {"real_dances_per_song", in.real_dances_per_song}}},
       {"database",
        {{"folder", d.folder},
         {"dances", d.dances},

@@ -271,13 +271,26 @@ std::optional<double> FidOf(const std::optional<metrics::FidResult>& fid) {
   return fid ? std::optional<double>(fid->fid) : std::nullopt;
 }
 
+void AddNotes(const metrics::EvaluationReport& report, const DanceSet& set,
+              std::vector<std::string>& notes) {
+  for (const std::string& note : report.notes) {
+    const std::string text = "evaluation of " + set.name + " " + set.method + ": " + note;
+    const bool again = std::any_of(notes.begin(), notes.end(), [&](const std::string& n) {
+      return n.size() >= note.size() && n.compare(n.size() - note.size(), note.size(), note) == 0;
+    });
+    if (!again) notes.push_back(text);
+  }
+}
+
 QualityColumn ScoreSet(const DanceSet& set, const eval::EntrySource& db,
                        const DatabaseMeasures& reference, ProgressSink& progress,
-                       DatabaseFigures* figures) {
+                       DatabaseFigures* figures, std::vector<std::string>& notes) {
   const metrics::EvaluationReport corrected =
       EvaluateSet(set, db, metrics::MetricsMode::kCorrected, progress);
   const metrics::EvaluationReport published =
       EvaluateSet(set, db, metrics::MetricsMode::kPublished, progress);
+  AddNotes(corrected, set, notes);
+  AddNotes(published, set, notes);
   if (figures) {
     figures->dist_k = corrected.dist_k_gt, figures->dist_g = corrected.dist_g_gt;
     figures->beat_align = corrected.gt.beat_align, figures->pfc = corrected.gt.pfc;
@@ -387,8 +400,14 @@ QualityResult RunQualitySuite(const QualitySettings& s, ProgressSink& progress) 
   const DatabaseMeasures reference = MeasureDatabase(db, progress);
   const search::Generator generator(index);
 
-  std::vector<DanceSet> sets;
   const auto per_song = [&](std::size_t songs) { return int((per_set + songs - 1) / songs); };
+  result.inputs = {data.corpus,
+                   songs_folder,
+                   s.quick,
+                   per_set,
+                   per_song(test_songs.size()),
+                   per_song(real_songs.size())};
+  std::vector<DanceSet> sets;
   for (const auto& [name, songs] : {std::pair{std::string("test-split"), test_songs},
                                     std::pair{std::string("real songs"), real_songs}}) {
     sets.push_back(GenerateSet(generator, name, "default", search::GenerateSettings{}, songs,
@@ -409,8 +428,8 @@ QualityResult RunQualitySuite(const QualitySettings& s, ProgressSink& progress) 
   figures.jump_p99 = reference.seams.JumpPercentile(percentile);
   figures.jerk_p99 = reference.seams.JerkPercentile(percentile);
   for (const DanceSet& set : sets) {
-    result.columns.push_back(
-        ScoreSet(set, db, reference, progress, result.columns.empty() ? &figures : nullptr));
+    result.columns.push_back(ScoreSet(set, db, reference, progress,
+                                      result.columns.empty() ? &figures : nullptr, result.notes));
   }
   result.seconds = Since(start);
   return result;

@@ -65,11 +65,21 @@ struct DatabaseFigures {
   double jump_p99 = 0.0, jerk_p99 = 0.0;  // of every frame (m/frame, m/s^3)
 };
 
+// What the run used, so that a result says how to reproduce it.
+struct QualityInputs {
+  std::string corpus;        // whose test split was held out
+  std::string songs_folder;  // the real songs
+  bool quick = false;
+  int dances_per_set = 0;                                  // the target; each set has about as many
+  int test_dances_per_song = 0, real_dances_per_song = 0;  // seeds 1..K per song
+};
+
 struct QualityResult {
+  QualityInputs inputs;
   DatabaseFigures database;
   std::vector<QualityColumn> columns;
-  std::vector<std::string> notes;
-  double seconds = 0.0;  // wall time of the whole suite
+  std::vector<std::string> notes;  // the suite's, then the evaluations' (each text once)
+  double seconds = 0.0;            // wall time of the whole suite
 };
 
 // Throws Error naming the file or option for a missing database, corpus split or song folder.

@@ -125,6 +125,20 @@ TEST(BenchQuality, QuickSuiteScoresEverySetAndMethodWithSaneFigures) {
   for (const char* key : {"mean_joint_speed", "hand_p99_speed", "jump_p99", "jerk_p99"}) {
     EXPECT_GT(db[key].get<double>(), 0.0) << key;
   }
+
+  // --db takes the database just built (its corpus from its manifest): the same figures.
+  const auto again = RunChoreo({"bench", "--quality", "--quick", "-o", dir + "/work2", "--db",
+                                dir + "/work/quality/db", "--songs", dir + "/songs", "--json",
+                                dir + "/q2.json", "-q"});
+  ASSERT_EQ(again.exit_code, 0) << again.err << again.out;
+  EXPECT_FALSE(fs::exists(dir + "/work2/quality/corpus"));  // nothing synthesised
+  json k = json::parse(storage::ReadFile(dir + "/q2.json"));
+  ASSERT_EQ(k["sets"].size(), sets.size());
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    for (const char* key : {"fid_k_corrected", "fid_g", "beat_align", "speed_ratio"}) {
+      EXPECT_EQ(k["sets"][i][key], sets[i][key]) << sets[i]["set"] << " " << key;
+    }
+  }
 }
 
 TEST(BenchQuality, ItsOptionsNeedQualityAndBadFoldersAreNamed) {

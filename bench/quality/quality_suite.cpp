@@ -360,16 +360,50 @@ std::vector<std::string> SongsIn(const std::string& folder, const char* option) 
   return songs;
 }
 
+namespace {
+
+// --songs DIR, else the shared music.
+std::string RealSongsFolder(const QualitySettings& s) {
+  if (!s.songs.empty()) return s.songs;
+  const std::string folder = DefaultSongsFolder();
+  Require(!folder.empty(), ErrorKind::kNotFound,
+          "no real songs: ../shared/data/music (beside the source tree, or under CHOREO_SHARED) "
+          "is not a folder; give --songs DIR");
+  return folder;
+}
+
+// The distinct songs of the test sequences, in their order.
+std::vector<std::string> TestSongs(const Data& data, const std::vector<std::string>& sequences) {
+  std::vector<std::string> songs;
+  for (const std::string& name : sequences) {
+    const std::string song = storage::FindAudioFile(data.music, eval::AistMusicId(name));
+    Require(!song.empty(), ErrorKind::kNotFound,
+            data.music + ": no music for the test sequence " + name);
+    if (std::find(songs.begin(), songs.end(), song) == songs.end()) songs.push_back(song);
+  }
+  return songs;
+}
+
+DatabaseFigures FiguresOf(const std::string& folder, const eval::EntrySource& db,
+                          const DatabaseMeasures& reference) {
+  DatabaseFigures figures;
+  figures.folder = folder;
+  figures.dances = db.size();
+  figures.mean_joint_speed = reference.motion.mean_joint_speed;
+  figures.hand_p99_speed = reference.motion.hand_p99_speed;
+  figures.pelvis_max_distance = reference.motion.pelvis_max_distance;
+  const double percentile = metrics::SeamSettings{}.outlier_percentile;
+  figures.jump_p99 = reference.seams.JumpPercentile(percentile);
+  figures.jerk_p99 = reference.seams.JerkPercentile(percentile);
+  return figures;
+}
+
+}  // namespace
+
 QualityResult RunQualitySuite(const QualitySettings& s, ProgressSink& progress) {
   s.Validate();
   const auto start = Clock::now();
-  std::string songs_folder = s.songs;
-  if (songs_folder.empty()) {
-    songs_folder = DefaultSongsFolder();
-    Require(!songs_folder.empty(), ErrorKind::kNotFound,
-            "no real songs: ../shared/data/music (beside the source tree, or under "
-            "CHOREO_SHARED) is not a folder; give --songs DIR");
-  }
+  const std::string songs_folder = RealSongsFolder(s);
   const std::vector<std::string> real_songs = SongsIn(songs_folder, "--songs");
   const int per_set = s.quick ? std::min(12, s.dances_per_set) : s.dances_per_set;
 
@@ -378,7 +412,6 @@ QualityResult RunQualitySuite(const QualitySettings& s, ProgressSink& progress) 
   auto index =
       std::make_shared<const storage::DatabaseIndex>(storage::ReadDatabaseIndex(db_folder));
   const Data data = s.database.empty() ? built : GivenData(s, *index);
-
   QualityResult result;
   const std::string split =
       index->settings.value("corpus", nlohmann::json::object()).value("split", "");
@@ -387,18 +420,10 @@ QualityResult RunQualitySuite(const QualitySettings& s, ProgressSink& progress) 
                            "', not 'train': the held-out dances may be in it");
   }
   const std::vector<std::string> test_sequences = TestSequences(data.corpus);
-  std::vector<std::string> test_songs;
-  for (const std::string& name : test_sequences) {
-    const std::string song = storage::FindAudioFile(data.music, eval::AistMusicId(name));
-    Require(!song.empty(), ErrorKind::kNotFound,
-            data.music + ": no music for the test sequence " + name);
-    if (std::find(test_songs.begin(), test_songs.end(), song) == test_songs.end()) {
-      test_songs.push_back(song);
-    }
-  }
+  const std::vector<std::string> test_songs = TestSongs(data, test_sequences);
   const eval::EntrySource db(eval::DatabaseEntries(db_folder), {}, {});
   const DatabaseMeasures reference = MeasureDatabase(db, progress);
-  const search::Generator generator(index);
+  result.database = FiguresOf(db_folder, db, reference);
 
   const auto per_song = [&](std::size_t songs) { return int((per_set + songs - 1) / songs); };
   result.inputs = {data.corpus,
@@ -407,6 +432,7 @@ QualityResult RunQualitySuite(const QualitySettings& s, ProgressSink& progress) 
                    per_set,
                    per_song(test_songs.size()),
                    per_song(real_songs.size())};
+  const search::Generator generator(index);
   std::vector<DanceSet> sets;
   for (const auto& [name, songs] : {std::pair{std::string("test-split"), test_songs},
                                     std::pair{std::string("real songs"), real_songs}}) {
@@ -417,19 +443,10 @@ QualityResult RunQualitySuite(const QualitySettings& s, ProgressSink& progress) 
   }
   sets.push_back(HeldOutSet(data, EvenlySpread(test_sequences, per_set), progress));
   sets.push_back(ShuffledControl(sets.back()));
-
-  DatabaseFigures& figures = result.database;
-  figures.folder = db_folder;
-  figures.dances = db.size();
-  figures.mean_joint_speed = reference.motion.mean_joint_speed;
-  figures.hand_p99_speed = reference.motion.hand_p99_speed;
-  figures.pelvis_max_distance = reference.motion.pelvis_max_distance;
-  const double percentile = metrics::SeamSettings{}.outlier_percentile;
-  figures.jump_p99 = reference.seams.JumpPercentile(percentile);
-  figures.jerk_p99 = reference.seams.JerkPercentile(percentile);
   for (const DanceSet& set : sets) {
-    result.columns.push_back(ScoreSet(set, db, reference, progress,
-                                      result.columns.empty() ? &figures : nullptr, result.notes));
+    const bool first = result.columns.empty();  // its evaluation gives the database's own scores
+    result.columns.push_back(
+        ScoreSet(set, db, reference, progress, first ? &result.database : nullptr, result.notes));
   }
   result.seconds = Since(start);
   return result;

@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
@@ -18,9 +17,9 @@
 #include "core/motion/forward_kinematics.h"
 #include "core/stats/random.h"
 #include "eval/entry_source.h"
-#include "eval/evaluation_run.h"
 #include "eval/music_match.h"
 #include "eval/seam_junctions.h"
+#include "indexer/corpus.h"
 #include "indexer/index_builder.h"
 #include "indexer/synthetic_corpus.h"
 #include "search/generator.h"
@@ -85,27 +84,24 @@ Data GivenData(const QualitySettings& s, const storage::DatabaseIndex& db) {
   return data;
 }
 
-// The sequences of CORPUS/splits/crossmodal_test.txt without ignore-listed ones.
-std::vector<std::string> TestSequences(const std::string& corpus) {
-  const fs::path list = fs::path(corpus) / "splits" / "crossmodal_test.txt";
-  std::ifstream in(list);
-  Require(bool(in), ErrorKind::kNotFound,
-          list.string() + ": not found (the quality suite needs the corpus's test split)");
-  const std::set<std::string> ignored = eval::IgnoreList(corpus);
-  std::vector<std::string> names;
-  for (std::string line; std::getline(in, line);) {
-    line.erase(std::remove_if(line.begin(), line.end(), [](unsigned char c) { return c <= ' '; }),
-               line.end());
-    if (!line.empty() && !ignored.count(line)) names.push_back(line);
-  }
-  Require(!names.empty(), ErrorKind::kInvalidInput, list.string() + ": no sequences");
-  return names;
+// The corpus's test split (indexer/corpus.h: its split file, ignore list and music), which the
+// database must not hold.
+indexer::Corpus TestSplit(const Data& data) {
+  indexer::CorpusOptions options;
+  options.corpus = data.corpus;
+  options.music_folder = data.music;
+  options.split = "test";
+  indexer::Corpus corpus = indexer::DiscoverCorpus(options);
+  Require(!corpus.tracks.empty(), ErrorKind::kInvalidInput,
+          data.corpus + ": no test-split sequences with music (the quality suite holds them out)");
+  return corpus;
 }
 
 // `count` of `items`, evenly spread (all of them when there are fewer).
-std::vector<std::string> EvenlySpread(const std::vector<std::string>& items, int count) {
+template <typename T>
+std::vector<T> EvenlySpread(const std::vector<T>& items, int count) {
   if (int(items.size()) <= count) return items;
-  std::vector<std::string> out;
+  std::vector<T> out;
   for (int i = 0; i < count; ++i) out.push_back(items[std::size_t(i) * items.size() / count]);
   return out;
 }
@@ -171,28 +167,18 @@ DanceSet GenerateSet(const search::Generator& generator, const std::string& name
 }
 
 // The held-out dances with the beats of their music (the floor).
-DanceSet HeldOutSet(const Data& data, const std::vector<std::string>& sequences,
+DanceSet HeldOutSet(const indexer::Corpus& split, const std::vector<indexer::TrackSource>& tracks,
                     ProgressSink& progress) {
   std::vector<eval::MotionEntry> entries;
-  std::set<std::string> music;
-  for (const std::string& name : sequences) {
-    std::string file;
-    for (const char* ext : {".pkl", ".npz", ".bvh", ".h5"}) {
-      const fs::path path = fs::path(data.corpus) / "motions" / (name + ext);
-      if (file.empty() && fs::is_regular_file(path)) file = path.string();
-    }
-    Require(!file.empty(), ErrorKind::kNotFound,
-            data.corpus + "/motions/" + name + ": the test split's motion is missing");
-    entries.push_back(eval::FileEntry(file));
-  }
-  eval::PreparedSet prepared = eval::PrepareSet(std::move(entries), data.music);
   std::vector<std::string> songs;
-  for (const eval::MotionEntry& e : prepared.entries) {
-    if (!e.music.empty()) songs.push_back(e.music), music.insert(e.music);
+  for (const indexer::TrackSource& track : tracks) {
+    entries.push_back(eval::FileEntry(track.path));
+    entries.back().music = split.music[std::size_t(track.music)].path;
+    songs.push_back(entries.back().music);
   }
-  const eval::EntrySource source(std::move(prepared.entries), std::move(prepared.provenance),
-                                 eval::BeatsOfSongs(songs, progress));
-  DanceSet set{"held-out", "(floor)", int(music.size()), {}, {}, 0.0};
+  const eval::EntrySource source(std::move(entries), {}, eval::BeatsOfSongs(songs, progress));
+  DanceSet set{"held-out", "(floor)", int(std::set<std::string>(songs.begin(), songs.end()).size()),
+               {},         {},        0.0};
   for (int i = 0; i < source.size(); ++i) set.motions.push_back(source.Load(i));
   return set;
 }
@@ -372,18 +358,6 @@ std::string RealSongsFolder(const QualitySettings& s) {
   return folder;
 }
 
-// The distinct songs of the test sequences, in their order.
-std::vector<std::string> TestSongs(const Data& data, const std::vector<std::string>& sequences) {
-  std::vector<std::string> songs;
-  for (const std::string& name : sequences) {
-    const std::string song = storage::FindAudioFile(data.music, eval::AistMusicId(name));
-    Require(!song.empty(), ErrorKind::kNotFound,
-            data.music + ": no music for the test sequence " + name);
-    if (std::find(songs.begin(), songs.end(), song) == songs.end()) songs.push_back(song);
-  }
-  return songs;
-}
-
 DatabaseFigures FiguresOf(const std::string& folder, const eval::EntrySource& db,
                           const DatabaseMeasures& reference) {
   DatabaseFigures figures;
@@ -419,8 +393,9 @@ QualityResult RunQualitySuite(const QualitySettings& s, ProgressSink& progress) 
     result.notes.push_back(db_folder + " was indexed from split '" + split +
                            "', not 'train': the held-out dances may be in it");
   }
-  const std::vector<std::string> test_sequences = TestSequences(data.corpus);
-  const std::vector<std::string> test_songs = TestSongs(data, test_sequences);
+  const indexer::Corpus split_corpus = TestSplit(data);
+  std::vector<std::string> test_songs;
+  for (const indexer::MusicSource& music : split_corpus.music) test_songs.push_back(music.path);
   const eval::EntrySource db(eval::DatabaseEntries(db_folder), {}, {});
   const DatabaseMeasures reference = MeasureDatabase(db, progress);
   result.database = FiguresOf(db_folder, db, reference);
@@ -441,7 +416,7 @@ QualityResult RunQualitySuite(const QualitySettings& s, ProgressSink& progress) 
     sets.push_back(GenerateSet(generator, name, "paper", search::PaperSettings(), songs,
                                per_song(songs.size()), progress));
   }
-  sets.push_back(HeldOutSet(data, EvenlySpread(test_sequences, per_set), progress));
+  sets.push_back(HeldOutSet(split_corpus, EvenlySpread(split_corpus.tracks, per_set), progress));
   sets.push_back(ShuffledControl(sets.back()));
   for (const DanceSet& set : sets) {
     const bool first = result.columns.empty();  // its evaluation gives the database's own scores

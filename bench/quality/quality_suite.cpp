@@ -75,10 +75,14 @@ Data BuildSyntheticData(const QualitySettings& s, ProgressSink& progress) {
 Data GivenData(const QualitySettings& s, const storage::DatabaseIndex& db) {
   Data data{s.database, s.corpus, ""};
   const nlohmann::json corpus = db.settings.value("corpus", nlohmann::json::object());
-  if (data.corpus.empty()) data.corpus = corpus.value("folder", std::string());
-  Require(!data.corpus.empty() && IsDirectory(data.corpus), ErrorKind::kNotFound,
-          s.database + ": its corpus folder '" + data.corpus +
-              "' is not a folder; give the AIST++-layout corpus with --corpus DIR");
+  if (!s.corpus.empty()) {
+    Require(IsDirectory(s.corpus), ErrorKind::kNotFound, s.corpus + ": no such folder (--corpus)");
+  } else {
+    data.corpus = corpus.value("folder", std::string());
+    Require(!data.corpus.empty() && IsDirectory(data.corpus), ErrorKind::kNotFound,
+            s.database + ": its corpus folder '" + data.corpus +
+                "' is not a folder; give the AIST++-layout corpus with --corpus DIR");
+  }
   const std::string music = s.corpus.empty() ? corpus.value("music_folder", "") : "";
   data.music = music.empty() ? (fs::path(data.corpus) / "music").string() : music;
   return data;

@@ -23,6 +23,7 @@ include(ChoreoVersion)
 
 add_subdirectory(core)
 add_subdirectory(storage)
+add_subdirectory(preview)
 add_subdirectory(indexer)
 add_subdirectory(search)
 add_subdirectory(cli)

@@ -8,8 +8,8 @@
 
 #include "core/motion/forward_kinematics.h"
 #include "core/motion/rotation.h"
-#include "storage/contact_sheet.h"
-#include "storage/preview_html.h"
+#include "preview/contact_sheet.h"
+#include "preview/html.h"
 
 namespace {
 

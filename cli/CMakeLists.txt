@@ -3,8 +3,8 @@ file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
 add_executable(choreo ${cli_sources})
 target_include_directories(choreo PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(choreo PRIVATE choreo_options choreo_core choreo_storage choreo_indexer
-                                     choreo_search choreo_flann CLI11::CLI11
+target_link_libraries(choreo PRIVATE choreo_options choreo_core choreo_storage choreo_preview
+                                     choreo_indexer choreo_search choreo_flann CLI11::CLI11
                                      nlohmann_json::nlohmann_json)
 # build/choreo, where the README says it is.
 set_target_properties(choreo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 jobs=$(nproc)
 
 echo "== clang-format (.clang-format) =="
-find core storage indexer search cli bench tests \( -name '*.cpp' -o -name '*.h' \) -print0 |
+find core storage preview indexer search cli bench tests \( -name '*.cpp' -o -name '*.h' \) -print0 |
   xargs -0 clang-format --dry-run --Werror
 
 echo "== release build (warnings are errors) =="

@@ -1,11 +1,11 @@
 // The HTML preview of a generated dance (`--preview` on generate, batch and demo): the page of
-// storage/preview_html.h with the song, the beats the generation used, and its provenance.
+// preview/html.h with the song, the beats the generation used, and its provenance.
 #pragma once
 
 #include <string>
 
+#include "preview/html.h"
 #include "search/generator.h"
-#include "storage/preview_html.h"
 
 namespace choreo::search {
 

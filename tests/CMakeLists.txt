@@ -4,7 +4,9 @@ include(GoogleTest)
 file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(choreo_test_support STATIC ${support_sources})
 target_include_directories(choreo_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(choreo_test_support PUBLIC choreo_options choreo_core choreo_storage GTest::gtest)
+# headless_browser reads screenshots (PNG) with Cairo.
+target_link_libraries(choreo_test_support PUBLIC choreo_options choreo_core choreo_storage
+                                                 PkgConfig::CAIRO GTest::gtest)
 target_compile_definitions(choreo_test_support PRIVATE
   CHOREO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CHOREO_BINARY_PATH="$<TARGET_FILE:choreo>"
@@ -13,7 +15,8 @@ target_compile_definitions(choreo_test_support PRIVATE
 function(choreo_test_executable target sources)
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE choreo_test_support choreo_core choreo_storage
-                                          choreo_indexer choreo_search GTest::gtest_main GTest::gmock
+                                          choreo_preview choreo_indexer choreo_search
+                                          GTest::gtest_main GTest::gmock
                                           nlohmann_json::nlohmann_json)
   add_dependencies(${target} choreo)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 DISCOVERY_MODE PRE_TEST
@@ -30,7 +33,7 @@ function(choreo_test_suite folder)
   endif()
 endfunction()
 
-foreach(folder core storage indexer search cli)
+foreach(folder core storage preview indexer search cli)
   choreo_test_suite(${folder})
 endforeach()
 file(GLOB browser_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_browser_test.cpp)

@@ -13,10 +13,10 @@
 #include "core/error.h"
 #include "indexer/index_builder.h"
 #include "indexer/synthetic_corpus.h"
+#include "preview/contact_sheet.h"
 #include "search/generation_preview.h"
 #include "search/generator.h"
 #include "search/provenance.h"
-#include "storage/contact_sheet.h"
 #include "storage/dance_database.h"
 
 namespace choreo::cli {

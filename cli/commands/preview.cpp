@@ -4,8 +4,8 @@
 #include <memory>
 
 #include "cli/command.h"
+#include "preview/html.h"
 #include "storage/motion_io.h"
-#include "storage/preview_html.h"
 
 namespace choreo::cli {
 namespace {

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "cli/command.h"
-#include "storage/contact_sheet.h"
+#include "preview/contact_sheet.h"
 #include "storage/motion_io.h"
 
 namespace choreo::cli {

@@ -1,7 +1,7 @@
 // The HTML preview: one self-contained page (no network at view time) that plays a dance in 3D
 // in sync with its song, with a timeline of beats and, given the provenance of a generated dance,
 // the source of every segment and the seams between them. The page's source is
-// storage/preview/player.{html,css,js}, built into the binary; docs/preview.md describes it.
+// preview/player/player.{html,css,js}, built into the binary; docs/preview.md describes it.
 //
 // For commands that end with a preview (generate, batch, demo):
 //   storage::PreviewOptions options;

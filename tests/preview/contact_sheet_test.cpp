@@ -1,4 +1,4 @@
-#include "storage/contact_sheet.h"
+#include "preview/contact_sheet.h"
 
 #include <gtest/gtest.h>
 

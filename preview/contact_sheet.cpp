@@ -1,7 +1,7 @@
 // Contact sheet: poses from FK seen from in front of the dancer (turned 20 degrees for depth),
 // orthographic, one scale for every panel so poses compare, each centred on its own root so a
 // travelling dance stays in frame. Bones are drawn far to near, the far ones paler.
-#include "storage/contact_sheet.h"
+#include "preview/contact_sheet.h"
 
 #include <cairo.h>
 #include <fontconfig/fontconfig.h>

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
-#include "storage/preview_html.h"
+#include "preview/html.h"
 
 namespace choreo::storage {
 namespace {

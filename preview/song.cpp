@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "core/error.h"
+#include "preview/html.h"
 #include "storage/file_util.h"
-#include "storage/preview_html.h"
 
 namespace choreo::storage {
 namespace {

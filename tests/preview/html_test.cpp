@@ -1,4 +1,4 @@
-#include "storage/preview_html.h"
+#include "preview/html.h"
 
 #include <gtest/gtest.h>
 #include <sndfile.h>

@@ -1,8 +1,8 @@
-// Builds the HTML preview: the page source (storage/preview/, embedded at build time) with the
+// Builds the HTML preview: the page source (preview/player/, embedded at build time) with the
 // dance's data in it. Motion is stored compactly as FK joint positions: root positions as
 // float32 metres and the other 23 joints relative to the root as int16 millimetres, base64 in
 // the page (150 bytes a frame: a 5-minute dance at 60 fps is 3.6 MB of text).
-#include "storage/preview_html.h"
+#include "preview/html.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,11 +15,11 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/motion/forward_kinematics.h"
+#include "preview/player_assets.h"
 #include "storage/audio_file.h"
 #include "storage/base64.h"
 #include "storage/file_util.h"
 #include "storage/joint_side.h"
-#include "storage/preview_assets.h"
 
 namespace choreo::storage {
 namespace {
@@ -197,15 +197,15 @@ std::string BuildPreviewHtml(const motion::Motion& motion, const PreviewContent&
   const std::string meta_text = ScriptSafeJson(meta);
   const std::string motion_text = Base64Encode(EncodeMotion(joints, motion_name));
   const std::string song_text = content.song ? Base64Encode(content.song->bytes) : std::string();
-  const std::string css(assets::kPlayerCss);
-  const std::string js(assets::kPlayerJs);
-  return FillTemplate(assets::kPlayerHtml, {{"CHOREO_GENERATOR", &generator},
-                                            {"CHOREO_TITLE", &title},
-                                            {"CHOREO_CSS", &css},
-                                            {"CHOREO_META", &meta_text},
-                                            {"CHOREO_MOTION", &motion_text},
-                                            {"CHOREO_SONG", &song_text},
-                                            {"CHOREO_JS", &js}});
+  const std::string css(preview::assets::kPlayerCss);
+  const std::string js(preview::assets::kPlayerJs);
+  return FillTemplate(preview::assets::kPlayerHtml, {{"CHOREO_GENERATOR", &generator},
+                                                     {"CHOREO_TITLE", &title},
+                                                     {"CHOREO_CSS", &css},
+                                                     {"CHOREO_META", &meta_text},
+                                                     {"CHOREO_MOTION", &motion_text},
+                                                     {"CHOREO_SONG", &song_text},
+                                                     {"CHOREO_JS", &js}});
 }
 
 PreviewSummary WritePreview(const std::string& path, const motion::Motion& motion,

@@ -4,9 +4,9 @@ include(GoogleTest)
 file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(choreo_test_support STATIC ${support_sources})
 target_include_directories(choreo_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-# headless_browser reads screenshots (PNG) with Cairo.
+# headless_browser reads screenshots (PNG) with Cairo; synthetic_dp makes instances of search's DP.
 target_link_libraries(choreo_test_support PUBLIC choreo_options choreo_core choreo_storage
-                                                 PkgConfig::CAIRO GTest::gtest)
+                                                 choreo_search PkgConfig::CAIRO GTest::gtest)
 target_compile_definitions(choreo_test_support PRIVATE
   CHOREO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CHOREO_BINARY_PATH="$<TARGET_FILE:choreo>"

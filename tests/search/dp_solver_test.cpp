@@ -10,7 +10,7 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
-#include "search/synthetic_dp.h"
+#include "tests/support/synthetic_dp.h"
 
 namespace choreo::search {
 namespace {

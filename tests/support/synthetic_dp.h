@@ -1,7 +1,7 @@
-// Random DP instances with the structure of real ones, for tests and for the DP scaling
-// benchmark: candidates come in runs of consecutive segments of "tracks" (poses on a random walk,
-// so D(k -> k+1) = 0 and D is a true distance), label histograms drawn from per-track styles,
-// beat lengths around a tempo. Deterministic for a seed.
+// Random DP instances with the structure of real ones, for the DP solver's tests: candidates come
+// in runs of consecutive segments of "tracks" (poses on a random walk, so D(k -> k+1) = 0 and D
+// is a true distance), label histograms drawn from per-track styles, beat lengths around a
+// tempo. Deterministic for a seed. In the search namespace, beside the solver it feeds.
 #pragma once
 
 #include <cstdint>

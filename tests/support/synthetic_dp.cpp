@@ -1,4 +1,4 @@
-#include "search/synthetic_dp.h"
+#include "tests/support/synthetic_dp.h"
 
 #include <cmath>
 #include <random>

@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.22)
 project(choreo VERSION 0.1.0 LANGUAGES C CXX)
 
-# Music-driven choreography by retrieval: see README.md and ../shared/DESIGN.md.
+# Music-driven choreography by retrieval: see README.md and docs/architecture.md.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -5,7 +5,7 @@ target_compile_options(choreo_options INTERFACE -Wall -Wextra -Wpedantic -Wshado
 if(CHOREO_WERROR)
   target_compile_options(choreo_options INTERFACE -Werror)
 endif()
-# OpenMP supplies `omp simd` directives; threads come from TBB (DESIGN.md section 8).
+# OpenMP supplies `omp simd` directives; threads come from TBB (docs/architecture.md, "Threads").
 target_link_libraries(choreo_options INTERFACE OpenMP::OpenMP_CXX)
 # -fopenmp would also make Eigen split large matrix products over OpenMP threads: outside TBB's
 # -j limit, and with thread-count-dependent blocking (so not byte-reproducible). TBB parallelises.

@@ -1,6 +1,6 @@
-// Thread control. TBB is the one threading runtime (DESIGN.md section 8): `-j N` becomes a
-// ThreadLimit for the whole process. Results never depend on the thread count: parallel code
-// partitions work deterministically and reduces in a fixed order.
+// Thread control. TBB is the one threading runtime (docs/architecture.md, "Threads"): `-j N`
+// becomes a ThreadLimit for the whole process. Results never depend on the thread count: parallel
+// code partitions work deterministically and reduces in a fixed order.
 #pragma once
 
 #include <memory>

@@ -1,4 +1,4 @@
-// The parallel two-pass build of a dance database (DESIGN.md section 5), `choreo index`.
+// The parallel two-pass build of a dance database (docs/architecture.md), `choreo index`.
 //   pass 1 (parallel over files): analyse each distinct music file once, read each motion, align
 //          them (60 fps both; trimmed to the shorter), cached per file in DB/.cache;
 //   codebook: z-score, PCA, k-means on the frames of every indexed music piece (or a sample);

@@ -1,4 +1,4 @@
-// Beat-to-beat segments (DESIGN.md section 5): a track is cut at its music's beats; segment i
+// Beat-to-beat segments (docs/architecture.md): a track is cut at its music's beats; segment i
 // runs from beat i to beat i+1, both frames included, so consecutive segments share a frame and
 // join with D_pose = 0. Frames before the first beat and after the last belong to no segment.
 #pragma once

@@ -97,7 +97,7 @@ PreviewProvenance ParsePreviewProvenance(const std::string& json_text, double mo
       s.end_frame = i + 1 < out.segments.size() ? out.segments[i + 1].start_frame : s.start_frame;
     }
     // A seam is any junction that is not the source's own continuation; segments share their
-    // boundary frame (DESIGN.md section 5) or, with exclusive ends, follow it by one.
+    // boundary frame (docs/architecture.md) or, with exclusive ends, follow it by one.
     bool continues = false;
     if (i > 0) {
       const PreviewSegment& p = out.segments[i - 1];

@@ -14,8 +14,8 @@
 // SMPL (Pelvis, L_Hip, ...) spell them, any case, in any file order; any rotation channel order per
 // joint; position channels on the root. The file's skeleton must have the SMPL topology. Root
 // positions are divided by the ratio of the file's bone lengths to choreo's (so centimetre files
-// come out in metres); rotations are taken as they are (choreo's one rest skeleton, DESIGN.md
-// section 4). Malformed, truncated or hostile files (including huge frame counts) are
+// come out in metres); rotations are taken as they are (choreo's one rest skeleton,
+// docs/motion.md). Malformed, truncated or hostile files (including huge frame counts) are
 // Error(kFormat) naming the file and line; a skeleton that is not SMPL's is Error(kInvalidInput).
 #pragma once
 

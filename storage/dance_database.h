@@ -1,4 +1,4 @@
-// The dance database `choreo index` builds and `choreo generate` reads (DESIGN.md section 5):
+// The dance database `choreo index` builds and `choreo generate` reads (docs/indexer.md):
 // a folder with HDF5 shards (shard-00000.h5, ...) and a manifest written last.
 //
 // Contract between indexer/ (writes it) and search/ (reads it). The reader loads the index

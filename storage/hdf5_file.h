@@ -1,7 +1,7 @@
 // H5File: a small RAII wrapper over the HDF5 C API, used for every HDF5 file choreo reads or
 // writes (analysis output, motion files, database shards, test references).
 // - Every call takes one process-wide lock: Debian's serial HDF5 is not thread-safe
-//   (DESIGN.md section 8), so concurrent users are serialised rather than corrupted.
+//   (docs/architecture.md, "Threads"), so concurrent users are serialised rather than corrupted.
 // - Files it writes are byte-for-byte deterministic: object modification times are not recorded.
 // - Failures throw choreo::Error naming the file and the object.
 #pragma once

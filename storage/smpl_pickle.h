@@ -1,6 +1,6 @@
 // AIST++ SMPL motion pickles: a dict of str -> numpy array (or float), as AIST++ ships them:
 // smpl_poses (N,72) axis-angle, smpl_trans (N,3), smpl_scaling (1,), smpl_loss (float).
-// Root position in metres = smpl_trans / smpl_scaling (DESIGN.md section 4).
+// Root position in metres = smpl_trans / smpl_scaling (docs/motion.md).
 #pragma once
 
 #include <optional>

@@ -1,4 +1,4 @@
-// The evaluation protocol behind `choreo eval` (DESIGN.md section 7, docs/eval.md): features of a
+// The evaluation protocol behind `choreo eval` (docs/eval.md): features of a
 // predicted (generated) set and a ground-truth set, then FID_k/FID_g, Dist_k/Dist_g (both sets),
 // BeatAlign, PFC and, for stitched dances, the seam metrics. The CLI only loads files and prints.
 //

@@ -1,5 +1,5 @@
-// Pose alignment and distance for one pair of poses (Eq. 3-6 of the paper, with DESIGN.md
-// section 4's corrected formulas): Kovar & Gleicher's closed-form rotation about the vertical (y)
+// Pose alignment and distance for one pair of poses (Eq. 3-6 of the paper, with the corrected
+// formulas of docs/architecture.md): Kovar & Gleicher's closed-form rotation about the vertical (y)
 // axis plus horizontal translation that best maps pose b onto pose a, uniform joint weights, and
 // the remaining Frobenius distance D_pose. The batched all-pairs version is PoseDistanceJob
 // (pose_distance.h); this is its exact double-precision reference.
@@ -32,7 +32,7 @@ struct PoseAlignment {
 };
 
 // `a` and `b` are kJointCount joint positions, xyz interleaved (metres, y up). The positions are
-// used as given: DESIGN.md measures D_pose on root-relative joints (JointPositions minus the root),
+// used as given: choreo measures D_pose on root-relative joints (JointPositions minus the root),
 // world positions give the same theta and distance up to the root heights' difference.
 PoseAlignment AlignPoses(const double* a, const double* b);
 // AlignPoses(a, b).distance.

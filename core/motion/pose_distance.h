@@ -1,7 +1,7 @@
 // The batched pose-distance kernel: D_pose (pose_alignment.h) from every `from` pose to every
-// `to` pose, as DESIGN.md section 4's closed form. Per pose, x and z are centred on the pose's
-// own centroid and the sums of squares are taken once; per pair only three inner products over the
-// joints remain,
+// `to` pose, by the closed form of docs/architecture.md. Per pose, x and z are centred on the
+// pose's own centroid and the sums of squares are taken once; per pair only three inner products
+// over the joints remain,
 //   S1 = sum x'_a x'_b + z'_a z'_b,  S2 = sum x'_a z'_b - z'_a x'_b,  S3 = sum y_a y_b,
 //   D^2 = |a'_xz|^2 + |b'_xz|^2 - 2 sqrt(S1^2 + S2^2) + |y_a|^2 + |y_b|^2 - 2 S3,
 // which for all pairs are small float matrix products (from_count x 48 times 48 x to_count).
@@ -45,7 +45,7 @@ struct PoseDistanceJob {
 };
 
 // Poses for the kernel from FK joint positions: the given frames, as floats, and (by default)
-// relative to the root joint as DESIGN.md section 4 measures them.
+// relative to the root joint, as D_pose measures them.
 std::vector<float> PosesForDistance(const JointPositions& joints, const std::vector<int>& frames,
                                     bool root_relative = true);
 

@@ -167,7 +167,7 @@ TEST(AudioCqtFullRate, ChromaCensMatchesLibrosaOnEveryReference) {
     ASSERT_EQ(chroma.size(), ref.chroma_cens.size()) << ref.name;
     ChromaToCens(chroma.data(), ref.frames);
     const testing::CosineStats cos = testing::ColumnCosine(ref.chroma_cens, chroma, 12, ref.frames);
-    // Issue 3 asks for a mean of 0.99 and 0.97 on every file; measured >= 0.99993 per file and
+    // Wanted: a mean of 0.99 and 0.97 on every file; measured >= 0.99993 per file and
     // 0.9995 at the worst frame.
     EXPECT_GE(cos.mean, 0.9995) << ref.name;
     EXPECT_GE(cos.min, 0.99) << ref.name;

@@ -61,7 +61,7 @@ TEST(AudioMelFilterbank, MelspecDbMatchesLibrosaOnEveryReference) {
         MelPowerSpectrogram(ref.audio.data(), ref.audio.size(), ref.sample_rate);
     ASSERT_EQ(db.size(), ref.melspec_db.size()) << ref.name;
     PowerToDb(db.data(), db.size());
-    // Issue 3: <= 0.01 dB over the bins above (max - 60 dB). Measured: <= 1.2e-4.
+    // Wanted: <= 0.01 dB over the bins above (max - 60 dB). Measured: <= 1.2e-4.
     EXPECT_LE(testing::MaxAbsDiffAbove(ref.melspec_db, db, 60.0), 0.01) << ref.name;
     EXPECT_LE(testing::MaxAbsDiff(ref.melspec_db, db), 0.01) << ref.name;
   }

@@ -1,5 +1,5 @@
 // Test helpers for core/audio: the librosa 0.10.2 reference files of ../shared/refs/librosa/
-// (REFERENCE.md section 3), read once and cached, and the comparison measures of issue 3.
+// (REFERENCE.md section 3), read once and cached, and the measures the tests compare with.
 #pragma once
 
 #include <cstdint>

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# The test command (README.md, and .ci/run through it): the formatting check, a warnings-as-errors
-# release build with every test, then an AddressSanitizer + UndefinedBehaviorSanitizer build with
-# every test again.
+# The test command (README.md, and .ci/run through it): the folder-include and formatting checks,
+# a warnings-as-errors release build with every test, then an AddressSanitizer +
+# UndefinedBehaviorSanitizer build with every test again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
+
+echo "== folder includes (docs/architecture.md, \"Folders\") =="
+scripts/check_includes.sh
 
 echo "== clang-format (.clang-format) =="
 find core storage preview indexer search cli bench tests \( -name '*.cpp' -o -name '*.h' \) -print0 |

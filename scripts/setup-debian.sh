@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libtbb-dev libeigen3-dev libflann-dev liblz4-dev
-  libhdf5-dev hdf5-tools libsndfile1-dev libsoxr-dev libfftw3-dev zlib1g-dev
+  libhdf5-dev hdf5-tools libsndfile1-dev libsoxr-dev libfftw3-dev zlib1g-dev libxxhash-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libcairo2-dev
   clang-format
   python3 python3-numpy python3-h5py  # tests load what choreo writes with pickle, numpy, h5py

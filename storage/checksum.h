@@ -1,10 +1,13 @@
-// File checksums for the dance database: XXH64 (Yann Collet's xxHash, 64-bit variant, written
-// here from its specification), fast enough to verify every shard each time a database opens.
+// File checksums for the dance database: XXH64 (Yann Collet's xxHash, 64-bit variant, from
+// Debian's libxxhash), fast enough to verify every shard each time a database opens.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
+
+struct XXH64_state_s;  // xxhash.h's streaming state
 
 namespace choreo::storage {
 
@@ -16,11 +19,10 @@ class Xxh64 {
   std::uint64_t Digest() const;
 
  private:
-  std::uint64_t seed_;
-  std::uint64_t v_[4];
-  std::uint64_t total_ = 0;
-  unsigned char buffer_[32];
-  std::size_t buffered_ = 0;
+  struct FreeState {
+    void operator()(XXH64_state_s* state) const;
+  };
+  std::unique_ptr<XXH64_state_s, FreeState> state_;
 };
 
 std::uint64_t Xxh64Digest(const void* data, std::size_t size, std::uint64_t seed = 0);

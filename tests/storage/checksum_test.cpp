@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <string>
 
 #include "core/error.h"
@@ -24,6 +25,43 @@ TEST(Checksum, MatchesReferenceXxh64) {
   bytes += "xyz";
   EXPECT_EQ(Xxh64Digest(bytes.data(), bytes.size()), 0xafd18a3957d3670aull);
   EXPECT_EQ(BytesChecksum(bytes), "xxh64:afd18a3957d3670a");
+}
+
+// Bytes of a 64-bit LCG's top byte: every input length below exercises another tail path.
+std::string Pattern(std::size_t n) {
+  std::string s(n, '\0');
+  std::uint64_t x = 0x2545F4914F6CDD1Dull;
+  for (char& c : s) {
+    x = x * 6364136223846793005ull + 1442695040888963407ull;
+    c = static_cast<char>(x >> 56);
+  }
+  return s;
+}
+
+// The digests choreo's earlier, hand-written XXH64 gave (the checksums of every manifest written
+// before it used libxxhash), so those databases still open.
+TEST(Checksum, MatchesTheDigestsOfTheEarlierImplementation) {
+  const struct {
+    std::size_t bytes;
+    const char* checksum;
+    std::uint64_t seed7;
+  } expected[] = {
+      {1, "xxh64:5c80c09683041123", 0xd6bd77f2dd6d3cebull},
+      {4, "xxh64:7c7be356085fd50d", 0xc98ddbadbbe38567ull},
+      {8, "xxh64:9b08dddf99702105", 0x023b8ad3dc49feb6ull},
+      {31, "xxh64:e530efd5af8952eb", 0x7334c21f286451a4ull},
+      {32, "xxh64:5cd5bdc51048fa83", 0x992e2f8db8e8b46full},
+      {33, "xxh64:70ec3a3d89e0da94", 0xa7c05393d2dfcb10ull},
+      {63, "xxh64:86becafcffabc686", 0x7c21a6a718ca0ef1ull},
+      {100, "xxh64:44ac65192f4aeba7", 0xfc248bf42f327f7dull},
+      {1000, "xxh64:7e8936d0df527f64", 0x3f76a502c48aa54full},
+      {(3 << 20) + 37, "xxh64:69968b85a0ee174e", 0x98c8293a4cca4029ull},
+  };
+  for (const auto& e : expected) {
+    const std::string bytes = Pattern(e.bytes);
+    EXPECT_EQ(BytesChecksum(bytes), e.checksum) << e.bytes << " bytes";
+    EXPECT_EQ(Xxh64Digest(bytes.data(), bytes.size(), 7), e.seed7) << e.bytes << " bytes";
+  }
 }
 
 TEST(Checksum, StreamingEqualsOneShotForAnySplit) {

@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# The test command (README.md, and .ci/run through it): the formatting check, a warnings-as-errors
-# release build with every test, then an AddressSanitizer + UndefinedBehaviorSanitizer build with
-# every test again.
+# The test command (README.md, and .ci/run through it): the folder-include and formatting checks,
+# a warnings-as-errors release build with every test, then an AddressSanitizer +
+# UndefinedBehaviorSanitizer build with every test again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
 
+echo "== folder includes (docs/architecture.md, \"Folders\") =="
+scripts/check_includes.sh
+
 echo "== clang-format (.clang-format) =="
-find core storage eval indexer search cli bench tests \( -name '*.cpp' -o -name '*.h' \) -print0 |
+find core storage preview eval indexer search cli bench tests \( -name '*.cpp' -o -name '*.h' \) -print0 |
   xargs -0 clang-format --dry-run --Werror
 
 echo "== release build (warnings are errors) =="

@@ -31,7 +31,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kFps = 60.0;  // AIST++ motion rate; music is analysed at the same rate
+constexpr double kFps = storage::kDatabaseFps;
 
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point start) {
@@ -68,33 +68,19 @@ void EnforceStrict(const IndexSettings& settings, const Problems& problems) {
   throw Error(ErrorKind::kInvalidInput, message);
 }
 
-nlohmann::json SettingsJson(const IndexSettings& s, const Corpus& corpus) {
-  return {{"choreo_version", CHOREO_VERSION_STRING},
-          {"fps", kFps},
-          {"hop", 512},
-          {"sample_rate", audio::AnalysisSampleRate(kFps)},
-          {"feature_dim", audio::kMusicFeatureDim},
-          {"features", "onset_strength(1) mfcc(20) chroma_cens(12) onset_peak(1)"},
-          {"pca_dim", s.codebook.pca_dim},
-          {"clusters", s.codebook.clusters},
-          {"seed", s.codebook.seed},
-          {"max_iterations", s.codebook.max_iterations},
-          {"sample_limit", s.codebook.sample_limit},
-          {"pdf_epsilon", s.pdf_epsilon},
-          {"aist_tempo_hints", s.aist_tempo_hints},
-          {"default_start_bpm", audio::AnalysisSettings{}.start_bpm},
-          {"chroma_cqt", audio::CqtAlgorithmName(s.cqt)},
-          {"segments", "beat to beat; a segment's last frame is the next one's first"},
-          {"segment_histogram_frames", "[first_frame, last_frame)"},
-          {"quaternion_order", "w x y z"},
-          {"shard_frames", s.shard_frames},
-          {"gzip_level", s.gzip_level},
-          {"corpus",
-           {{"layout", corpus.layout},
-            {"folder", s.corpus.corpus},
-            {"manifest", s.corpus.manifest},
-            {"music_folder", s.corpus.music_folder},
-            {"split", s.corpus.split}}}};
+// What the manifest records of this build (fps, hop and the features are the defaults).
+storage::DatabaseSettings DatabaseSettingsOf(const IndexSettings& s, const Corpus& corpus) {
+  storage::DatabaseSettings d;
+  d.choreo_version = CHOREO_VERSION_STRING;
+  d.codebook = s.codebook;
+  d.pdf_epsilon = s.pdf_epsilon;
+  d.aist_tempo_hints = s.aist_tempo_hints;
+  d.chroma_cqt = s.cqt;
+  d.shard_frames = s.shard_frames;
+  d.gzip_level = s.gzip_level;
+  d.corpus = {corpus.layout, s.corpus.corpus, s.corpus.manifest, s.corpus.music_folder,
+              s.corpus.split};
+  return d;
 }
 
 audio::AnalysisSettings AnalysisFor(const MusicSource& music, const IndexSettings& settings) {
@@ -292,9 +278,9 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
   summary.codebook_cpu = ProcessCpuSeconds() - codebook_cpu;
 
   // The music table and the shard plan (segment numbering is known from the beats).
-  const nlohmann::json settings_json = SettingsJson(settings, corpus);
   storage::ManifestContent manifest;
-  manifest.settings = settings_json;
+  manifest.settings = DatabaseSettingsOf(settings, corpus);
+  const nlohmann::json settings_json = storage::DatabaseSettingsJson(manifest.settings);
   manifest.codebook = codebook;
   std::string identity = "choreo-dance-database schema " +
                          std::to_string(storage::kDatabaseSchemaVersion) + "\n" +

@@ -15,6 +15,7 @@
 #include "core/stats/codebook.h"
 #include "indexer/corpus.h"
 #include "indexer/problems.h"
+#include "storage/database_settings.h"
 
 namespace choreo::indexer {
 
@@ -22,8 +23,9 @@ struct IndexSettings {
   CorpusOptions corpus;
   std::string output;                // the database folder
   stats::CodebookSettings codebook;  // D, K, seed, Lloyd iterations, sample limit
-  double pdf_epsilon = 0.5;          // added to every label count before normalising, > 0
-  bool aist_tempo_hints = false;     // start BPM from the AIST++ music id (REFERENCE.md 5)
+  // Added to every label count before normalising, > 0.
+  double pdf_epsilon = storage::kDefaultPdfEpsilon;
+  bool aist_tempo_hints = false;  // start BPM from the AIST++ music id (REFERENCE.md 5)
   audio::CqtAlgorithm cqt = audio::CqtAlgorithm::kFullRate;  // for chroma CENS
   std::int64_t shard_frames = 1 << 18;  // frames per shard (a shard holds at least one track)
   int gzip_level = 0;                   // 0..9 on the per-frame datasets

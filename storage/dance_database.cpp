@@ -178,6 +178,7 @@ DatabaseIndex ReadDatabaseIndex(const std::string& folder, const DatabaseOpenOpt
   index.folder = folder;
   try {
     index.settings = j.at("settings");
+    index.typed_settings = ParseDatabaseSettings(index.settings, manifest_path);
     index.codebook = CodebookFrom(j.at("codebook"), manifest_path);
     for (const auto& m : j.at("music")) {
       MusicRecord music;
@@ -241,7 +242,7 @@ TrackFrames ReadTrackFrames(const DatabaseIndex& index, int track) {
   Require(root.size() == f * 3 && rotation.size() == f * motion::kJointCount * 4 &&
               frames.joints.size() == f * kJointValues && frames.labels.size() == f,
           ErrorKind::kFormat, path + ": frames of track " + t.name + " have the wrong size");
-  frames.motion.fps = index.settings.value("fps", 60.0);
+  frames.motion.fps = index.typed_settings.fps;
   frames.motion.Resize(t.frame_count);
   for (std::size_t i = 0; i < f; ++i) {
     frames.motion.root_positions[i] =

@@ -15,6 +15,7 @@
 
 #include "core/motion/motion.h"
 #include "core/stats/codebook.h"
+#include "storage/database_settings.h"
 
 namespace choreo::storage {
 
@@ -65,7 +66,10 @@ struct ShardRecord {
 
 struct DatabaseIndex {
   std::string folder;
-  nlohmann::json settings;  // every setting the build used (fps, clusters, pca, seed, ...)
+  // Every setting the build used, parsed once (fps, hop, pdf_epsilon, chroma_cqt, ...).
+  DatabaseSettings typed_settings;
+  // The same as the manifest stores it, for readers not yet on typed_settings and for printing.
+  nlohmann::json settings;
   stats::Codebook codebook;
   std::vector<MusicRecord> music;
   std::vector<TrackRecord> tracks;
@@ -94,7 +98,7 @@ struct DatabaseIndex {
 
 // The per-frame data of one track.
 struct TrackFrames {
-  motion::Motion motion;              // root positions + 24 local rotations, at settings fps
+  motion::Motion motion;              // root positions + 24 local rotations, at the database fps
   std::vector<float> joints;          // frame_count x 24 x 3, FK positions
   std::vector<std::uint16_t> labels;  // frame_count codebook labels
 };

@@ -191,7 +191,7 @@ void WriteManifest(const std::string& folder, const ManifestContent& manifest) {
   nlohmann::json j;
   j["format"] = schema::kManifestFormat;
   j["schema_version"] = kDatabaseSchemaVersion;
-  j["settings"] = manifest.settings;
+  j["settings"] = DatabaseSettingsJson(manifest.settings);
   const stats::Codebook& c = manifest.codebook;
   j["codebook"] = {{"feature_dim", c.feature_dim},
                    {"pca_dim", c.pca_dim},

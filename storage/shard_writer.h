@@ -54,7 +54,7 @@ std::optional<ShardRecord> FinishedShard(const std::string& folder, int index,
                                          const std::string& build_key);
 
 struct ManifestContent {
-  nlohmann::json settings;
+  DatabaseSettings settings;
   stats::Codebook codebook;
   std::vector<MusicRecord> music;
   std::vector<ShardRecord> shards;

@@ -19,7 +19,7 @@ bool IsDatabaseFolder(const std::string& path) {
 
 void DescribeDatabase(const std::string& path, bool json) {
   const storage::DatabaseIndex index = storage::ReadDatabaseIndex(path);
-  const double fps = index.settings.value("fps", 60.0);
+  const double fps = index.typed_settings.fps;
   long long frames = 0;
   for (const storage::TrackRecord& t : index.tracks) frames += t.frame_count;
   const double hours = frames / fps / 3600.0;
@@ -64,7 +64,9 @@ void DescribeDatabase(const std::string& path, bool json) {
   }
   std::printf("%s: choreo dance database (schema %d, built by choreo %s)\n", path.c_str(),
               storage::kDatabaseSchemaVersion,
-              index.settings.value("choreo_version", std::string("?")).c_str());
+              index.typed_settings.choreo_version.empty()
+                  ? "?"
+                  : index.typed_settings.choreo_version.c_str());
   std::printf("  tracks        %zu (%.2f h of motion, %lld frames at %g fps)\n",
               index.tracks.size(), hours, frames, fps);
   std::printf("  music pieces  %zu", index.music.size());
@@ -76,9 +78,9 @@ void DescribeDatabase(const std::string& path, bool json) {
   std::printf("%s\n", genres.empty() ? "" : ")");
   std::printf("  segments      %zu (beat to beat, mean %.3f s)\n", index.segments.size(),
               mean_segment_s);
-  std::printf("  codebook      %d clusters, PCA %d of %d features, seed %s\n",
+  std::printf("  codebook      %d clusters, PCA %d of %d features, seed %llu\n",
               index.codebook.clusters, index.codebook.pca_dim, index.codebook.feature_dim,
-              index.settings.value("seed", nlohmann::json(0)).dump().c_str());
+              static_cast<unsigned long long>(index.typed_settings.codebook.seed));
   std::printf("  shards        %zu, %.1f MB (checksums verified)\n", index.shards.size(),
               bytes / 1048576.0);
   for (const storage::ShardRecord& s : index.shards) {

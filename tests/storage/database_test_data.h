@@ -75,7 +75,7 @@ inline ShardTrack MakeTrack(const std::string& name, int frames, int music, int 
 // Two shards: tracks 0-1 (music 0 and 1) in shard 0, track 2 (music 0) in shard 1.
 inline ManifestContent WriteSmallDatabase(const std::string& folder, int clusters = 4) {
   ManifestContent manifest;
-  manifest.settings = {{"fps", 60.0}, {"clusters", clusters}, {"seed", 0}};
+  manifest.settings.codebook.clusters = clusters;
   manifest.codebook = SmallCodebook(clusters);
   const int frames[3] = {100, 61, 130};
   const int music[3] = {0, 1, 0};

@@ -137,35 +137,17 @@ std::string BuildKey(const std::string& identity, const ShardPlan& plan,
   return text;
 }
 
-}  // namespace
+// Pass 1's results, in corpus order.
+struct Scans {
+  std::vector<MusicScan> music;    // one per distinct music file
+  std::vector<MotionScan> motion;  // one per track
+};
 
-IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress) {
-  ValidateSettings(settings);
-  const Clock::time_point start = Clock::now();
-  const double start_cpu = ProcessCpuSeconds();
-  IndexSummary summary;
-
-  // Discovery, before anything is written.
-  Corpus corpus = DiscoverCorpus(settings.corpus);
-  summary.layout = corpus.layout;
-  summary.ignored = corpus.ignored;
-  summary.outside_split = corpus.outside_split;
-  Problems problems = corpus.problems;
-  EnforceStrict(settings, problems);
-  Require(!corpus.tracks.empty(), ErrorKind::kInvalidInput,
-          "nothing to index in " +
-              (corpus.layout == "manifest" ? settings.corpus.manifest : settings.corpus.corpus) +
-              (problems.empty() ? std::string()
-                                : " (" + std::to_string(problems.size()) +
-                                      " problems, first: " + problems[0].ToString() + ")"));
-
-  OutputFolder output(settings.output);
-  const BuildCache cache(output.CacheFolder(), settings.use_cache);
-
-  // Pass 1: every distinct music file and every motion file, in parallel, longest jobs first.
+// Pass 1: every distinct music file and every motion file, in parallel, longest jobs first.
+Scans ScanSources(const Corpus& corpus, const IndexSettings& settings, const BuildCache& cache,
+                  ProgressSink& progress) {
   const std::size_t music_jobs = corpus.music.size(), jobs = music_jobs + corpus.tracks.size();
-  std::vector<MusicScan> music_scans(music_jobs);
-  std::vector<MotionScan> motion_scans(corpus.tracks.size());
+  Scans scans{std::vector<MusicScan>(music_jobs), std::vector<MotionScan>(corpus.tracks.size())};
   std::atomic<std::size_t> done{0};
   progress.Begin("read & analyse", jobs);
   // One job per task (grain 1, simple partitioner): the long music analyses come first and the
@@ -176,9 +158,9 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
         for (std::size_t job = range.begin(); job != range.end(); ++job) {
           if (job < music_jobs) {
             const MusicSource& music = corpus.music[job];
-            music_scans[job] = ScanMusic(music, AnalysisFor(music, settings), cache);
+            scans.music[job] = ScanMusic(music, AnalysisFor(music, settings), cache);
           } else {
-            motion_scans[job - music_jobs] =
+            scans.motion[job - music_jobs] =
                 ScanMotion(corpus.tracks[job - music_jobs], kFps, cache);
           }
           progress.Advance(++done);
@@ -186,31 +168,42 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
       },
       tbb::simple_partitioner());
   progress.End();
+  return scans;
+}
 
-  // Alignment; problems in a fixed order (music first, then tracks), whatever the threads did.
-  for (const MusicScan& scan : music_scans) {
+// The tracks and music pieces that go into the database.
+struct Selection {
+  std::vector<PlannedTrack> tracks;
+  std::vector<IndexedMusic> music;
+};
+
+// Aligns each scanned motion with its music (trimmed to the shorter) and keeps the tracks with
+// two beats or more. Problems are appended in a fixed order (music first, then tracks), whatever
+// the threads of pass 1 did.
+Selection AlignTracks(const Corpus& corpus, const Scans& scans, IndexSummary* summary,
+                      Problems* problems) {
+  for (const MusicScan& scan : scans.music) {
     if (scan.ok) {
-      ++(scan.cached ? summary.music_cached : summary.music_analysed);
+      ++(scan.cached ? summary->music_cached : summary->music_analysed);
     } else {
-      problems.push_back(scan.problem);
+      problems->push_back(scan.problem);
     }
   }
-  std::vector<PlannedTrack> planned;
-  std::vector<int> music_map(music_jobs, -1);  // corpus music -> database music
-  std::vector<IndexedMusic> music;
+  Selection selected;
+  std::vector<int> music_map(scans.music.size(), -1);  // corpus music -> database music
   for (std::size_t i = 0; i < corpus.tracks.size(); ++i) {
     const TrackSource& source = corpus.tracks[i];
-    const MotionScan& scan = motion_scans[i];
+    const MotionScan& scan = scans.motion[i];
     if (!scan.ok) {
-      problems.push_back(scan.problem);
+      problems->push_back(scan.problem);
       continue;
     }
-    ++(scan.cached ? summary.motions_cached : summary.motions_read);
-    const MusicScan& music_scan = music_scans[std::size_t(source.music)];
+    ++(scan.cached ? summary->motions_cached : summary->motions_read);
+    const MusicScan& music_scan = scans.music[std::size_t(source.music)];
+    const std::string& music_name = corpus.music[std::size_t(source.music)].display;
     if (!music_scan.ok) {
-      problems.push_back({source.display, "skipped: its music " +
-                                              corpus.music[std::size_t(source.music)].display +
-                                              " could not be used"});
+      problems->push_back(
+          {source.display, "skipped: its music " + music_name + " could not be used"});
       continue;
     }
     const audio::MusicFeatures& features = music_scan.features;
@@ -221,42 +214,36 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
     t.checksum = scan.checksum;
     t.frame_count = std::min(scan.summary.frames, features.frame_count);
     if (std::abs(scan.summary.frames - features.frame_count) > kFps) {
-      ++summary.trimmed;
+      ++summary->trimmed;
       log::Warn(source.display + ": motion has " + std::to_string(scan.summary.frames) +
-                " frames, its music " + corpus.music[std::size_t(source.music)].display + " " +
-                std::to_string(features.frame_count) + "; indexing the first " +
-                std::to_string(t.frame_count) + " frames of both");
+                " frames, its music " + music_name + " " + std::to_string(features.frame_count) +
+                "; indexing the first " + std::to_string(t.frame_count) + " frames of both");
     }
     t.beats = BeatsInside(features.beat_frames, t.frame_count);
     if (t.beats.size() < 2) {
-      problems.push_back({source.display, "fewer than two beats of its music fall within its " +
-                                              std::to_string(t.frame_count) + " frames; skipped"});
+      problems->push_back({source.display, "fewer than two beats of its music fall within its " +
+                                               std::to_string(t.frame_count) + " frames; skipped"});
       continue;
     }
     int& m = music_map[std::size_t(source.music)];
     if (m < 0) {
-      m = int(music.size());
-      music.push_back({source.music, &features, music_scan.checksum, {}, {}});
+      m = int(selected.music.size());
+      selected.music.push_back({source.music, &features, music_scan.checksum, {}, {}});
     }
     t.music = m;
-    t.index = int(planned.size());
-    music[std::size_t(m)].tracks.push_back(t.index);
-    planned.push_back(std::move(t));
+    t.index = int(selected.tracks.size());
+    selected.music[std::size_t(m)].tracks.push_back(t.index);
+    selected.tracks.push_back(std::move(t));
   }
-  EnforceStrict(settings, problems);
-  Require(!planned.empty(), ErrorKind::kInvalidInput,
-          "nothing could be indexed: every track had a problem (" +
-              std::to_string(problems.size()) +
-              ", first: " + (problems.empty() ? std::string("?") : problems[0].ToString()) + ")");
-  summary.pass1_seconds = Since(start);
-  summary.pass1_cpu = ProcessCpuSeconds() - start_cpu;
+  return selected;
+}
 
-  // Codebook on the frames of every indexed music piece, in music order.
-  const Clock::time_point codebook_start = Clock::now();
-  const double codebook_cpu = ProcessCpuSeconds();
-  progress.Begin("fit codebook", 1);
+// The codebook, fitted on the frames of every indexed music piece in music order; then every
+// piece's frames labelled with it.
+stats::Codebook FitCodebookAndLabel(const IndexSettings& settings, std::vector<IndexedMusic>* music,
+                                    stats::CodebookFitReport* fit) {
   std::vector<float> all_frames;
-  for (const IndexedMusic& m : music) {
+  for (const IndexedMusic& m : *music) {
     all_frames.insert(all_frames.end(), m.features->frames.begin(), m.features->frames.end());
   }
   const std::size_t frame_total = all_frames.size() / audio::kMusicFeatureDim;
@@ -264,35 +251,21 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
           "the corpus has " + std::to_string(frame_total) + " music frames, too few for " +
               std::to_string(settings.codebook.clusters) + " clusters (lower --clusters)");
   const stats::Codebook codebook = stats::FitCodebook(
-      all_frames.data(), frame_total, audio::kMusicFeatureDim, settings.codebook, &summary.fit);
+      all_frames.data(), frame_total, audio::kMusicFeatureDim, settings.codebook, fit);
   all_frames = {};
-  const int k = codebook.clusters;
-  tbb::parallel_for(std::size_t{0}, music.size(), [&](std::size_t i) {
-    IndexedMusic& m = music[i];
+  tbb::parallel_for(std::size_t{0}, music->size(), [&](std::size_t i) {
+    IndexedMusic& m = (*music)[i];
     m.labels.resize(std::size_t(m.features->frame_count));
     stats::LabelFrames(codebook, m.features->frames.data(), m.labels.size(), m.labels.data());
   });
-  progress.Advance(1);
-  progress.End();
-  summary.codebook_seconds = Since(codebook_start);
-  summary.codebook_cpu = ProcessCpuSeconds() - codebook_cpu;
+  return codebook;
+}
 
-  // The music table and the shard plan (segment numbering is known from the beats).
-  storage::ManifestContent manifest;
-  manifest.settings = DatabaseSettingsOf(settings, corpus);
-  const nlohmann::json settings_json = storage::DatabaseSettingsJson(manifest.settings);
-  manifest.codebook = codebook;
-  std::string identity = "choreo-dance-database schema " +
-                         std::to_string(storage::kDatabaseSchemaVersion) + "\n" +
-                         settings_json.dump() + "\n";
-  {
-    storage::Xxh64 hash;
-    for (const std::vector<float>* v : {&codebook.feature_mean, &codebook.feature_scale,
-                                        &codebook.components, &codebook.centroids}) {
-      hash.Update(v->data(), v->size() * sizeof(float));
-    }
-    identity += "codebook " + std::to_string(hash.Digest()) + "\n";
-  }
+// The manifest's music table: each piece's id, source, length, tempo and label PDF.
+std::vector<storage::MusicRecord> MusicTable(const Corpus& corpus,
+                                             const std::vector<IndexedMusic>& music, int clusters,
+                                             double pdf_epsilon) {
+  std::vector<storage::MusicRecord> table;
   for (const IndexedMusic& m : music) {
     const MusicSource& source = corpus.music[std::size_t(m.source)];
     storage::MusicRecord record;
@@ -301,35 +274,66 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
     record.source = source.display;
     record.frame_count = m.features->frame_count;
     record.tempo_bpm = m.features->tempo_bpm;
-    record.pdf = stats::LabelPdf(m.labels.data(), m.labels.size(), k, settings.pdf_epsilon);
+    record.pdf = stats::LabelPdf(m.labels.data(), m.labels.size(), clusters, pdf_epsilon);
     record.tracks = m.tracks;
-    manifest.music.push_back(std::move(record));
-    identity += source.id + "|" + m.checksum + "\n";
+    table.push_back(std::move(record));
   }
+  return table;
+}
+
+// What every shard's build key starts from: the schema, the settings, the codebook and the
+// music files' contents. A finished shard is kept only when all of them are unchanged.
+std::string BuildIdentity(const storage::ManifestContent& manifest, const Corpus& corpus,
+                          const std::vector<IndexedMusic>& music) {
+  std::string identity = "choreo-dance-database schema " +
+                         std::to_string(storage::kDatabaseSchemaVersion) + "\n" +
+                         storage::DatabaseSettingsJson(manifest.settings).dump() + "\n";
+  storage::Xxh64 hash;
+  const stats::Codebook& codebook = manifest.codebook;
+  for (const std::vector<float>* v : {&codebook.feature_mean, &codebook.feature_scale,
+                                      &codebook.components, &codebook.centroids}) {
+    hash.Update(v->data(), v->size() * sizeof(float));
+  }
+  identity += "codebook " + std::to_string(hash.Digest()) + "\n";
+  for (const IndexedMusic& m : music) {
+    identity += corpus.music[std::size_t(m.source)].id + "|" + m.checksum + "\n";
+  }
+  return identity;
+}
+
+// Numbers the segments of every track and cuts the tracks, in order, into shards of about
+// `shard_frames` frames (at least one track each), each with its build key. Returns the shards;
+// `*segments` is the total number of segments.
+std::vector<ShardPlan> PlanShards(const std::string& identity, std::int64_t shard_frames,
+                                  std::vector<PlannedTrack>* planned, int* segments) {
   int segment = 0;
   std::vector<ShardPlan> shards;
-  std::int64_t shard_frames = 0;
-  for (std::size_t i = 0; i < planned.size(); ++i) {
-    planned[i].first_segment = segment;
-    segment += planned[i].segment_count();
-    if (shards.empty() || (shard_frames + planned[i].frame_count > settings.shard_frames &&
-                           shards.back().count > 0)) {
+  std::int64_t frames = 0;
+  for (std::size_t i = 0; i < planned->size(); ++i) {
+    PlannedTrack& t = (*planned)[i];
+    t.first_segment = segment;
+    segment += t.segment_count();
+    if (shards.empty() || (frames + t.frame_count > shard_frames && shards.back().count > 0)) {
       shards.push_back({int(shards.size()), i, 0, {}});
-      shard_frames = 0;
+      frames = 0;
     }
     ++shards.back().count;
-    shard_frames += planned[i].frame_count;
+    frames += t.frame_count;
   }
-  for (ShardPlan& plan : shards) plan.build_key = BuildKey(identity, plan, planned);
+  for (ShardPlan& plan : shards) plan.build_key = BuildKey(identity, plan, *planned);
+  *segments = segment;
+  return shards;
+}
 
-  // Pass 2: shards in order through a pipeline; tracks of a shard in parallel; one writer.
-  const Clock::time_point pass2_start = Clock::now();
-  const double pass2_cpu = ProcessCpuSeconds();
-  output.RemoveManifest();
-  output.RemoveShardsFrom(int(shards.size()));
-  manifest.shards.resize(shards.size());
+// Pass 2: shards in order through a pipeline (a finished shard with the same build key is
+// kept); the tracks of a shard in parallel; one writer. Fills manifest->shards.
+void WriteShards(const IndexSettings& settings, const std::vector<ShardPlan>& shards,
+                 const Selection& selected, storage::ManifestContent* manifest,
+                 IndexSummary* summary, ProgressSink& progress) {
+  const int k = manifest->codebook.clusters;
+  manifest->shards.resize(shards.size());
   std::atomic<std::size_t> tracks_done{0};
-  progress.Begin("write shards", planned.size());
+  progress.Begin("write shards", selected.tracks.size());
   struct Work {
     const ShardPlan* plan = nullptr;
     std::optional<storage::ShardRecord> finished;
@@ -337,61 +341,126 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
   };
   std::vector<Work> work_items(shards.size());
   std::size_t next = 0;
+  const auto read_plan = [&](tbb::flow_control& fc) -> Work* {
+    if (next == shards.size()) {
+      fc.stop();
+      return nullptr;
+    }
+    Work* work = &work_items[next];
+    work->plan = &shards[next++];
+    return work;
+  };
+  const auto build_shard = [&](Work* work) {
+    const ShardPlan& plan = *work->plan;
+    work->finished = storage::FinishedShard(settings.output, plan.index, plan.build_key);
+    if (work->finished) return work;
+    storage::ShardContent& c = work->content;
+    const PlannedTrack& first = selected.tracks[plan.first];
+    c.index = plan.index;
+    c.first_track = first.index;
+    c.first_segment = first.first_segment;
+    c.clusters = k;
+    c.fps = kFps;
+    c.build_key = plan.build_key;
+    c.tracks.resize(plan.count);
+    tbb::parallel_for(std::size_t{0}, plan.count, [&](std::size_t i) {
+      const PlannedTrack& t = selected.tracks[plan.first + i];
+      c.tracks[i] = BuildShardTrack(t, selected.music[std::size_t(t.music)].labels, k,
+                                    settings.pdf_epsilon, kFps);
+    });
+    return work;
+  };
   storage::ShardWriteOptions write_options;
   write_options.gzip_level = settings.gzip_level;
+  const auto write_shard = [&](Work* work) {
+    const ShardPlan& plan = *work->plan;
+    if (work->finished) {
+      manifest->shards[std::size_t(plan.index)] = *work->finished;
+      ++summary->shards_reused;
+    } else {
+      manifest->shards[std::size_t(plan.index)] =
+          storage::WriteShard(settings.output, work->content, write_options);
+      work->content = {};  // the frames are on disk: free them
+    }
+    progress.Advance(tracks_done += plan.count);
+  };
   tbb::parallel_pipeline(
-      2, tbb::make_filter<void, Work*>(tbb::filter_mode::serial_in_order,
-                                       [&](tbb::flow_control& fc) -> Work* {
-                                         if (next == shards.size()) {
-                                           fc.stop();
-                                           return nullptr;
-                                         }
-                                         Work* work = &work_items[next];
-                                         work->plan = &shards[next++];
-                                         return work;
-                                       }) &
-             tbb::make_filter<Work*, Work*>(
-                 tbb::filter_mode::parallel,
-                 [&](Work* work) {
-                   const ShardPlan& plan = *work->plan;
-                   work->finished =
-                       storage::FinishedShard(settings.output, plan.index, plan.build_key);
-                   if (work->finished) return work;
-                   storage::ShardContent& c = work->content;
-                   c.index = plan.index;
-                   c.first_track = planned[plan.first].index;
-                   c.first_segment = planned[plan.first].first_segment;
-                   c.clusters = k;
-                   c.fps = kFps;
-                   c.build_key = plan.build_key;
-                   c.tracks.resize(plan.count);
-                   tbb::parallel_for(std::size_t{0}, plan.count, [&](std::size_t i) {
-                     const PlannedTrack& t = planned[plan.first + i];
-                     c.tracks[i] = BuildShardTrack(t, music[std::size_t(t.music)].labels, k,
-                                                   settings.pdf_epsilon, kFps);
-                   });
-                   return work;
-                 }) &
-             tbb::make_filter<Work*, void>(tbb::filter_mode::serial_in_order, [&](Work* work) {
-               const ShardPlan& plan = *work->plan;
-               if (work->finished) {
-                 manifest.shards[std::size_t(plan.index)] = *work->finished;
-                 ++summary.shards_reused;
-               } else {
-                 manifest.shards[std::size_t(plan.index)] =
-                     storage::WriteShard(settings.output, work->content, write_options);
-                 work->content = {};  // the frames are on disk: free them
-               }
-               progress.Advance(tracks_done += plan.count);
-             }));
+      2, tbb::make_filter<void, Work*>(tbb::filter_mode::serial_in_order, read_plan) &
+             tbb::make_filter<Work*, Work*>(tbb::filter_mode::parallel, build_shard) &
+             tbb::make_filter<Work*, void>(tbb::filter_mode::serial_in_order, write_shard));
   progress.End();
+}
+
+// Discovers the corpus; throws when there is nothing to index (or a problem under --strict).
+Corpus Discover(const IndexSettings& settings) {
+  Corpus corpus = DiscoverCorpus(settings.corpus);
+  EnforceStrict(settings, corpus.problems);
+  const Problems& problems = corpus.problems;
+  Require(!corpus.tracks.empty(), ErrorKind::kInvalidInput,
+          "nothing to index in " +
+              (corpus.layout == "manifest" ? settings.corpus.manifest : settings.corpus.corpus) +
+              (problems.empty() ? std::string()
+                                : " (" + std::to_string(problems.size()) +
+                                      " problems, first: " + problems[0].ToString() + ")"));
+  return corpus;
+}
+
+}  // namespace
+
+IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress) {
+  ValidateSettings(settings);
+  const Clock::time_point start = Clock::now();
+  const double start_cpu = ProcessCpuSeconds();
+  IndexSummary summary;
+
+  // Discovery, before anything is written.
+  const Corpus corpus = Discover(settings);
+  summary.layout = corpus.layout;
+  summary.ignored = corpus.ignored;
+  summary.outside_split = corpus.outside_split;
+  Problems problems = corpus.problems;
+  OutputFolder output(settings.output);
+  const BuildCache cache(output.CacheFolder(), settings.use_cache);
+
+  const Scans scans = ScanSources(corpus, settings, cache, progress);
+  Selection selected = AlignTracks(corpus, scans, &summary, &problems);
+  EnforceStrict(settings, problems);
+  Require(!selected.tracks.empty(), ErrorKind::kInvalidInput,
+          "nothing could be indexed: every track had a problem (" +
+              std::to_string(problems.size()) +
+              ", first: " + (problems.empty() ? std::string("?") : problems[0].ToString()) + ")");
+  summary.pass1_seconds = Since(start);
+  summary.pass1_cpu = ProcessCpuSeconds() - start_cpu;
+
+  const Clock::time_point codebook_start = Clock::now();
+  const double codebook_cpu = ProcessCpuSeconds();
+  progress.Begin("fit codebook", 1);
+  storage::ManifestContent manifest;
+  manifest.settings = DatabaseSettingsOf(settings, corpus);
+  manifest.codebook = FitCodebookAndLabel(settings, &selected.music, &summary.fit);
+  progress.Advance(1);
+  progress.End();
+  summary.codebook_seconds = Since(codebook_start);
+  summary.codebook_cpu = ProcessCpuSeconds() - codebook_cpu;
+
+  // The music table and the shard plan (segment numbering is known from the beats).
+  manifest.music =
+      MusicTable(corpus, selected.music, manifest.codebook.clusters, settings.pdf_epsilon);
+  const std::vector<ShardPlan> shards =
+      PlanShards(BuildIdentity(manifest, corpus, selected.music), settings.shard_frames,
+                 &selected.tracks, &summary.segments);
+
+  const Clock::time_point pass2_start = Clock::now();
+  const double pass2_cpu = ProcessCpuSeconds();
+  output.RemoveManifest();
+  output.RemoveShardsFrom(int(shards.size()));
+  WriteShards(settings, shards, selected, &manifest, &summary, progress);
   storage::WriteManifest(settings.output, manifest);
   summary.pass2_seconds = Since(pass2_start);
   summary.pass2_cpu = ProcessCpuSeconds() - pass2_cpu;
 
-  summary.tracks = int(planned.size());
-  summary.music = int(music.size());
-  summary.segments = segment;
+  summary.tracks = int(selected.tracks.size());
+  summary.music = int(selected.music.size());
   summary.shards = int(shards.size());
   for (const storage::ShardRecord& s : manifest.shards) {
     summary.frames += s.frames;

@@ -50,25 +50,18 @@ double RoundHalfEven(double x) {
   return std::nearbyint(x);
 }
 
-}  // namespace
-
-std::vector<std::int64_t> TrackBeats(const float* env, int frames, int period, double tightness,
-                                     bool trim) {
-  Require(period >= 1, ErrorKind::kInvalidInput,
-          "beat period must be >= 1 frame, got " + std::to_string(period));
-  Require(tightness > 0, ErrorKind::kInvalidInput, "beat tightness must be positive");
-  const int n = frames;
-  std::vector<std::int64_t> beats;
-  if (n <= 0) return beats;
-
-  // 1. Normalise by the float32 standard deviation (ddof 1) plus tiny.
+// 1. The envelope over its float32 standard deviation (ddof 1) plus tiny.
+std::vector<double> NormalisedEnvelope(const float* env, int n) {
   const float sigma = StdDdof1(env, static_cast<std::size_t>(n));
   const float denom = sigma + std::numeric_limits<float>::min();
   std::vector<double> e(n);
   for (int i = 0; i < n; ++i) e[i] = static_cast<double>(env[i] / denom);
+  return e;
+}
 
-  // 2. Local score: Gaussian kernel of 2p+1 taps, 'same' convolution that never reads e[0].
-  const int p = period;
+// 2. Local score: Gaussian kernel of 2p+1 taps, 'same' convolution that never reads e[0].
+std::vector<double> LocalScore(const std::vector<double>& e, int p) {
+  const int n = static_cast<int>(e.size());
   const int taps = 2 * p + 1;
   std::vector<double> kernel(taps);
   for (int k = 0; k < taps; ++k) {
@@ -83,8 +76,18 @@ std::vector<std::int64_t> TrackBeats(const float* env, int frames, int period, d
     for (int k = k_lo; k < k_hi; ++k) s += kernel[k] * e[i + p - k];
     local[i] = s;
   }
+  return local;
+}
 
-  // 3. Dynamic programme.
+struct BeatScores {
+  std::vector<double> cumscore;
+  std::vector<int> backlink;  // the best previous beat, -1 before the first strong onset
+};
+
+// 3. Dynamic programme: each frame's best previous beat between p/2 and 2p frames back,
+//    penalised by tightness * log(d / p)^2.
+BeatScores DynamicProgramme(const std::vector<double>& local, int p, double tightness) {
+  const int n = static_cast<int>(local.size());
   const double max_local = *std::max_element(local.begin(), local.end());
   const double threshold = 0.01 * max_local;
   const int near = static_cast<int>(RoundHalfEven(p / 2.0));
@@ -94,8 +97,8 @@ std::vector<std::int64_t> TrackBeats(const float* env, int frames, int period, d
     const double l = std::log(static_cast<double>(d)) - std::log(static_cast<double>(p));
     penalty[d] = tightness * (l * l);
   }
-  std::vector<double> cumscore(n);
-  std::vector<int> backlink(n, -1);
+  BeatScores scores{std::vector<double>(n), std::vector<int>(n, -1)};
+  std::vector<double>& cumscore = scores.cumscore;
   bool first_beat = true;
   for (int i = 0; i < n; ++i) {
     double best = -std::numeric_limits<double>::infinity();
@@ -111,14 +114,18 @@ std::vector<std::int64_t> TrackBeats(const float* env, int frames, int period, d
     }
     cumscore[i] = best_loc >= 0 ? local[i] + best : local[i];
     if (first_beat && local[i] < threshold) {
-      backlink[i] = -1;
+      scores.backlink[i] = -1;
     } else {
-      backlink[i] = best_loc;
+      scores.backlink[i] = best_loc;
       first_beat = false;
     }
   }
+  return scores;
+}
 
-  // 4. Last beat: the last local max of cumscore at or above half the median of local maxima.
+// 4. Last beat: the last local max of cumscore at or above half the median of local maxima.
+int LastBeat(const std::vector<double>& cumscore) {
+  const int n = static_cast<int>(cumscore.size());
   std::vector<char> is_max(n, 0);
   std::vector<double> maxima;
   for (int i = 1; i < n; ++i) {
@@ -142,32 +149,49 @@ std::vector<std::int64_t> TrackBeats(const float* env, int frames, int period, d
       }
     }
   }
+  return tail;
+}
 
-  // 5. Backtrack.
-  std::vector<char> marked(n, 0);
-  for (int i = tail; i >= 0; i = backlink[i]) marked[i] = 1;
-
-  // 6. Trim: threshold from librosa's slice of the full convolution of the beat strengths with
-  //    [0, .5, 1, .5, 0], which keeps the n_b 'same' values plus 0.5 b_last and 0 (when T allows).
-  double cut = 0.0;
-  if (trim) {
-    std::vector<double> b;
-    for (int i = 0; i < n; ++i) {
-      if (marked[i]) b.push_back(local[i]);
-    }
-    const int nb = static_cast<int>(b.size());
-    const double w[5] = {0.0, 0.5, 1.0, 0.5, 0.0};
-    const int end = std::min(nb + 4, n + 2);
-    double sum_sq = 0.0;
-    int kept = 0;
-    for (int m = 2; m < end; ++m) {
-      double c = 0.0;
-      for (int j = std::max(0, m - 4); j <= std::min(nb - 1, m); ++j) c += b[j] * w[m - j];
-      sum_sq += c * c;
-      ++kept;
-    }
-    cut = kept > 0 ? 0.5 * std::sqrt(sum_sq / kept) : 0.0;
+// 6. Trim threshold: from librosa's slice of the full convolution of the beat strengths with
+//    [0, .5, 1, .5, 0], which keeps the n_b 'same' values plus 0.5 b_last and 0 (when T allows).
+double TrimThreshold(const std::vector<double>& local, const std::vector<char>& marked) {
+  const int n = static_cast<int>(local.size());
+  std::vector<double> b;
+  for (int i = 0; i < n; ++i) {
+    if (marked[i]) b.push_back(local[i]);
   }
+  const int nb = static_cast<int>(b.size());
+  const double w[5] = {0.0, 0.5, 1.0, 0.5, 0.0};
+  const int end = std::min(nb + 4, n + 2);
+  double sum_sq = 0.0;
+  int kept = 0;
+  for (int m = 2; m < end; ++m) {
+    double c = 0.0;
+    for (int j = std::max(0, m - 4); j <= std::min(nb - 1, m); ++j) c += b[j] * w[m - j];
+    sum_sq += c * c;
+    ++kept;
+  }
+  return kept > 0 ? 0.5 * std::sqrt(sum_sq / kept) : 0.0;
+}
+
+}  // namespace
+
+std::vector<std::int64_t> TrackBeats(const float* env, int frames, int period, double tightness,
+                                     bool trim) {
+  Require(period >= 1, ErrorKind::kInvalidInput,
+          "beat period must be >= 1 frame, got " + std::to_string(period));
+  Require(tightness > 0, ErrorKind::kInvalidInput, "beat tightness must be positive");
+  const int n = frames;
+  std::vector<std::int64_t> beats;
+  if (n <= 0) return beats;
+
+  const std::vector<double> local = LocalScore(NormalisedEnvelope(env, n), period);
+  const BeatScores scores = DynamicProgramme(local, period, tightness);
+  // 5. Backtrack from the last beat.
+  std::vector<char> marked(n, 0);
+  for (int i = LastBeat(scores.cumscore); i >= 0; i = scores.backlink[i]) marked[i] = 1;
+  // 6. Drop the weak beats at either end.
+  const double cut = trim ? TrimThreshold(local, marked) : 0.0;
   int lo = 0;
   while (lo < n && local[lo] <= cut) marked[lo++] = 0;
   int hi = n - 1;

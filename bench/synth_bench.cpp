@@ -1,8 +1,13 @@
 // How fast `choreo synth` makes an AIST++-sized corpus (60 songs x 23 dances x 20 s by default):
 // music rendering and dance synthesis in memory, each at 1 thread (the baseline) and at every
 // thread, then the whole corpus written to disk. Prints medians of several runs.
+// --realism instead prints how the synthetic dances move next to real motion capture
+// (indexer/synthetic_realism.h; the corpus: 60 x 23 x 13 s, seed 7).
 //
-//   bench_synth [--runs 3] [--songs 60] [--dances-per-song 23] [--seconds 20] [--dir /tmp/x]
+//   bench_synth [--runs 3] [--songs 60] [--dances-per-song 23] [--seconds 20] [--seed 1]
+//               [--dir /tmp/x]
+//   bench_synth --realism [--real DIR] [--songs 60] [--dances-per-song 23] [--seconds 13]
+//               [--seed 7]    (DIR: default $CHOREO_SHARED or ../shared, data/motions/aistpp)
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -21,6 +26,7 @@
 #include "core/synth/dance_synthesizer.h"
 #include "core/synth/music_synthesizer.h"
 #include "indexer/synthetic_corpus.h"
+#include "indexer/synthetic_realism.h"
 
 namespace {
 
@@ -50,24 +56,50 @@ Timing Median(std::vector<Timing> runs) {
 
 int main(int argc, char** argv) {
   int runs = 3;
+  bool realism = false, seed_given = false;
+  indexer::RealismSettings realism_settings;
+  realism_settings.real_folder = indexer::DefaultRealMotionFolder(CHOREO_SOURCE_DIR "/../shared");
   synth::CorpusPlanSettings settings;
   settings.songs = 60;
   settings.dances_per_song = 23;
-  settings.seconds = 20.0;
+  settings.seconds = 0.0;  // 20 s, or 13 s for --realism
   std::string dir = (std::filesystem::temp_directory_path() / "choreo-bench-synth").string();
-  for (int i = 1; i + 1 < argc; i += 2) {
+  for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
+    if (flag == "--realism") {
+      realism = true;
+      continue;
+    }
+    if (i + 1 >= argc) break;
+    const char* value = argv[++i];
     if (flag == "--runs")
-      runs = std::atoi(argv[i + 1]);
+      runs = std::atoi(value);
     else if (flag == "--songs")
-      settings.songs = std::atoi(argv[i + 1]);
+      settings.songs = std::atoi(value);
     else if (flag == "--dances-per-song")
-      settings.dances_per_song = std::atoi(argv[i + 1]);
+      settings.dances_per_song = std::atoi(value);
     else if (flag == "--seconds")
-      settings.seconds = std::atof(argv[i + 1]);
+      settings.seconds = std::atof(value);
+    else if (flag == "--seed")
+      settings.seed = std::strtoull(value, nullptr, 10), seed_given = true;
     else if (flag == "--dir")
-      dir = argv[i + 1];
+      dir = value;
+    else if (flag == "--real")
+      realism_settings.real_folder = value;
   }
+  if (realism) {
+    if (settings.seconds <= 0.0) settings.seconds = realism_settings.plan.seconds;
+    if (!seed_given) settings.seed = realism_settings.plan.seed;
+    realism_settings.plan = settings;
+    try {
+      indexer::PrintRealismReport(indexer::MeasureRealism(realism_settings), stdout);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_synth: %s\n", e.what());
+      return 1;
+    }
+    return 0;
+  }
+  if (settings.seconds <= 0.0) settings.seconds = 20.0;
   const synth::CorpusPlan plan = synth::PlanCorpus(settings);
   const int all = HardwareThreads();
   const double motion_seconds = plan.dances.size() * settings.seconds;

@@ -1,7 +1,7 @@
 // choreo bench [--quick] [--json OUT] [-o WORKDIR] [-j N]: the end-to-end throughput suite, on
 // data it synthesises, for users to run on their own hardware (docs/search.md):
 //   analysis real-time factor, index rate, generation latency per phase, batch songs per
-//   second, retrieval queries per second and recall@10.
+//   second, retrieval queries per second and recall@10; then the synthetic dances' realism.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +17,7 @@
 #include "core/parallel.h"
 #include "indexer/index_builder.h"
 #include "indexer/synthetic_corpus.h"
+#include "indexer/synthetic_realism.h"
 #include "search/benchmarks.h"
 #include "storage/audio_file.h"
 #include "storage/file_util.h"
@@ -162,6 +163,7 @@ void RunBench(const BenchOptions& o, int threads, ProgressSink& progress) {
     std::printf("%-40s %12.4g  %-20s %s\n", r.what.c_str(), r.value, r.unit.c_str(),
                 r.note.c_str());
   }
+  indexer::PrintRealismSection(o.quick, stdout);  // how the synthetic dances move (issue 13)
   if (!o.json.empty()) {
     storage::WriteFileAtomically(o.json, j.dump(2) + "\n");
     std::printf("json: %s\n", o.json.c_str());

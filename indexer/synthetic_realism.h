@@ -1,0 +1,52 @@
+// The realism report (issue 13): how the dances of `choreo synth` move next to real motion
+// capture. Synthetic side: one dance per song of an AIST++-sized corpus plan (song i's dance
+// number i mod dances-per-song, so sBM and sFM alternate), synthesised in memory with the song's
+// true beats. Real side: every motion file of a folder (default ../shared/data/motions/aistpp),
+// read with storage's readers. Both go through FK (core/motion) and core/metrics: joint-group
+// speed distributions, floor travel, pelvis-height deviation, foot-contact share, PFC and the
+// kinetic and geometric feature means. Used by `bench_synth --realism` and `choreo bench`.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include "core/metrics/geometric_features.h"
+#include "core/metrics/kinetic_features.h"
+#include "core/metrics/motion_statistics.h"
+#include "core/synth/corpus_plan.h"
+
+namespace choreo::indexer {
+
+struct RealismSettings {
+  std::string real_folder;  // motion files (.pkl, .npz, .bvh, .h5); not searched recursively
+  synth::CorpusPlanSettings plan = {60, 23, 13.0, 7};  // the issue's corpus
+};
+
+struct RealismSide {
+  metrics::MotionStatistics statistics;
+  double pfc = 0.0;                             // mean over clips (EDGE)
+  metrics::KineticFeatureVector kinetic{};      // mean over clips
+  metrics::GeometricFeatureVector geometric{};  // mean over clips
+};
+
+struct RealismReport {
+  RealismSide synthetic, real;
+};
+
+// Throws Error(kNotFound) if the folder does not exist or holds no motion file; a file that
+// cannot be read throws as storage::ReadMotion does (naming it).
+RealismReport MeasureRealism(const RealismSettings& settings);
+
+// The two tables of issue 13 (synthetic against real) and the contact, PFC and feature rows;
+// `brief` leaves out the 32 geometric features.
+void PrintRealismReport(const RealismReport& report, std::FILE* out, bool brief = false);
+
+// $CHOREO_SHARED/data/motions/aistpp if CHOREO_SHARED is set, else
+// `shared_root`/data/motions/aistpp.
+std::string DefaultRealMotionFolder(const std::string& shared_root = "../shared");
+
+// `choreo bench`'s realism section: the brief report on the default folder (a 20-song plan when
+// `quick`), or one line saying why it is skipped when there are no real motions.
+void PrintRealismSection(bool quick, std::FILE* out);
+
+}  // namespace choreo::indexer

@@ -368,6 +368,8 @@ MoveContext::MoveContext(DanceTracks& tracks, const MoveFrame& frame, const Danc
       beats_(beats),
       random_(random) {
   energy_ = style.energy * dancer.amplitude * random.Uniform(0.9, 1.1);
+  // Dancers change level from phrase to phrase (lower for a few beats, then up again).
+  level_ = style.level_range * dancer.amplitude * random.Uniform();
 }
 
 double MoveContext::StanceWidth() const {
@@ -390,7 +392,11 @@ Pose MoveContext::Energized(const Pose& target) const {
 }
 
 double MoveContext::Sharp(double factor) const {
-  return std::clamp(style_.sharpness * dancer_.sharpness * factor, 1.0, 2.5);
+  // Real dancers' hands move all the time (AIST++: median hand speed 0.7 of the mean), so a hit
+  // only tightens the ease a little; holding each key longer made the hands stop and snap.
+  constexpr double kHitScale = 0.05;
+  return 1.0 +
+         kHitScale * (std::clamp(style_.sharpness * dancer_.sharpness * factor, 1.0, 2.5) - 1.0);
 }
 
 Side MoveContext::Actual(Side side) const {
@@ -431,7 +437,13 @@ void MoveContext::Key(int beat, const Pose& pose, double sharpness, double groov
     arm->raise += style_.arm_bias.raise;
     arm->forward += style_.arm_bias.forward;
     arm->elbow += style_.arm_bias.elbow;
+    // Real arms never return to quite the same place: each key wanders a little, so the hands
+    // keep travelling from beat to beat even when a move repeats a pose.
+    arm->raise += style_.arm_flow * random_.Uniform(-1.0, 1.0);
+    arm->forward += style_.arm_flow * random_.Uniform(-1.0, 1.0);
+    arm->elbow += 1.5 * style_.arm_flow * random_.Uniform(-1.0, 1.0);
   }
+  styled.drop += level_;
   Pose p = Clamped(frame_.mirrored ? Mirrored(styled) : styled);
   p.heading += frame_.heading_deg;
   const PoseChannels channels = ToChannels(p);
@@ -455,6 +467,18 @@ void MoveContext::Step(Side side, double from, double to, const Eigen::Vector2d&
   key.lift = lift;
   key.sharpness = Sharp(sharpness);
   tracks_.feet[static_cast<int>(actual)].Add(key);
+}
+
+void MoveContext::InsertStep(Side side, double from, double to, const Eigen::Vector2d& toe,
+                             double lift) {
+  const Side actual = Actual(side);
+  FootKey key;
+  key.beat = Beat(to);
+  key.toe = World(toe, 0.0);
+  key.yaw = FootYaw(actual, 0.0);
+  key.lift = lift;
+  key.sharpness = Sharp(1.0);
+  tracks_.feet[static_cast<int>(actual)].InsertStep(Beat(from), key);
 }
 
 void MoveContext::Kick(Side side, double from, double at, double to, const Eigen::Vector3d& peak,

@@ -57,6 +57,9 @@ class MoveContext {
   // dancer's left, z = forward) at beat `to`, facing `yaw_deg` (move-local), lifted `lift` m.
   void Step(Side side, double from, double to, const Eigen::Vector2d& toe, double lift = 0.06,
             double yaw_deg = 0.0, double pitch_deg = 0.0, double sharpness = 1.0);
+  // As Step, but into a move that is already keyed (FootTrack::InsertStep): the foot must stand
+  // still from `from` to `to`.
+  void InsertStep(Side side, double from, double to, const Eigen::Vector2d& toe, double lift);
   // Foot `side` swings up to `peak` (move-local x, height, z) at beat `at`, toes pointed by
   // `pitch_deg`, and comes down on `land` at `to`.
   void Kick(Side side, double from, double at, double to, const Eigen::Vector3d& peak,
@@ -84,6 +87,7 @@ class MoveContext {
   int beats_;
   Random& random_;
   double energy_;
+  double level_;  // metres the whole move sits lower
 };
 
 using MoveBuilder = void (*)(MoveContext& context);

@@ -80,7 +80,7 @@ Pose Mirrored(const Pose& p) {
 Pose Clamped(const Pose& p) {
   Pose c = p;
   c.weight = std::clamp(p.weight, 0.0, 1.0);
-  c.drop = std::clamp(p.drop, -0.03, 0.14);
+  c.drop = std::clamp(p.drop, -0.03, 0.22);
   c.shift_x = std::clamp(p.shift_x, -0.12, 0.12);
   c.shift_z = std::clamp(p.shift_z, -0.12, 0.12);
   c.pelvis_pitch = std::clamp(p.pelvis_pitch, -15.0, 25.0);

@@ -24,11 +24,20 @@ struct DanceStyle {
   double turnout_deg = 0.0;   // feet turned out (ballet: a lot)
   double drop = 0.04;         // resting knee bend: metres the pelvis sits below standing
   double groove = 0.02;       // extra sink on every beat (negative: rise on the beat)
+  double level_range = 0.12;  // each move sits up to this much lower (metres)
   double lean_deg = 0.0;      // resting forward lean of the torso
   Arm arm;                    // resting arm carriage (mirrored for the right arm)
   ArmBias arm_bias;           // added to both arms of every pose: the style's way of holding them
+  double arm_flow = 35.0;     // degrees each arm key wanders at random (elbow: 1.5 times)
   double energy = 1.0;        // scales every move's amplitudes
   double sharpness = 1.0;     // easing exponent into the beat: 1 smooth, 2-3 hits
+  // Footwork between the moves' own steps: on a beat where both feet stand still, the
+  // unweighted foot steps with this probability, lifted step_lift metres, moving the dancer up
+  // to `stride` metres along its path across the floor.
+  double step_share = 1.0;
+  double step_lift = 0.09;
+  double stride = 0.2;
+  double step_reach = 0.15;  // metres a step may land away from home (out, forward or back)
   std::vector<std::pair<std::string_view, double>> moves;  // vocabulary (name, weight)
   std::vector<std::string_view> basic_moves;               // what a basic (sBM) dance repeats
 

@@ -15,6 +15,10 @@ namespace {
 constexpr double kDegrees = M_PI / 180.0;
 constexpr double kStandHeight = 0.95;  // root above the floor with straight legs and flat feet
 constexpr double kToeForward = 0.075;
+// The pelvis moves back this much per metre it sinks, so the shins stay steep in a deep bounce.
+constexpr double kSitBack = 0.9;
+// Deepest knee bend of a bounce: deeper, the ankle would have to bend beyond its limit.
+constexpr double kDeepestKneeDeg = 70.0;
 
 Eigen::Vector2d RotateHeading(const Eigen::Vector2d& v, double heading_rad) {
   const double c = std::cos(heading_rad), s = std::sin(heading_rad);
@@ -50,6 +54,73 @@ struct Choreography {
   DanceTracks tracks;
   std::vector<PlacedMove> moves;
 };
+
+constexpr double kFloorRadius = 1.0;
+// Farthest a footwork step lands from home: farther, the ankle could not keep the foot flat.
+constexpr double kLongestStep = 0.25;
+// Beats both feet stay down after a footwork beat before the next step leaves: the accent.
+constexpr double kStepDelay = 0.3;  // the dancer wanders within this far of the middle
+
+// Where the dancer is heading on the floor; a new spot when the old one is reached, always
+// inside the floor, so travel drifts back towards the middle.
+struct FloorPath {
+  Eigen::Vector2d destination = Eigen::Vector2d::Zero();
+  Side next_side = Side::kLeft;
+
+  Eigen::Vector2d Toward(const Eigen::Vector2d& from, double stride, Random& random) {
+    if ((destination - from).norm() < 0.5 * stride) {
+      const double r = kFloorRadius * std::sqrt(random.Uniform());
+      const double a = random.Uniform(0.0, 2.0 * M_PI);
+      destination = Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
+    }
+    const Eigen::Vector2d d = destination - from;
+    return d.norm() <= stride ? d : Eigen::Vector2d(d * (stride / d.norm()));
+  }
+};
+
+bool Airborne(const Track& hop, double from, double to) {
+  for (double u : {0.25, 0.5, 0.75})
+    if (hop.At(from + u * (to - from)) > 0.0) return true;
+  return false;
+}
+
+// Footwork between a move's own steps: AIST++ dancers step or shift their weight on most
+// beats, so on a beat where both feet stand still the unweighted foot steps (leaving the floor
+// after the last beat and landing on this one), part way along the dancer's path, and the
+// weight follows it onto the new foot.
+void AddFootwork(DanceTracks& tracks, const DanceStyle& style, const Dancer& dancer, int start,
+                 int beats, FloorPath& path, Random& random) {
+  for (int k = 1; k <= beats; ++k) {
+    const double from = start + k - 1, to = start + k;
+    if (!tracks.feet[0].StillBetween(from, to) || !tracks.feet[1].StillBetween(from, to) ||
+        Airborne(tracks.hop, from, to) || !random.Chance(style.step_share))
+      continue;
+    const double weight = tracks.pose[1].At(from);
+    const Side side = weight < 0.4 ? Side::kRight : weight > 0.6 ? Side::kLeft : path.next_side;
+    MoveFrame frame;
+    frame.start_beat = from;
+    frame.heading_deg = tracks.pose[0].At(to);
+    const Eigen::Vector3d l = tracks.feet[0].At(from).toe, r = tracks.feet[1].At(from).toe;
+    frame.center = Eigen::Vector2d(0.5 * (l.x() + r.x()), 0.5 * (l.z() + r.z())) -
+                   RotateHeading(Eigen::Vector2d(0, kToeForward), frame.heading_deg * kDegrees);
+    const Eigen::Vector2d travel =
+        path.Toward(frame.center, style.stride * dancer.amplitude, random);
+    MoveContext step(tracks, frame, style, dancer, 1, random);
+    const Eigen::Vector2d local = RotateHeading(travel, -frame.heading_deg * kDegrees);
+    // Out to the side, forward or back of home by up to the style's reach (never across the
+    // other foot), so that the next step has somewhere to go.
+    const double outward = side == Side::kLeft ? 1.0 : -1.0;
+    const Eigen::Vector2d reach(outward * random.Uniform(0.0, 1.0), random.Uniform(-1.0, 1.0));
+    Eigen::Vector2d offset = local + style.step_reach * reach;
+    if (offset.norm() > kLongestStep) offset *= kLongestStep / offset.norm();
+    step.InsertStep(side, kStepDelay, 1.0, step.Home(side) + offset,
+                    style.step_lift * random.Uniform(0.7, 1.3));
+    const double landed = side == Side::kLeft ? 0.2 : 0.8;
+    const double move_weight = tracks.pose[1].At(to);
+    if (std::abs(move_weight - 0.5) < 0.2) tracks.pose[1].SetValue(to, landed);
+    path.next_side = side == Side::kLeft ? Side::kRight : Side::kLeft;
+  }
+}
 
 Choreography Choreograph(const DanceSpec& spec, const Dancer& dancer, int beats_needed,
                          Random& random) {
@@ -88,7 +159,10 @@ Choreography Choreograph(const DanceSpec& spec, const Dancer& dancer, int beats_
     if (!basics.empty()) basic = basics[random.Below(static_cast<int>(basics.size()))];
   }
 
+  FloorPath path;
+  path.destination = frame.center;
   const MoveSpec* previous = nullptr;
+  std::vector<const MoveSpec*> used;  // a free dance favours moves it has not danced yet
   int repeats = 0;
   bool last_mirrored = random.Chance(0.5);
   int beat = 0;
@@ -99,11 +173,13 @@ Choreography Choreograph(const DanceSpec& spec, const Dancer& dancer, int beats_
       for (std::size_t i = 0; i < vocabulary.size(); ++i) {
         if (vocabulary[i]->beats == 4 && beat % 4 != 0) w[i] = 0.0;  // whole bars only
         if (vocabulary[i] == previous && repeats >= 2) w[i] = 0.0;
+        if (std::find(used.begin(), used.end(), vocabulary[i]) == used.end()) w[i] *= 2.0;
       }
       if (std::all_of(w.begin(), w.end(), [](double x) { return x <= 0.0; })) w = weights;
       move = vocabulary[random.Weighted(w)];
     }
     repeats = move == previous ? repeats + 1 : 1;
+    if (std::find(used.begin(), used.end(), move) == used.end()) used.push_back(move);
     // Mirror: travelling moves go back towards the middle; one-sided moves alternate sides when
     // repeated, moves that already do both sides keep their order.
     bool mirrored = random.Chance(0.5);
@@ -120,6 +196,7 @@ Choreography Choreograph(const DanceSpec& spec, const Dancer& dancer, int beats_
     frame.mirrored = mirrored;
     MoveContext context(c.tracks, frame, style, dancer, move->beats, random);
     move->build(context);
+    AddFootwork(c.tracks, style, dancer, beat, move->beats, path, random);
     // Every beat of the move keyed its pose; the last key's heading is where the dancer faces.
     frame.heading_deg = c.tracks.pose[0].At(beat + move->beats);
     frame.center = CenterOf(c.tracks, frame.heading_deg);
@@ -201,10 +278,23 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
     // Pelvis over the feet, towards the one carrying the weight.
     const double blend = 0.2 + 0.6 * pose.weight;
     const Eigen::Vector3d toes = feet[0].toe + blend * (feet[1].toe - feet[0].toe);
-    const Eigen::Vector2d offset = RotateHeading(
-        Eigen::Vector2d(pose.shift_x, pose.shift_z - kToeForward - 0.3 * drop), heading * kDegrees);
+    const Eigen::Vector2d offset =
+        RotateHeading(Eigen::Vector2d(pose.shift_x, pose.shift_z - kToeForward - kSitBack * drop),
+                      heading * kDegrees);
     Eigen::Vector3d root(toes.x() + offset.x(), floor + kStandHeight - drop, toes.z() + offset.y());
-    // No higher than the legs reach to the feet on (or near) the floor.
+    // No lower than the knees bend (a deeper bounce would push a foot through the floor and lift
+    // the other), then no higher than the legs reach to the feet on (or near) the floor: a foot
+    // that cannot be reached would slide.
+    for (int s = 0; s < 2; ++s) {
+      const Side side = static_cast<Side>(s);
+      const Eigen::Vector3d hip = HipPosition(side, root, pelvis);
+      const double dh = std::hypot(hip.x() - ankle[s].x(), hip.z() - ankle[s].z());
+      const double folded = 1.001 * LegLength(side, kDeepestKneeDeg);
+      if (dh < folded) {
+        const double min_hip_y = ankle[s].y() + std::sqrt(folded * folded - dh * dh);
+        root.y() = std::max(root.y(), min_hip_y - (hip.y() - root.y()));
+      }
+    }
     for (int s = 0; s < 2; ++s) {
       if (feet[s].toe.y() > 0.03) continue;
       const Side side = static_cast<Side>(s);
@@ -219,7 +309,7 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
 
     Eigen::Quaterniond* r = &m.local_rotations[std::size_t(f) * kJointCount];
     r[kRoot] = pelvis;
-    for (int s = 0; s < 2; ++s) {
+    auto solve_leg = [&](int s) {
       LegIkInput in;
       in.side = static_cast<Side>(s);
       in.pelvis_position = root;
@@ -232,14 +322,42 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
       r[s == 0 ? kLeftHip : kRightHip] = leg.hip;
       r[s == 0 ? kLeftKnee : kRightKnee] = leg.knee;
       r[s == 0 ? kLeftAnkle : kRightAnkle] = leg.ankle;
-    }
+    };
+    solve_leg(0);
+    solve_leg(1);
     PoseRotations(pose, r);
 
-    // Feet on the floor: put the lowest foot joint where the lowest foot should be.
     double xyz[kJointCount * 3];
     ForwardKinematicsPose(root, r, xyz);
-    double lowest = xyz[3 * kLeftAnkle + 1];
-    for (int j : {kRightAnkle, kLeftToes, kRightToes}) lowest = std::min(lowest, xyz[3 * j + 1]);
+    const auto lowest_of = [&](int s) {
+      return std::min(xyz[3 * (s == 0 ? kLeftAnkle : kRightAnkle) + 1],
+                      xyz[3 * (s == 0 ? kLeftToes : kRightToes) + 1]);
+    };
+    // A foot in the air whose ankle could not turn as far as asked (a deep bend, a long step)
+    // hangs lower than its path: lift it back onto the path, so that it neither dips under the
+    // floor nor, being the lowest joint, lifts the planted foot off it.
+    for (int s = 0; s < 2; ++s) {
+      if (feet[s].planted || !feet[1 - s].planted) continue;
+      const double planted_toe = xyz[3 * (s == 0 ? kRightToes : kLeftToes) + 1];
+      const double dip = (planted_toe + feet[s].toe.y() - feet[1 - s].toe.y()) - lowest_of(s);
+      if (dip <= 0.0) continue;
+      ankle[s].y() += dip;
+      solve_leg(s);
+      ForwardKinematicsPose(root, r, xyz);
+    }
+    // Both feet planted but one a little higher (its ankle could not tilt as far as the stance
+    // asks): lower it onto the floor.
+    if (feet[0].planted && feet[1].planted) {
+      const int high = lowest_of(0) > lowest_of(1) ? 0 : 1;
+      const double above = lowest_of(high) - lowest_of(1 - high);
+      if (above > 0.0) {
+        ankle[high].y() -= above;
+        solve_leg(high);
+        ForwardKinematicsPose(root, r, xyz);
+      }
+    }
+    // Feet on the floor: put the lowest foot joint where the lowest foot should be.
+    const double lowest = std::min(lowest_of(0), lowest_of(1));
     const double target = floor + std::min(feet[0].toe.y(), feet[1].toe.y()) + hop;
     root.y() += target - lowest;
     m.root_positions[f] = root;

@@ -44,6 +44,16 @@ void Track::Add(double beat, double value, double sharpness) {
   InsertKey(keys_, Key{beat, value, sharpness});
 }
 
+void Track::SetValue(double beat, double value) {
+  for (Key& k : keys_) {
+    if (k.beat == beat) {
+      k.value = value;
+      return;
+    }
+  }
+  Add(beat, value);
+}
+
 double Track::At(double beat) const {
   if (keys_.empty()) return 0.0;
   const std::size_t end = SegmentEnd(keys_, beat);
@@ -57,6 +67,35 @@ double Track::At(double beat) const {
 
 void FootTrack::Add(const FootKey& key) {
   InsertKey(keys_, key);
+}
+
+bool FootTrack::StillBetween(double from, double to) const {
+  if (keys_.empty()) return false;
+  const std::size_t end = SegmentEnd(keys_, from);
+  if (end == 0) return false;
+  const FootKey& a = keys_[end - 1];
+  if (a.toe.y() > 0.0) return false;
+  if (end == keys_.size()) return true;
+  const FootKey& b = keys_[end];
+  return b.beat >= to && b.toe == a.toe && b.lift == 0.0 && b.yaw == a.yaw && b.pitch == a.pitch;
+}
+
+void FootTrack::InsertStep(double from, const FootKey& landing) {
+  const std::size_t end = SegmentEnd(keys_, from);
+  FootKey hold = keys_[end - 1];
+  const Eigen::Vector3d stood = hold.toe;
+  const double yaw = hold.yaw;
+  if (hold.beat < from) {  // a key at `from` (the end of an earlier swing) stays as it is
+    hold.beat = from, hold.lift = 0.0, hold.sharpness = 1.0;
+    InsertKey(keys_, hold);
+  }
+  InsertKey(keys_, landing);
+  for (std::size_t i = SegmentEnd(keys_, landing.beat); i < keys_.size(); ++i) {
+    FootKey& k = keys_[i];
+    if (k.toe != stood || k.lift != 0.0) break;  // the next swing starts from the landing spot
+    k.toe = landing.toe;
+    if (k.yaw == yaw) k.yaw = landing.yaw;
+  }
 }
 
 FootState FootTrack::At(double beat) const {

@@ -25,6 +25,8 @@ class Track {
  public:
   // Adds a key; a key at the same beat as an existing one replaces it.
   void Add(double beat, double value, double sharpness = 1.0);
+  // Sets the value of the key at `beat`, keeping its sharpness (adds a key if there is none).
+  void SetValue(double beat, double value);
   double At(double beat) const;
   bool empty() const { return keys_.empty(); }
   const std::vector<Key>& keys() const { return keys_; }
@@ -59,6 +61,14 @@ class FootTrack {
  public:
   void Add(const FootKey& key);
   FootState At(double beat) const;
+  // True if the foot stands planted and unturned from `from` to `to`: no key in between and the
+  // segment around them is a hold on the floor.
+  bool StillBetween(double from, double to) const;
+  // A step added to a track that has keys after it: the foot swings from where it stands at
+  // `from` to `landing`, and every later key that kept it where it stood (holds and pivots in
+  // place, up to its next swing) keeps it on the landing spot instead, so that nothing slides
+  // it back. Requires StillBetween(from, landing.beat).
+  void InsertStep(double from, const FootKey& landing);
   const FootKey& Last() const { return keys_.back(); }
   bool empty() const { return keys_.empty(); }
   const std::vector<FootKey>& keys() const { return keys_; }

@@ -10,6 +10,8 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/metrics/beat_align.h"
+#include "core/metrics/kinematic_beats.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/synth/dance_moves.h"
 #include "core/synth/joint_limits.h"
@@ -116,6 +118,21 @@ TEST(SynthDanceSynthesizer, KinematicAccentsSitOnTheBeats) {
       const double shifted = BeatAlign(MusicBeatFrames(spec.beat_times, 0.5, p.frames), kinematic);
       EXPECT_GT(aligned, 0.6);
       EXPECT_GT(aligned, shifted + 0.4) << "beat-aligned " << aligned << ", shifted " << shifted;
+    }
+  }
+}
+
+// The project's own BeatAlign (core/metrics, Bailando's direction) of every style's dances on
+// their music: at least AIST++'s published 0.24-0.28 with a margin (issue 13 asks >= 0.30).
+TEST(SynthDanceSynthesizer, BeatAlignOnTheirOwnMusicIsAtLeastAistppLevel) {
+  for (int style = 0; style < int(DanceStyles().size()); ++style) {
+    for (bool basic : {true, false}) {
+      SCOPED_TRACE(std::string(DanceStyles()[style].genre) + (basic ? " sBM" : " sFM"));
+      const DanceSpec spec = Spec(style, basic, 3 * style + 2, 31 + style);
+      const JointPositions p = motion::ForwardKinematics(SynthesizeDance(spec).motion);
+      const std::vector<int> music =
+          metrics::BeatsBefore(MusicBeatFrames(spec.beat_times, 0.0, p.frames), p.frames - 1);
+      EXPECT_GE(metrics::BeatAlignScore(music, metrics::DetectKinematicBeats(p).beats), 0.30);
     }
   }
 }

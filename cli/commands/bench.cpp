@@ -169,7 +169,7 @@ void RunBench(const BenchOptions& o, int threads, ProgressSink& progress) {
     std::printf("%-40s %12.4g  %-20s %s\n", r.what.c_str(), r.value, r.unit.c_str(),
                 r.note.c_str());
   }
-  indexer::PrintRealismSection(o.quick, stdout);  // how the synthetic dances move (issue 13)
+  indexer::PrintRealismSection(o.quick, stdout);  // how the synthetic dances move against real ones
   if (!o.json.empty()) {
     storage::WriteFileAtomically(o.json, j.dump(2) + "\n");
     std::printf("json: %s\n", o.json.c_str());

@@ -1,9 +1,9 @@
-// bench_audio: music analysis speed (issue 3). For each 30 s clip of ../shared/data/music at
+// bench_audio: music analysis speed. For each 30 s clip of ../shared/data/music at
 // 60 fps on one thread: the time of every stage and of the whole analysis (decode to beats),
 // medians of several runs; then the throughput of analysing the folder on all cores.
 //   bench_audio [--runs N] [--music DIR]      the table
 //   bench_audio --hour [--keep]              peak memory of an hour-long file (1 h, 44.1 kHz)
-// Target (issue 3): the analysis of a 30 s clip in <= 20 ms on one thread; librosa 0.10.2 took
+// Target: the analysis of a 30 s clip in <= 20 ms on one thread; librosa 0.10.2 took
 // 1.0-1.3 s warm (its timings are stored in the reference files, timing_run2_total_s).
 // Baseline in the same run: the CQT stage with librosa's octave-by-octave algorithm
 // (`cqt-lib`, what --cqt librosa runs) next to the default full-rate one (`cqt`).

@@ -2,7 +2,7 @@
 // several runs: wall time, process CPU time, items per wall second and per CPU second (per
 // core), and the per-core ratio to a baseline measured in the same run.
 //   bench_motion [--runs N] [--quick]
-// Targets (issue 4): FK of an hour of 60 fps motion (216,000 frames) in under a second; the
+// Targets: FK of an hour of 60 fps motion (216,000 frames) in under a second; the
 // all-pairs D_pose kernel at >= 100 million pose pairs per second per core.
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,4 @@
-// bench_search: generation speed (issue 6), against an AIST++-sized synthetic database
+// bench_search: generation speed, against an AIST++-sized synthetic database
 // (60 songs x 23 dances of 13 s, about 5 hours of motion; built once in the work folder).
 //   latency    one 60 s song on one thread: analysis, retrieval, kernel, DP, synthesis, writing
 //   batch      100 songs of 30 s on 2 threads: songs per second

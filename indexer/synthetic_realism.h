@@ -1,4 +1,4 @@
-// The realism report (issue 13): how the dances of `choreo synth` move next to real motion
+// The realism report: how the dances of `choreo synth` move next to real motion
 // capture. Synthetic side: one dance per song of an AIST++-sized corpus plan (song i's dance
 // number i mod dances-per-song, so sBM and sFM alternate), synthesised in memory with the song's
 // true beats. Real side: every motion file of a folder (default ../shared/data/motions/aistpp),
@@ -37,7 +37,7 @@ struct RealismReport {
 // cannot be read throws as storage::ReadMotion does (naming it).
 RealismReport MeasureRealism(const RealismSettings& settings);
 
-// The two tables of issue 13 (synthetic against real) and the contact, PFC and feature rows;
+// The speed and floor tables (synthetic against real) and the contact, PFC and feature rows;
 // `brief` leaves out the 32 geometric features.
 void PrintRealismReport(const RealismReport& report, std::FILE* out, bool brief = false);
 

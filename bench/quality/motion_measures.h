@@ -1,6 +1,6 @@
 // The quality suite's measures of how a set of dances moves, beside the published metrics:
 // how fast the joints and the hands move (against the database's dances) and how far the pelvis
-// strays from where it started (a stitched dance must stay on its floor, issue 12).
+// strays from where it started (a stitched dance must stay on its floor).
 #pragma once
 
 #include <vector>

@@ -32,7 +32,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using metrics::EvaluationMotion;
 
-// Stretches inside this range play a segment at nearly the speed it was danced (issue 12).
+// Stretches inside this range play a segment at nearly the speed it was danced.
 constexpr double kMinGoodStretch = 0.8, kMaxGoodStretch = 1.25;
 constexpr int kControlBlockFrames = 30;  // the control's shuffled blocks: half a second at 60 fps
 
@@ -52,7 +52,7 @@ struct Data {
   std::string database, corpus, music;
 };
 
-// The AIST++-sized synthetic corpus of issue 12 (`choreo synth --songs 60 --dances-per-song 23
+// The AIST++-sized synthetic corpus (`choreo synth --songs 60 --dances-per-song 23
 // --seconds 13 --seed 7`), its train split indexed (`choreo index C -o DB --split train`).
 Data BuildSyntheticData(const QualitySettings& s, ProgressSink& progress) {
   const fs::path work = fs::path(s.workdir) / "quality";

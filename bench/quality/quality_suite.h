@@ -1,4 +1,4 @@
-// `choreo bench --quality` (issue 12, docs/eval.md "The quality benchmark"): how good the dances
+// `choreo bench --quality` (docs/eval.md "The quality benchmark"): how good the dances
 // are, not how fast they are made. On a database (by default one built from the AIST++-sized
 // synthetic corpus, train split), it generates dances in-process (search::Generator) with random
 // initial poses for two sets of songs, the corpus's held-out test-split songs and a folder of

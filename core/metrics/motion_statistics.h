@@ -1,5 +1,5 @@
 // How a set of dances moves, as plain physical statistics for comparing synthetic motion with real
-// motion capture (the realism report, issue 13): per joint group the distribution of joint
+// motion capture (the realism report): per joint group the distribution of joint
 // speeds (frame-to-frame FK steps x fps, pooled over every frame of every clip: mean, median,
 // 99th percentile), how fast the pelvis travels across the floor, how much the pelvis rises and
 // sinks, and how much of the time the feet are planted.

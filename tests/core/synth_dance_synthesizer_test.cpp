@@ -123,7 +123,7 @@ TEST(SynthDanceSynthesizer, KinematicAccentsSitOnTheBeats) {
 }
 
 // The project's own BeatAlign (core/metrics, Bailando's direction) of every style's dances on
-// their music: at least AIST++'s published 0.24-0.28 with a margin (issue 13 asks >= 0.30).
+// their music: at least AIST++'s published 0.24-0.28 with a margin (the realism target is >= 0.30).
 TEST(SynthDanceSynthesizer, BeatAlignOnTheirOwnMusicIsAtLeastAistppLevel) {
   for (int style = 0; style < int(DanceStyles().size()); ++style) {
     for (bool basic : {true, false}) {

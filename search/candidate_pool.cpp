@@ -27,15 +27,23 @@ CandidatePool MakeCandidatePool(const storage::DatabaseIndex& index, const std::
   std::sort(all.begin(), all.end());
   all.erase(std::unique(all.begin(), all.end()), all.end());
 
-  // Keep a segment if some input segment could use it.
+  // Keep a segment if some input segment (or pair of consecutive ones) could use it.
   std::vector<int> sorted_inputs = input_lengths;
   std::sort(sorted_inputs.begin(), sorted_inputs.end());
+  std::vector<int> sorted_pairs;
+  for (std::size_t i = 0; settings.beat_multiples && i + 1 < input_lengths.size(); ++i) {
+    sorted_pairs.push_back(input_lengths[i] + input_lengths[i + 1]);
+  }
+  std::sort(sorted_pairs.begin(), sorted_pairs.end());
+  // Some L in `sorted` within [min * source, max * source]?
+  const auto fits = [&](const std::vector<int>& sorted, double source) {
+    const auto it = std::lower_bound(sorted.begin(), sorted.end(), settings.min_stretch * source);
+    return it != sorted.end() && *it <= settings.max_stretch * source;
+  };
   const auto usable = [&](int length) {
     if (sorted_inputs.empty()) return true;
-    // Some L_in in [min * L_src, max * L_src]?
-    const auto it =
-        std::lower_bound(sorted_inputs.begin(), sorted_inputs.end(), settings.min_stretch * length);
-    return it != sorted_inputs.end() && *it <= settings.max_stretch * length;
+    return fits(sorted_inputs, length) || fits(sorted_pairs, length) ||
+           (settings.beat_multiples && fits(sorted_inputs, 2.0 * length));
   };
   std::vector<int> kept;
   for (int s : all) {

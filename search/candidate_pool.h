@@ -24,12 +24,14 @@ struct CandidatePool {
 struct PoolSettings {
   double min_stretch = 0.5;  // the DP's limits (DpSettings)
   double max_stretch = 2.0;
+  bool beat_multiples = false;  // a segment may also fill two input segments, or half of one
 };
 
 // The segments of every track of `music` (indices into index.music). With `input_lengths`
 // (the song's beat intervals), segments whose stretch L_in / L_src fits no input segment within
-// the limits are dropped, unless that would leave nothing; then every segment is kept (the DP
-// falls back to the least-stretched ones and says so).
+// the limits (with beat multiples: nor two consecutive ones, nor one as half of a double-time
+// pair, taking its partner as long as itself) are dropped, unless that would leave nothing; then
+// every segment is kept (the DP falls back to the least-stretched ones and says so).
 CandidatePool MakeCandidatePool(const storage::DatabaseIndex& index, const std::vector<int>& music,
                                 const std::vector<int>& input_lengths,
                                 const PoolSettings& settings = {});

@@ -22,23 +22,89 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Beam mode: besides the B shared states, each state's max(4, B / 3) nearest predecessors.
 constexpr int kNearestDivisor = 3;
 
-// Each candidate's label histogram as sparse fractions of its mass (segments use few labels).
+// The units of an instance (see the header): what each state id stands for.
+struct Units {
+  int candidates = 0;
+  int count = 0;              // ids are [0, count): C without beat multiples, kUnitKinds * C with
+  std::vector<int> next;      // C: the continuation of each candidate, or -1
+  std::vector<int> previous;  // C: the candidate it continues (next[previous[c]] == c), or -1
+
+  UnitKind Kind(int id) const { return static_cast<UnitKind>(id / candidates); }
+  int First(int id) const { return id % candidates; }
+  // The candidate whose last pose a successor starts from.
+  int Last(int id) const { return Kind(id) == UnitKind::kDoubleTime ? next[First(id)] : First(id); }
+  // Its row of SparseHistograms: the candidate's own, or the double-time pair's.
+  int HistogramRow(int id) const {
+    return Kind(id) == UnitKind::kDoubleTime ? candidates + First(id) : First(id);
+  }
+  // Whether any state may follow it (a half-time first half only has its second half).
+  bool Followable(int id) const { return Kind(id) != UnitKind::kHalfTimeFirst; }
+};
+
+Units MakeUnits(const DpProblem& p, const DpSettings& settings) {
+  Units u;
+  u.candidates = p.candidates;
+  u.count = settings.beat_multiples ? kUnitKinds * p.candidates : p.candidates;
+  u.next.assign(p.candidates, -1);
+  u.previous.assign(p.candidates, -1);
+  if (settings.beat_multiples && p.continuation) {
+    for (int j = 0; j < p.candidates; ++j) {
+      u.next[j] = p.continuation[j];
+      if (u.next[j] >= 0) u.previous[u.next[j]] = j;
+    }
+  }
+  return u;
+}
+
+// Input frames over source frames of unit `id` at `step`.
+double UnitStretch(const DpProblem& p, const Units& u, int id, int step) {
+  const int j = u.First(id);
+  switch (u.Kind(id)) {
+    case UnitKind::kSingle: return double(p.input_lengths[step]) / p.candidate_lengths[j];
+    case UnitKind::kDoubleTime:
+      return double(p.input_lengths[step]) /
+             (p.candidate_lengths[j] + p.candidate_lengths[u.next[j]]);
+    case UnitKind::kHalfTimeFirst:
+      return double(p.input_lengths[step] + p.input_lengths[step + 1]) / p.candidate_lengths[j];
+    case UnitKind::kHalfTimeSecond:
+      return double(p.input_lengths[step - 1] + p.input_lengths[step]) / p.candidate_lengths[j];
+  }
+  return 1.0;
+}
+
+double StretchCost(const DpSettings& settings, double stretch) {
+  return settings.stretch_weight > 0.0 ? settings.stretch_weight * std::abs(std::log(stretch))
+                                       : 0.0;
+}
+
+// Each unit's label histogram as sparse fractions of its mass (segments use few labels): C rows
+// of the candidates, then C of the double-time pairs (empty where there is no continuation).
 struct SparseHistograms {
-  std::vector<int> offsets;  // C + 1
+  std::vector<int> offsets;  // 2C + 1
   std::vector<int> bins;
   std::vector<float> fractions;
 };
 
-SparseHistograms MakeSparse(const DpProblem& p) {
+SparseHistograms MakeSparse(const DpProblem& p, const Units& u) {
   SparseHistograms s;
-  s.offsets.reserve(p.candidates + 1);
+  s.offsets.reserve(2 * p.candidates + 1);
   s.offsets.push_back(0);
-  for (int j = 0; j < p.candidates; ++j) {
-    const float* h = p.candidate_histograms + std::size_t(j) * p.bins;
+  std::vector<double> h(p.bins);
+  for (int row = 0; row < 2 * p.candidates; ++row) {
+    const int j = row % p.candidates;
+    const bool pair = row >= p.candidates;
+    std::fill(h.begin(), h.end(), 0.0);
+    if (!pair || u.next[j] >= 0) {
+      for (const int c : {j, pair ? u.next[j] : -1}) {
+        if (c < 0) continue;
+        for (int b = 0; b < p.bins; ++b)
+          h[b] += p.candidate_histograms[std::size_t(c) * p.bins + b];
+      }
+    }
     double mass = 0.0;
     for (int b = 0; b < p.bins; ++b) mass += h[b];
     for (int b = 0; b < p.bins; ++b) {
-      if (h[b] > 0.0f) {
+      if (h[b] > 0.0) {
         s.bins.push_back(b);
         s.fractions.push_back(static_cast<float>(h[b] / mass));
       }
@@ -48,26 +114,53 @@ SparseHistograms MakeSparse(const DpProblem& p) {
   return s;
 }
 
-// Candidates allowed at each step: stretch within the limits or, where none is, the ones that
-// come closest (within 10% of the least stretch violation).
-std::vector<std::vector<int>> AllowedCandidates(const DpProblem& p, const DpSettings& settings,
-                                                std::vector<int>* relaxed_steps) {
+// States allowed at each step, ascending: units whose stretch is within the limits (a half-time
+// second half wherever its first half was allowed) or, at a step where no state could end
+// there, the single candidates that come closest (within 10% of the least stretch violation).
+std::vector<std::vector<int>> AllowedStates(const DpProblem& p, const DpSettings& settings,
+                                            const Units& u, std::vector<int>* relaxed_steps) {
   std::vector<std::vector<int>> allowed(p.steps);
   const double log_min = std::log(settings.min_stretch), log_max = std::log(settings.max_stretch);
-  std::vector<double> violation(p.candidates);
+  const auto violation = [&](double stretch) {
+    const double s = std::log(stretch);
+    return std::max({log_min - s, s - log_max, 0.0});
+  };
+  const int C = p.candidates;
+  std::vector<double> single_violation(C);
+  std::vector<char> half_started(C, 0), half_starts(C, 0);
   for (int i = 0; i < p.steps; ++i) {
+    std::vector<int>& ids = allowed[i];
     double least = kInfinity;
-    for (int j = 0; j < p.candidates; ++j) {
-      const double s = std::log(double(p.input_lengths[i]) / p.candidate_lengths[j]);
-      violation[j] = std::max({log_min - s, s - log_max, 0.0});
-      if (violation[j] == 0.0) allowed[i].push_back(j);
-      least = std::min(least, violation[j]);
+    for (int j = 0; j < C; ++j) {
+      single_violation[j] = violation(UnitStretch(p, u, j, i));
+      if (single_violation[j] == 0.0) ids.push_back(j);
+      least = std::min(least, single_violation[j]);
     }
-    if (allowed[i].empty()) {
-      relaxed_steps->push_back(i);
-      for (int j = 0; j < p.candidates; ++j) {
-        if (violation[j] <= least + std::log(1.1)) allowed[i].push_back(j);
+    std::fill(half_starts.begin(), half_starts.end(), 0);
+    if (u.count > C) {
+      for (int j = 0; j < C; ++j) {
+        const int id = EncodeUnit(UnitKind::kDoubleTime, j, C);
+        if (u.next[j] >= 0 && violation(UnitStretch(p, u, id, i)) == 0.0) ids.push_back(id);
       }
+      for (int j = 0; j < C && i + 1 < p.steps; ++j) {
+        const int id = EncodeUnit(UnitKind::kHalfTimeFirst, j, C);
+        half_starts[j] = violation(UnitStretch(p, u, id, i)) == 0.0;
+        if (half_starts[j]) ids.push_back(id);
+      }
+      for (int j = 0; j < C; ++j) {
+        if (half_started[j]) ids.push_back(EncodeUnit(UnitKind::kHalfTimeSecond, j, C));
+      }
+    }
+    std::swap(half_started, half_starts);
+    const bool can_end = std::any_of(
+        ids.begin(), ids.end(), [&](int id) { return u.Kind(id) != UnitKind::kHalfTimeFirst; });
+    if (!can_end) {
+      relaxed_steps->push_back(i);
+      std::vector<int> relaxed;
+      for (int j = 0; j < C; ++j) {
+        if (single_violation[j] <= least + std::log(1.1)) relaxed.push_back(j);
+      }
+      ids.insert(ids.begin(), relaxed.begin(), relaxed.end());
     }
   }
   return allowed;
@@ -75,9 +168,11 @@ std::vector<std::vector<int>> AllowedCandidates(const DpProblem& p, const DpSett
 
 // The DP states of one step, structure of arrays over the step's allowed candidates.
 struct Layer {
-  std::vector<int> ids;       // candidate of each state, ascending
-  std::vector<double> cost;   // best cost of a path ending in the state
-  std::vector<float> counts;  // K x n: cumulative scaled label counts + epsilon, bin-major
+  std::vector<int> ids;          // unit of each state, ascending (-1: the virtual start)
+  std::vector<int> last;         // the candidate a successor starts from (-1: the virtual start)
+  std::vector<char> followable;  // whether any state may follow it
+  std::vector<double> cost;      // best cost of a path ending in the state
+  std::vector<float> counts;     // K x n: cumulative scaled label counts + epsilon, bin-major
   int size() const { return static_cast<int>(ids.size()); }
 };
 
@@ -167,8 +262,8 @@ inline bool Better(double cost, int k, const Choice& best) {
 // predecessor, at D = 0, first). The shared ones are copied into a small structure of arrays, so
 // each j evaluates them exactly with contiguous vector loops.
 struct BeamLayer {
-  std::vector<int> state;     // C: candidate -> index in the previous layer, or -1
-  std::vector<char> shared;   // C: whether the candidate is one of the shared B
+  std::vector<int> state;     // unit -> index in the previous layer (followable states), or -1
+  std::vector<char> shared;   // unit: whether it is one of the shared B
   int size = 0;               // B' = min(B, layer size)
   std::vector<int> k;         // B': layer index, ascending
   std::vector<int> id;        // B': candidate
@@ -179,19 +274,20 @@ struct BeamLayer {
 };
 
 BeamLayer MakeBeamLayer(const Layer& layer, const LayerTerms& terms, bool music, float lambda,
-                        int candidates, int bins, int beam) {
+                        int units, int bins, int beam) {
   BeamLayer b;
   const int n = layer.size();
-  b.state.assign(candidates, -1);
-  b.shared.assign(candidates, 0);
+  b.state.assign(units, -1);
+  b.shared.assign(units, 0);
   std::vector<double> key(n);
+  std::vector<int> order;  // the states a successor may follow
   for (int k = 0; k < n; ++k) {
+    if (!layer.followable[k]) continue;
     b.state[layer.ids[k]] = k;
     key[k] = layer.cost[k] + (music ? double(lambda) * terms.g_sum[k] : 0.0);
+    order.push_back(k);
   }
-  std::vector<int> order(n);
-  for (int k = 0; k < n; ++k) order[k] = k;
-  b.size = std::min(beam, n);
+  b.size = std::min(beam, static_cast<int>(order.size()));
   std::nth_element(order.begin(), order.begin() + (b.size - 1), order.end(),
                    [&](int x, int y) { return key[x] != key[y] ? key[x] < key[y] : x < y; });
   b.k.assign(order.begin(), order.begin() + b.size);
@@ -272,6 +368,7 @@ BeamTransitions MakeBeamTransitions(const DpProblem& p, int width, int grain) {
 // Everything the choice of one state's predecessor reads, for one step.
 struct StepContext {
   const DpProblem& p;
+  const Units& units;
   const Layer& prev;
   const SparseHistograms& hist;
   MusicTerm m;
@@ -280,21 +377,24 @@ struct StepContext {
   bool music;
   float lambda;
 
-  double Transition(int j, int k) const {
-    const int from = prev.ids[k];
-    if (from < 0) return p.initial_costs ? p.initial_costs[j] : 0.0;
-    return p.transitions[std::size_t(j) * p.candidates + from];
+  // D from previous state k to unit `id`.
+  double Transition(int id, int k) const {
+    const int from = prev.last[k];
+    const int to = units.First(id);
+    if (from < 0) return p.initial_costs ? p.initial_costs[to] : 0.0;
+    return p.transitions[std::size_t(to) * p.candidates + from];
   }
 };
 
 // Exact mode: every predecessor, the music term vectorised over them.
-Choice ChooseExact(const StepContext& x, int j, std::vector<float>* scratch,
+Choice ChooseExact(const StepContext& x, int id, std::vector<float>* scratch,
                    std::int64_t* evaluated) {
   const int n = x.prev.size();
+  const int row = x.units.HistogramRow(id);
   float* d = scratch->data();
   if (x.music) {
     std::copy(x.terms.g_sum.begin(), x.terms.g_sum.end(), d);
-    for (int e = x.hist.offsets[j]; e < x.hist.offsets[j + 1]; ++e) {
+    for (int e = x.hist.offsets[row]; e < x.hist.offsets[row + 1]; ++e) {
       const int b = x.hist.bins[e];
       const float a = x.hist.fractions[e] * x.length;
       AddSuccessorBin(x.prev.counts.data() + std::size_t(b) * n,
@@ -305,11 +405,34 @@ Choice ChooseExact(const StepContext& x, int j, std::vector<float>* scratch,
   }
   Choice best;
   for (int k = 0; k < n; ++k) {
+    if (!x.prev.followable[k]) continue;
     const double v =
-        x.prev.cost[k] + x.Transition(j, k) + (x.music ? double(x.lambda) * double(d[k]) : 0.0);
+        x.prev.cost[k] + x.Transition(id, k) + (x.music ? double(x.lambda) * double(d[k]) : 0.0);
     if (Better(v, k, best)) best = {v, k};
   }
   return best;
+}
+
+// A half-time second half: its one predecessor is its first half, at D = 0.
+Choice ChooseSecondHalf(const StepContext& x, int id) {
+  const int C = x.units.candidates;
+  const int first_half = EncodeUnit(UnitKind::kHalfTimeFirst, x.units.First(id), C);
+  const auto it = std::lower_bound(x.prev.ids.begin(), x.prev.ids.end(), first_half);
+  const int k = static_cast<int>(it - x.prev.ids.begin());
+  double music = 0.0;
+  if (x.music) {
+    const int n = x.prev.size();
+    const int row = x.units.HistogramRow(id);
+    float dis = x.terms.g_sum[k];
+    for (int e = x.hist.offsets[row]; e < x.hist.offsets[row + 1]; ++e) {
+      const int b = x.hist.bins[e];
+      const float v = x.prev.counts[std::size_t(b) * n + k] + x.hist.fractions[e] * x.length;
+      dis += (v * x.m.z_inverse - x.m.q[b]) * (LogPositive(v) - x.m.log_zq[b]) -
+             x.terms.g[std::size_t(b) * n + k];
+    }
+    music = double(x.lambda) * double(dis);
+  }
+  return {x.prev.cost[k] + music, k};
 }
 
 // Per-thread scratch of the beam: one small structure of arrays per successor, the shared
@@ -328,24 +451,38 @@ struct BeamScratch {
   std::vector<float> d, dis, c, g;  // D, music term, and one bin's counts and g
 };
 
-Choice ChooseBeam(const StepContext& x, int j, const BeamLayer& beam, const BeamTransitions& d,
+Choice ChooseBeam(const StepContext& x, int id, const BeamLayer& beam, const BeamTransitions& d,
                   BeamScratch* s, std::int64_t* evaluated) {
-  const std::size_t C = static_cast<std::size_t>(x.p.candidates);
+  const Units& u = x.units;
+  const int C = x.p.candidates;
+  const int j = u.First(id);
+  const int row = u.HistogramRow(id);
   const int n = x.prev.size();
   const int m = beam.size;
-  // Who: the shared predecessors, then j's nearest that are not among them.
+  // Who: the shared predecessors, then the states ending in j's nearest candidates that are not
+  // among them (the candidate itself, and with beat multiples its second half and the
+  // double-time pair ending in it).
   int count = 0;
   for (int t = 0; t < m; ++t, ++count) {
     s->k[count] = beam.k[t];
-    s->d[count] = d.by_predecessor[std::size_t(beam.id[t]) * C + j];
+    s->d[count] = d.by_predecessor[std::size_t(u.Last(beam.id[t])) * C + j];
   }
   const int* near = d.nearest.data() + std::size_t(j) * d.width;
   const float* near_cost = d.nearest_cost.data() + std::size_t(j) * d.width;
   for (int w = 0; w < d.width; ++w) {
-    const int k = beam.state[near[w]];
-    if (k < 0 || beam.shared[near[w]]) continue;
-    s->k[count] = k;
-    s->d[count++] = near_cost[w];
+    const int c = near[w];
+    const int ending[] = {c,
+                          u.count > C && u.previous[c] >= 0
+                              ? EncodeUnit(UnitKind::kDoubleTime, u.previous[c], C)
+                              : -1,
+                          u.count > C ? EncodeUnit(UnitKind::kHalfTimeSecond, c, C) : -1};
+    for (const int e : ending) {
+      if (e < 0) continue;
+      const int k = beam.state[e];
+      if (k < 0 || beam.shared[e]) continue;
+      s->k[count] = k;
+      s->d[count++] = near_cost[w];
+    }
   }
   // Padding lanes compute a harmless value that is never read.
   const int padded = (count + BeamScratch::kPad - 1) / BeamScratch::kPad * BeamScratch::kPad;
@@ -356,7 +493,7 @@ Choice ChooseBeam(const StepContext& x, int j, const BeamLayer& beam, const Beam
     std::fill(dis + count, dis + padded, 0.0f);
     std::fill(s->c.begin() + count, s->c.begin() + padded, 1.0f);
     std::fill(s->g.begin() + count, s->g.begin() + padded, 0.0f);
-    for (int e = x.hist.offsets[j]; e < x.hist.offsets[j + 1]; ++e) {
+    for (int e = x.hist.offsets[row]; e < x.hist.offsets[row + 1]; ++e) {
       const int b = x.hist.bins[e];
       std::copy_n(beam.counts.begin() + std::ptrdiff_t(b) * m, m, s->c.begin());
       std::copy_n(beam.g.begin() + std::ptrdiff_t(b) * m, m, s->g.begin());
@@ -379,18 +516,47 @@ Choice ChooseBeam(const StepContext& x, int j, const BeamLayer& beam, const Beam
   return best;
 }
 
+// Throws unless `path` is a sequence of units the recursion allows.
+void CheckPath(const DpProblem& p, const Units& u, const std::vector<int>& path) {
+  Require(static_cast<int>(path.size()) == p.steps, ErrorKind::kInvalidInput,
+          "dp: path length differs from the number of input segments");
+  const int C = p.candidates;
+  for (int i = 0; i < p.steps; ++i) {
+    const int id = path[i];
+    Require(id >= 0 && id < u.count, ErrorKind::kInvalidInput, "dp: path holds a bad state");
+    const UnitKind kind = u.Kind(id);
+    const int j = u.First(id);
+    const bool after_first_half = i > 0 && u.Kind(path[i - 1]) == UnitKind::kHalfTimeFirst;
+    Require(after_first_half == (kind == UnitKind::kHalfTimeSecond) &&
+                (kind != UnitKind::kHalfTimeSecond ||
+                 path[i - 1] == EncodeUnit(UnitKind::kHalfTimeFirst, j, C)),
+            ErrorKind::kInvalidInput, "dp: a half-time unit's halves are not together");
+    Require(kind != UnitKind::kHalfTimeFirst || i + 1 < p.steps, ErrorKind::kInvalidInput,
+            "dp: the path ends in the first half of a half-time unit");
+    Require(kind != UnitKind::kDoubleTime || u.next[j] >= 0, ErrorKind::kInvalidInput,
+            "dp: a double-time unit whose candidate has no continuation");
+  }
+}
+
 // Cumulative cost after each step of `path`, straight from the definition, in double.
 std::vector<double> CumulativePathCosts(const DpProblem& p, const DpSettings& settings,
-                                        const std::vector<int>& path) {
+                                        const Units& u, const std::vector<int>& path) {
   const int C = p.candidates, K = p.bins;
   std::vector<double> out(p.steps);
-  std::vector<double> counts(K, 0.0);
+  std::vector<double> counts(K, 0.0), h(K);
   double cost = 0.0, total = 0.0;
   for (int i = 0; i < p.steps; ++i) {
-    const int j = path[i];
-    cost += i == 0 ? (p.initial_costs ? p.initial_costs[j] : 0.0)
-                   : p.transitions[std::size_t(j) * C + path[i - 1]];
-    const float* h = p.candidate_histograms + std::size_t(j) * K;
+    const int id = path[i];
+    const int j = u.First(id);
+    if (u.Kind(id) != UnitKind::kHalfTimeSecond) {
+      cost += i == 0 ? (p.initial_costs ? p.initial_costs[j] : 0.0)
+                     : p.transitions[std::size_t(j) * C + u.Last(path[i - 1])];
+    }
+    std::fill(h.begin(), h.end(), 0.0);
+    for (const int c : {j, u.Kind(id) == UnitKind::kDoubleTime ? u.next[j] : -1}) {
+      if (c < 0) continue;
+      for (int b = 0; b < K; ++b) h[b] += p.candidate_histograms[std::size_t(c) * K + b];
+    }
     double mass = 0.0;
     for (int b = 0; b < K; ++b) mass += h[b];
     for (int b = 0; b < K; ++b) counts[b] += h[b] / mass * p.input_lengths[i];
@@ -405,6 +571,7 @@ std::vector<double> CumulativePathCosts(const DpProblem& p, const DpSettings& se
       }
       cost += settings.lambda * dis;
     }
+    cost += StretchCost(settings, UnitStretch(p, u, id, i));
     out[i] = cost;
   }
   return out;
@@ -421,6 +588,8 @@ void DpSettings::Validate() const {
   Require(pdf_epsilon > 0 && std::isfinite(pdf_epsilon), ErrorKind::kUsage,
           "dp: pdf_epsilon must be > 0");
   Require(grain >= 1, ErrorKind::kUsage, "dp: grain must be >= 1");
+  Require(std::isfinite(stretch_weight) && stretch_weight >= 0, ErrorKind::kUsage,
+          "--stretch-weight must be >= 0");
 }
 
 void DpProblem::Validate() const {
@@ -455,6 +624,10 @@ void DpProblem::Validate() const {
     if (initial_costs && (!(initial_costs[j] >= 0.0f) || !std::isfinite(initial_costs[j]))) {
       fail("initial cost is negative or not finite");
     }
+    if (continuation &&
+        (continuation[j] < -1 || continuation[j] >= candidates || continuation[j] == j)) {
+      fail("candidate " + std::to_string(j) + " has a bad continuation");
+    }
   }
   const std::size_t cc = std::size_t(candidates) * candidates;
   for (std::size_t i = 0; i < cc; ++i) {
@@ -470,11 +643,13 @@ DpSolution SolveDp(const DpProblem& p, const DpSettings& settings) {
   const int C = p.candidates, K = p.bins;
   const float eps = static_cast<float>(settings.pdf_epsilon);
   const bool music = settings.lambda > 0.0;
-  const SparseHistograms hist = MakeSparse(p);
+  const Units units = MakeUnits(p, settings);
+  const int U = units.count;
+  const SparseHistograms hist = MakeSparse(p, units);
 
   DpSolution solution;
   const std::vector<std::vector<int>> allowed =
-      AllowedCandidates(p, settings, &solution.relaxed_steps);
+      AllowedStates(p, settings, units, &solution.relaxed_steps);
   if (!solution.relaxed_steps.empty()) {
     log::Warn("dp: " + std::to_string(solution.relaxed_steps.size()) +
               " input segment(s) fit no candidate within stretch [" +
@@ -482,22 +657,23 @@ DpSolution SolveDp(const DpProblem& p, const DpSettings& settings) {
               "]; using the least-stretched candidates there");
   }
 
-  const BeamTransitions beam_transitions =
-      settings.beam > 0 && settings.beam < C
-          ? MakeBeamTransitions(p,
-                                settings.nearest >= 0
-                                    ? settings.nearest
-                                    : std::max(4, settings.beam / kNearestDivisor),
-                                settings.grain)
-          : BeamTransitions{};
+  const int nearest =
+      settings.nearest >= 0 ? settings.nearest : std::max(4, settings.beam / kNearestDivisor);
+  const BeamTransitions beam_transitions = settings.beam > 0 && settings.beam < U
+                                               ? MakeBeamTransitions(p, nearest, settings.grain)
+                                               : BeamTransitions{};
+  // States ending in one candidate: the candidate, and with multiples two more (ChooseBeam).
+  const int endings = U > C ? 3 : 1;
 
-  // back[i * C + j]: the candidate before j on j's best path at step i.
-  std::vector<int> back(std::size_t(p.steps) * C, -1);
+  // back[i * U + id]: the state before `id` on its best path at step i.
+  std::vector<int> back(std::size_t(p.steps) * U, -1);
   std::atomic<std::int64_t> evaluated{0};
 
   // Step 0 follows a virtual state: empty histogram, zero cost, D = the initial-pose term.
   Layer prev;
   prev.ids = {-1};
+  prev.last = {-1};
+  prev.followable = {1};
   prev.cost = {0.0};
   prev.counts.assign(K, eps);
   double total_length = 0.0;
@@ -506,39 +682,55 @@ DpSolution SolveDp(const DpProblem& p, const DpSettings& settings) {
     const int n_prev = prev.size();
     const std::vector<int>& next_ids = allowed[i];
     const int n_next = static_cast<int>(next_ids.size());
-    StepContext step{p,     prev,
-                     hist,  MakeMusicTerm(p, settings, i, total_length += p.input_lengths[i]),
-                     {},    static_cast<float>(p.input_lengths[i]),
-                     music, static_cast<float>(settings.lambda)};
+    StepContext step{p,
+                     units,
+                     prev,
+                     hist,
+                     MakeMusicTerm(p, settings, i, total_length += p.input_lengths[i]),
+                     {},
+                     static_cast<float>(p.input_lengths[i]),
+                     music,
+                     static_cast<float>(settings.lambda)};
     if (music) step.terms = MakeLayerTerms(prev, step.m, K, settings.grain);
     // Step 0 has the one virtual predecessor; a beam as wide as the layer is the exact mode.
     const bool exact = settings.beam == 0 || settings.beam >= n_prev || prev.ids[0] < 0;
     const BeamLayer beam_layer =
         exact ? BeamLayer{}
-              : MakeBeamLayer(prev, step.terms, music, step.lambda, C, K, settings.beam);
+              : MakeBeamLayer(prev, step.terms, music, step.lambda, U, K, settings.beam);
 
     Layer next;
     next.ids = next_ids;
+    next.last.resize(n_next);
+    next.followable.resize(n_next);
     next.cost.assign(n_next, kInfinity);
     next.counts.assign(std::size_t(K) * n_next, 0.0f);
     tbb::parallel_for(
         tbb::blocked_range<int>(0, n_next, settings.grain),
         [&](const tbb::blocked_range<int>& range) {
           std::vector<float> scratch(exact ? n_prev : 0);
-          BeamScratch beam_scratch(exact ? 0 : settings.beam, beam_transitions.width);
+          BeamScratch beam_scratch(exact ? 0 : settings.beam, beam_transitions.width * endings);
           std::int64_t local_evaluated = 0;
           for (int s = range.begin(); s < range.end(); ++s) {
-            const int j = next_ids[s];
-            const Choice best = exact ? ChooseExact(step, j, &scratch, &local_evaluated)
-                                      : ChooseBeam(step, j, beam_layer, beam_transitions,
-                                                   &beam_scratch, &local_evaluated);
-            next.cost[s] = best.cost;
-            back[std::size_t(i) * C + j] = prev.ids[best.k];
+            const int id = next_ids[s];
+            Choice best;
+            if (units.Kind(id) == UnitKind::kHalfTimeSecond) {
+              best = ChooseSecondHalf(step, id);
+            } else if (exact) {
+              best = ChooseExact(step, id, &scratch, &local_evaluated);
+            } else {
+              best = ChooseBeam(step, id, beam_layer, beam_transitions, &beam_scratch,
+                                &local_evaluated);
+            }
+            next.cost[s] = best.cost + StretchCost(settings, UnitStretch(p, units, id, i));
+            next.last[s] = units.Last(id);
+            next.followable[s] = units.Followable(id);
+            back[std::size_t(i) * U + id] = prev.ids[best.k];
             for (int b = 0; b < K; ++b) {
               next.counts[std::size_t(b) * n_next + s] =
                   prev.counts[std::size_t(b) * n_prev + best.k];
             }
-            for (int e = hist.offsets[j]; e < hist.offsets[j + 1]; ++e) {
+            const int row = units.HistogramRow(id);
+            for (int e = hist.offsets[row]; e < hist.offsets[row + 1]; ++e) {
               next.counts[std::size_t(hist.bins[e]) * n_next + s] +=
                   hist.fractions[e] * step.length;
             }
@@ -549,20 +741,22 @@ DpSolution SolveDp(const DpProblem& p, const DpSettings& settings) {
     prev = std::move(next);
   }
 
-  // The cheapest final state (lowest candidate on ties), then follow the back pointers.
-  int best_state = 0;
-  for (int s = 1; s < prev.size(); ++s) {
-    if (prev.cost[s] < prev.cost[best_state]) best_state = s;
+  // The cheapest final state (lowest unit on ties; no first half can end), then follow the back
+  // pointers.
+  int best_state = -1;
+  for (int s = 0; s < prev.size(); ++s) {
+    if (!prev.followable[s]) continue;
+    if (best_state < 0 || prev.cost[s] < prev.cost[best_state]) best_state = s;
   }
   solution.cost = prev.cost[best_state];
   solution.path.assign(p.steps, -1);
-  int j = prev.ids[best_state];
+  int id = prev.ids[best_state];
   for (int i = p.steps - 1; i >= 0; --i) {
-    solution.path[i] = j;
-    j = back[std::size_t(i) * C + j];
+    solution.path[i] = id;
+    id = back[std::size_t(i) * U + id];
   }
   solution.evaluated = evaluated.load();
-  solution.step_costs = CumulativePathCosts(p, settings, solution.path);
+  solution.step_costs = CumulativePathCosts(p, settings, units, solution.path);
   return solution;
 }
 
@@ -570,12 +764,9 @@ double EvaluatePathCost(const DpProblem& p, const DpSettings& settings,
                         const std::vector<int>& path) {
   settings.Validate();
   p.Validate();
-  Require(static_cast<int>(path.size()) == p.steps, ErrorKind::kInvalidInput,
-          "dp: path length differs from the number of input segments");
-  for (int j : path) {
-    Require(j >= 0 && j < p.candidates, ErrorKind::kInvalidInput, "dp: path holds a bad candidate");
-  }
-  return CumulativePathCosts(p, settings, path).back();
+  const Units units = MakeUnits(p, settings);
+  CheckPath(p, units, path);
+  return CumulativePathCosts(p, settings, units, path).back();
 }
 
 }  // namespace choreo::search

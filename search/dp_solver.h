@@ -21,6 +21,17 @@
 // default B = 24 beam mode matched exact on every test instance and on the bench's real songs.
 // Both modes break ties towards the lower candidate index and compute each state independently
 // of the others, so the result is byte-identical at any thread count.
+//
+// Beat multiples (DESIGN.md section 6a, off in the paper's method): a state is a unit, one of
+//   single      candidate j over input segment i (the paper's only kind);
+//   double time j and the candidate continuing it in its source over input segment i;
+//   half time   j over input segments i and i + 1, as two states: its first half at step i
+//               (followed only by its second half) and its second half at step i + 1 (whose only
+//               predecessor is the first half, at D = 0).
+// Each step still adds its own music term (Eq. 12 per song beat): a half-time unit adds j's
+// histogram scaled to each of its two input segments. The stretch of a unit is its input frames
+// over its source frames. The stretch cost w_s |log stretch| is added at every step a unit
+// covers. With beat multiples off and w_s = 0 the recursion is the paper's, bit for bit.
 #pragma once
 
 #include <cstdint>
@@ -28,14 +39,34 @@
 
 namespace choreo::search {
 
+// The kinds of DP state; a state's id is kind * C + j (j: its first candidate), so without beat
+// multiples the ids are the candidates.
+enum class UnitKind { kSingle = 0, kDoubleTime = 1, kHalfTimeFirst = 2, kHalfTimeSecond = 3 };
+inline constexpr int kUnitKinds = 4;
+
+struct Unit {
+  UnitKind kind = UnitKind::kSingle;
+  int candidate = 0;  // the first candidate (a double-time unit's second is its continuation)
+};
+inline Unit DecodeUnit(int id, int candidates) {
+  return {static_cast<UnitKind>(id / candidates), id % candidates};
+}
+inline int EncodeUnit(UnitKind kind, int candidate, int candidates) {
+  return static_cast<int>(kind) * candidates + candidate;
+}
+
+inline constexpr double kDefaultStretchWeight = 1.0;
+
 struct DpSettings {
   double lambda = 1.0;       // weight of the music term against the pose term, >= 0
   int beam = 24;             // beam mode: B shared predecessors; 0 = exact (every predecessor)
   int nearest = -1;          // beam mode: each state's own nearest predecessors; -1: max(4, B/3)
   double min_stretch = 0.5;  // allowed L_in / L_src, 0 < min <= 1 <= max
   double max_stretch = 2.0;
-  double pdf_epsilon = 1e-3;  // additive smoothing per bin (the database's), > 0
-  int grain = 32;             // states per parallel task, >= 1 (any value gives the same result)
+  double pdf_epsilon = 1e-3;   // additive smoothing per bin (the database's), > 0
+  int grain = 32;              // states per parallel task, >= 1 (any value gives the same result)
+  bool beat_multiples = true;  // half-time and double-time units (off: the paper's recursion)
+  double stretch_weight = kDefaultStretchWeight;  // w_s of w_s |log stretch| per step, >= 0
 
   void Validate() const;  // Error(kUsage) naming the setting
 };
@@ -53,6 +84,9 @@ struct DpProblem {
   // following candidate k (0 where j continues k in its source dance).
   const float* transitions = nullptr;
   const float* initial_costs = nullptr;  // C: D_pose(initial pose, first pose of j), or null
+  // C: the candidate that continues j in its source dance (j + 1 then, with D(j -> j+1) = 0), or
+  // -1; null: none does (no double-time units).
+  const int* continuation = nullptr;
 
   // Throws Error(kInvalidInput) for missing arrays, non-positive lengths, negative or
   // non-finite costs or histograms, or a candidate with an empty histogram.
@@ -60,7 +94,9 @@ struct DpProblem {
 };
 
 struct DpSolution {
-  std::vector<int> path;           // M: candidate chosen for each input segment
+  // M: the state chosen at each input segment, a unit id (DecodeUnit); without beat multiples
+  // the candidate itself.
+  std::vector<int> path;
   double cost = 0.0;               // total path cost, Eq. 12 summed over all steps
   std::vector<double> step_costs;  // M: cumulative cost after each step
   // Input segments where no candidate fitted the stretch limits, so the least-stretched ones
@@ -72,7 +108,9 @@ struct DpSolution {
 // Solves the instance. Uses TBB over states (nested inside any outer TBB work).
 DpSolution SolveDp(const DpProblem& problem, const DpSettings& settings);
 
-// Recomputes the cost of `path` from the definition (no DP): for tests and for reporting.
+// Recomputes the cost of `path` (unit ids) from the definition (no DP): for tests and for
+// reporting. Throws Error(kInvalidInput) for a path the units do not allow (a half-time half
+// without its other half, a double-time unit without a continuation).
 double EvaluatePathCost(const DpProblem& problem, const DpSettings& settings,
                         const std::vector<int>& path);
 

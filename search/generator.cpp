@@ -1,8 +1,10 @@
 #include "search/generator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -68,11 +70,50 @@ InitialPose PoseOf(const motion::Motion& m, int frame) {
   return pose;
 }
 
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// The beat multiples a source beat of the song's median length can be played at: 1, and with
+// beat multiples 2 (half time) and 1/2 (double time), as song beats per source beat.
+std::vector<double> Multiples(bool beat_multiples) {
+  return beat_multiples ? std::vector<double>{1.0, 2.0, 0.5} : std::vector<double>{1.0};
+}
+
+// d_t: how far (log ratio) a piece's beat is from the song's at the best multiple.
+double TempoTerm(double song_beat, double piece_beat, bool beat_multiples) {
+  double best = std::numeric_limits<double>::infinity();
+  for (double m : Multiples(beat_multiples)) {
+    best = std::min(best, std::abs(std::log(m * song_beat / piece_beat)));
+  }
+  return best;
+}
+
 }  // namespace
 
 void GenerateSettings::Validate() const {
   Require(n_music >= 1, ErrorKind::kUsage, "--n-music must be >= 1");
+  Require(std::isfinite(tempo_weight) && tempo_weight >= 0, ErrorKind::kUsage,
+          "--tempo-weight must be >= 0");
+  Require(fitting_candidates >= 0, ErrorKind::kUsage, "--fitting-candidates must be >= 0");
+  Require(max_music >= n_music, ErrorKind::kUsage, "--max-music must be >= --n-music");
   dp.Validate();
+  synthesis.Validate();
+}
+
+GenerateSettings PaperSettings() {
+  GenerateSettings s;
+  s.n_music = kDefaultMusicPieces;
+  s.tempo_weight = 0.0;
+  s.fitting_candidates = 0;
+  s.max_music = std::max(s.max_music, s.n_music);
+  s.dp.beat_multiples = false;
+  s.dp.stretch_weight = 0.0;
+  s.synthesis.seam = SeamKind::kBlend;
+  s.synthesis.floor_radius = 0.0;
+  return s;
 }
 
 Generator::Generator(std::shared_ptr<const storage::DatabaseIndex> index,
@@ -84,6 +125,61 @@ Generator::Generator(std::shared_ptr<const storage::DatabaseIndex> index,
           index_->folder + ": the database's pdf_epsilon is not positive");
   retriever_ = MakeRetriever(MusicTable(*index_), retriever);
   tracks_ = std::make_unique<TrackCache>(*index_);
+  for (const storage::MusicRecord& m : index_->music) {
+    std::vector<double> lengths;
+    for (int t : m.tracks) {
+      const storage::TrackRecord& track = index_->tracks[t];
+      for (int s = track.first_segment; s < track.first_segment + track.segment_count; ++s) {
+        lengths.push_back(index_->segments[s].last_frame - index_->segments[s].first_frame);
+      }
+    }
+    piece_beat_frames_.push_back(Median(lengths));
+  }
+}
+
+void Generator::RetrieveMusic(const SongAnalysis& song, const GenerateSettings& settings,
+                              Generation* g) const {
+  const std::vector<double> lengths(song.segment_lengths.begin(), song.segment_lengths.end());
+  const double song_beat = Median(lengths);
+  const bool tempo = settings.tempo_weight > 0.0 && song_beat > 0.0;
+  if (!tempo && settings.fitting_candidates == 0) {  // the paper's: the n closest by sym-KL
+    g->music = retriever_->Query(song.pdf.data(), settings.n_music);
+    g->music_tempo_terms.assign(g->music.size(), 0.0);
+    return;
+  }
+  const int pieces = static_cast<int>(index_->music.size());
+  const int shortlist = std::min(pieces, std::max({settings.n_music, 4 * settings.max_music, 32}));
+  std::vector<Neighbor> ranked = retriever_->Query(song.pdf.data(), shortlist);
+  std::vector<double> terms(ranked.size(), 0.0), key(ranked.size());
+  for (std::size_t r = 0; r < ranked.size(); ++r) {
+    const double beat = piece_beat_frames_[ranked[r].index];
+    if (tempo && beat > 0.0) terms[r] = TempoTerm(song_beat, beat, settings.dp.beat_multiples);
+    key[r] = ranked[r].distance + settings.tempo_weight * terms[r];
+  }
+  std::vector<std::size_t> order(ranked.size());
+  for (std::size_t r = 0; r < order.size(); ++r) order[r] = r;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  // Take pieces until enough of their segments fit the song's median beat.
+  const std::vector<double> multiples = Multiples(settings.dp.beat_multiples);
+  int fitting = 0;
+  for (std::size_t r : order) {
+    const bool enough = int(g->music.size()) >= settings.n_music &&
+                        (fitting >= settings.fitting_candidates || song_beat <= 0.0);
+    if (enough || int(g->music.size()) >= settings.max_music) break;
+    g->music.push_back(ranked[r]);
+    g->music_tempo_terms.push_back(terms[r]);
+    for (int t : index_->music[ranked[r].index].tracks) {
+      const storage::TrackRecord& track = index_->tracks[t];
+      for (int s = track.first_segment; s < track.first_segment + track.segment_count; ++s) {
+        const double length = index_->segments[s].last_frame - index_->segments[s].first_frame;
+        fitting += std::any_of(multiples.begin(), multiples.end(), [&](double m) {
+          const double stretch = m * song_beat / length;
+          return stretch >= kFitLow && stretch <= kFitHigh;
+        });
+      }
+    }
+  }
 }
 
 Generation Generator::Generate(const audio::MusicFeatures& features,
@@ -102,12 +198,13 @@ Generation Generator::Generate(const audio::MusicFeatures& features,
     g.warnings.push_back("the song has " + std::to_string(g.song.beats.size()) +
                          " beat(s), so no beat interval: the dance is not beat-aligned");
   }
-  g.music = retriever_->Query(g.song.pdf.data(), settings.n_music);
+  RetrieveMusic(g.song, settings, &g);
   std::vector<int> pieces;
   for (const Neighbor& n : g.music) pieces.push_back(n.index);
   PoolSettings pool_settings;
   pool_settings.min_stretch = settings.dp.min_stretch;
   pool_settings.max_stretch = settings.dp.max_stretch;
+  pool_settings.beat_multiples = settings.dp.beat_multiples;
   g.pool = MakeCandidatePool(index, pieces, g.song.segment_lengths, pool_settings);
   Require(g.pool.size() > 0, ErrorKind::kInvalidInput,
           index.folder + ": the retrieved music has no dance segments");
@@ -131,6 +228,11 @@ Generation Generator::Generate(const audio::MusicFeatures& features,
     problem.candidate_histograms = g.pool.histograms.data();
     problem.transitions = transitions.data();
     problem.initial_costs = initial ? initial_costs.data() : nullptr;
+    std::vector<int> continuation(g.pool.size(), -1);
+    for (int c = 0; c + 1 < g.pool.size(); ++c) {
+      if (g.pool.predecessor[c + 1] == c) continuation[c] = c + 1;
+    }
+    problem.continuation = continuation.data();
     DpSettings dp = settings.dp;
     dp.pdf_epsilon = pdf_epsilon_;
     g.solution = SolveDp(problem, dp);

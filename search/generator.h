@@ -22,16 +22,39 @@
 namespace choreo::search {
 
 inline constexpr int kDefaultMusicPieces = 1;
+inline constexpr double kDefaultTempoWeight = 1.0;
+inline constexpr int kDefaultFittingCandidates = 200;
+inline constexpr int kDefaultMaxMusic = 8;
 
+// A default-constructed GenerateSettings is choreo's method (DESIGN.md section 6a): tempo-aware
+// retrieval, beat multiples, the stretch cost, inertialized seams and the floor. PaperSettings()
+// is the paper's.
 struct GenerateSettings {
-  int n_music = kDefaultMusicPieces;  // music pieces retrieved, >= 1
-  DpSettings dp;                      // lambda, beam, stretch limits (pdf_epsilon: the database's)
+  int n_music = kDefaultMusicPieces;  // the fewest music pieces retrieved, >= 1
+  // Retrieval ranks pieces by sym-KL + tempo_weight * d_t, d_t = min over m of
+  // |log(m T_piece / T_song)| (T: median beat length; m in {1/2, 1, 2} with beat multiples, else
+  // 1); 0 ranks by sym-KL alone.
+  double tempo_weight = kDefaultTempoWeight;
+  // Pieces are then taken in that order until at least this many of their segments fit the
+  // song's median beat with a stretch in [0.8, 1.25] (with beat multiples: as one or two beats),
+  // and at least n_music and at most max_music pieces; 0: exactly n_music pieces.
+  int fitting_candidates = kDefaultFittingCandidates;
+  int max_music = kDefaultMaxMusic;  // >= n_music
+  DpSettings dp;  // lambda, beam, stretch limits and cost, multiples (pdf_epsilon: the database's)
   SynthesisSettings synthesis;
   std::uint64_t seed = 0;  // the retriever's index and a random initial pose
   std::string init_pose;   // as the user gave it (FILE[:FRAME] or "random"); for the provenance
 
-  void Validate() const;  // Error(kUsage)
+  void Validate() const;  // Error(kUsage) naming the option
 };
+
+// The paper's method exactly as choreo implemented it before issue 12 (for Table II comparisons).
+GenerateSettings PaperSettings();
+
+// Stretches within [kFitLow, kFitHigh] count as fitting (the pool sizing, and the quality
+// benchmark's share of segments played near their own speed).
+inline constexpr double kFitLow = 0.8;
+inline constexpr double kFitHigh = 1.25;
 
 // Seconds spent in each phase.
 struct PhaseTimings {
@@ -46,7 +69,8 @@ struct PhaseTimings {
 
 struct Generation {
   SongAnalysis song;
-  std::vector<Neighbor> music;  // retrieved pieces, closest first (indices into index.music)
+  std::vector<Neighbor> music;            // retrieved pieces in rank order (distance: the sym-KL)
+  std::vector<double> music_tempo_terms;  // d_t of each retrieved piece (0 without the term)
   CandidatePool pool;
   DpSolution solution;  // empty path when the song has fewer than two beats
   Synthesis synthesis;
@@ -65,6 +89,8 @@ class Generator {
   const Retriever& retriever() const { return *retriever_; }
   TrackCache& tracks() const { return *tracks_; }
   double pdf_epsilon() const { return pdf_epsilon_; }
+  // Median beat length (frames) of each music piece's dances, from its segments.
+  const std::vector<double>& piece_beat_frames() const { return piece_beat_frames_; }
 
   // The dance for a song already analysed (features at the database's frame rate).
   Generation Generate(const audio::MusicFeatures& features, const GenerateSettings& settings,
@@ -82,6 +108,11 @@ class Generator {
   std::unique_ptr<Retriever> retriever_;
   std::unique_ptr<TrackCache> tracks_;
   double pdf_epsilon_ = 0.5;
+  std::vector<double> piece_beat_frames_;
+
+  // The pieces whose dances are candidates (DESIGN.md section 6a's ranking and sizing).
+  void RetrieveMusic(const SongAnalysis& song, const GenerateSettings& settings,
+                     Generation* g) const;
 };
 
 // Writes the motion (format by extension, atomically) and its provenance JSON beside it

@@ -17,7 +17,11 @@ json PlacedJson(const PlacedSegment& p, const storage::DatabaseIndex& index) {
             {"source_first_frame", p.source_first_frame},
             {"source_last_frame", p.source_last_frame},
             {"stretch", p.stretch},
-            {"transition", p.transition}};
+            {"transition", p.transition},
+            {"song_beats", p.song_beats},
+            {"source_beats", p.source_beats},
+            {"part", p.part}};
+  if (p.inner_source_beat >= 0) j["inner_source_beat"] = p.inner_source_beat;
   if (p.track >= 0) j["music"] = index.music[index.tracks[p.track].music].id;
   if (p.segment >= 0) j["segment"] = p.segment;
   return j;
@@ -42,6 +46,15 @@ json SettingsJson(const Generator& generator, const GenerateSettings& settings) 
             {"retriever", generator.retriever().Name()},
             {"blend", settings.synthesis.blend},
             {"blend_frames", settings.synthesis.transition.blend_frames},
+            {"seam", settings.synthesis.seam == SeamKind::kBlend ? "blend" : "inertialize"},
+            {"seam_half_life", settings.synthesis.half_life_seconds},
+            {"floor_radius", settings.synthesis.floor_radius},
+            {"floor_pull", settings.synthesis.floor_pull},
+            {"tempo_weight", settings.tempo_weight},
+            {"fitting_candidates", settings.fitting_candidates},
+            {"max_music", settings.max_music},
+            {"beat_multiples", dp.beat_multiples},
+            {"stretch_weight", dp.stretch_weight},
             {"seed", settings.seed}};
   if (!settings.init_pose.empty()) j["init_pose"] = settings.init_pose;
   return j;
@@ -56,9 +69,13 @@ json ProvenanceJson(const Generation& g, const Generator& generator,
   json fills = json::array();
   for (const PlacedSegment& p : g.synthesis.fills) fills.push_back(PlacedJson(p, index));
   json music = json::array();
-  for (const Neighbor& n : g.music) {
-    const storage::MusicRecord& m = index.music[n.index];
-    music.push_back({{"id", m.id}, {"genre", m.genre}, {"distance", n.distance}});
+  for (std::size_t r = 0; r < g.music.size(); ++r) {
+    const storage::MusicRecord& m = index.music[g.music[r].index];
+    music.push_back({{"id", m.id},
+                     {"genre", m.genre},
+                     {"distance", g.music[r].distance},
+                     {"tempo_term", r < g.music_tempo_terms.size() ? g.music_tempo_terms[r] : 0.0},
+                     {"beat_frames", generator.piece_beat_frames()[g.music[r].index]}});
   }
   return {
       {"format", "choreo-provenance"},

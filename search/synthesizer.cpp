@@ -8,6 +8,7 @@
 #include "core/motion/forward_kinematics.h"
 #include "core/motion/pose_alignment.h"
 #include "core/motion/resample.h"
+#include "search/dp_solver.h"
 
 namespace choreo::search {
 namespace {
@@ -55,7 +56,60 @@ PlacedSegment Fill(const storage::SegmentRecord& seg, int first, int last, int s
   return p;
 }
 
+// Smooths every junction (output frames, ascending) and marks the beat interval starting there.
+void SmoothSeams(const SynthesisSettings& settings, const std::vector<int>& junctions,
+                 Synthesis* out) {
+  const int frames = out->motion.FrameCount();
+  for (std::size_t n = 0; n < junctions.size(); ++n) {
+    const int junction = junctions[n];
+    if (settings.seam == SeamKind::kBlend) {
+      motion::BlendTransition(&out->motion, junction, settings.transition);
+    } else {
+      const int end = n + 1 < junctions.size() ? junctions[n + 1] : frames;
+      motion::Inertialize(&out->motion, junction, end,
+                          settings.half_life_seconds * out->motion.fps);
+    }
+    for (PlacedSegment& p : out->segments) {
+      if (p.start_frame == junction) p.transition = true;
+    }
+  }
+}
+
+// The soft leash of SynthesisSettings::floor_radius: a horizontal offset, carried from frame to
+// frame, that moves the body towards its first position while it is outside the radius, at a
+// speed growing with how far outside it is (4 / s times the excess, at most floor_pull), so the
+// velocity it adds changes smoothly.
+void KeepOnTheFloor(const SynthesisSettings& settings, motion::Motion* m) {
+  const int frames = m->FrameCount();
+  if (frames == 0) return;
+  constexpr double kGain = 4.0;  // 1 / s
+  const Eigen::Vector2d centre(m->root_positions[0].x(), m->root_positions[0].z());
+  Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+  for (int f = 0; f < frames; ++f) {
+    Eigen::Vector3d& root = m->root_positions[f];
+    const Eigen::Vector2d at = Eigen::Vector2d(root.x(), root.z()) + offset;
+    const Eigen::Vector2d away = at - centre;
+    const double excess = away.norm() - settings.floor_radius;
+    if (excess > 0.0) {
+      const double speed = std::min(settings.floor_pull, kGain * excess);
+      offset -= away.normalized() * std::min(excess, speed / m->fps);
+    }
+    root.x() += offset.x();
+    root.z() += offset.y();
+  }
+}
+
 }  // namespace
+
+void SynthesisSettings::Validate() const {
+  Require(half_life_seconds > 0 && std::isfinite(half_life_seconds), ErrorKind::kUsage,
+          "--seam-half-life must be > 0 seconds");
+  Require(floor_radius >= 0 && std::isfinite(floor_radius), ErrorKind::kUsage,
+          "--floor-radius must be >= 0 metres (0: off)");
+  Require(floor_pull > 0 && std::isfinite(floor_pull), ErrorKind::kUsage,
+          "--floor-pull must be > 0 metres per second");
+  Require(transition.blend_frames >= 1, ErrorKind::kUsage, "--blend-frames must be >= 1");
+}
 
 TrackCache::TrackCache(const storage::DatabaseIndex& index, std::size_t capacity)
     : index_(index), capacity_(std::max<std::size_t>(capacity, 1)) {}
@@ -116,16 +170,28 @@ Synthesis Synthesize(const storage::DatabaseIndex& index, TrackCache& tracks,
   }
 
   const std::vector<int>& beats = song.beats;
+  const int C = pool.size();
   std::vector<HorizontalTransform> placement(M);
-  std::vector<int> junctions;
+  std::vector<int> junctions;  // output frames
+  int previous_last = -1;      // the candidate the last placed unit ended with
   for (int i = 0; i < M; ++i) {
-    const int c = path[i];
+    const Unit unit = DecodeUnit(path[i], C);
+    if (unit.kind == UnitKind::kHalfTimeSecond) continue;  // placed with its first half
+    const int span = unit.kind == UnitKind::kHalfTimeFirst ? 2 : 1;
+    const int c = unit.candidate;
+    const int last = unit.kind == UnitKind::kDoubleTime ? c + 1 : c;
+    Require(last < C && (last == c || pool.predecessor[last] == c), ErrorKind::kInternal,
+            "synthesizer: a double-time unit without its continuation");
+    Require(span == 1 || (i + 1 < M && path[i + 1] == EncodeUnit(UnitKind::kHalfTimeSecond, c, C)),
+            ErrorKind::kInternal, "synthesizer: a half-time unit without its second half");
     const int s = pool.segments[c];
     const storage::SegmentRecord& seg = index.segments[s];
+    const storage::SegmentRecord& last_seg = index.segments[pool.segments[last]];
     const auto source = tracks.Motion(seg.track);
-    const int source_length = seg.last_frame - seg.first_frame;
-    const int length = song.segment_lengths[i];
-    const bool continues = i > 0 && pool.predecessor[c] == path[i - 1];
+    const int source_length = last_seg.last_frame - seg.first_frame;
+    const int length = beats[i + span] - beats[i];
+    const bool continues = i > 0 && pool.predecessor[c] == previous_last && previous_last >= 0;
+    previous_last = last;
     if (i == 0) {
       if (initial) {
         placement[0] = motion::AlignPoses(ToDouble(initial->joints.data()).data(),
@@ -140,29 +206,40 @@ Synthesis Synthesize(const storage::DatabaseIndex& index, TrackCache& tracks,
       placement[i] = motion::AlignPoses(WorldJoints(out.motion, beats[i]).data(),
                                         ToDouble(index.SegmentFirstJoints(s)).data())
                          .transform;
-      junctions.push_back(i);
+      junctions.push_back(beats[i]);
     }
+    if (span == 2) placement[i + 1] = placement[i];
     const motion::Motion warped =
         motion::ResampleSegment(*source, seg.first_frame, source_length + 1, length + 1);
     for (int k = 0; k <= length; ++k) CopyFrame(warped, k, &out.motion, beats[i] + k);
-    motion::ApplyTransform(placement[i], &out.motion, beats[i], beats[i + 1] + 1);
+    motion::ApplyTransform(placement[i], &out.motion, beats[i], beats[i + span] + 1);
 
     PlacedSegment p;
-    p.start_frame = beats[i];
-    p.end_frame = beats[i + 1];
     p.candidate = c;
     p.segment = s;
     p.track = seg.track;
-    p.source_first_frame = seg.first_frame;
-    p.source_last_frame = seg.last_frame;
     p.stretch = double(length) / source_length;
-    out.segments.push_back(p);
+    p.song_beats = span;
+    p.source_beats = last == c ? 1 : 2;
+    if (last != c) p.inner_source_beat = seg.last_frame;
+    for (int part = 0; part < span; ++part) {
+      p.part = part;
+      p.start_frame = beats[i + part];
+      p.end_frame = beats[i + part + 1];
+      // The source frames this song interval plays (its share of a half-time source beat).
+      p.source_first_frame =
+          seg.first_frame + int(std::lround((p.start_frame - beats[i]) / p.stretch));
+      p.source_last_frame =
+          seg.first_frame + int(std::lround((p.end_frame - beats[i]) / p.stretch));
+      out.segments.push_back(p);
+    }
   }
 
   // Before the first beat: the first segment's own lead-in in its source, or, from an initial
   // pose, a spline bridge from that pose to the first segment's first pose.
   if (beats.front() > 0) {
-    const storage::SegmentRecord& seg = index.segments[pool.segments[path.front()]];
+    const storage::SegmentRecord& seg =
+        index.segments[pool.segments[DecodeUnit(path.front(), C).candidate]];
     const auto source = tracks.Motion(seg.track);
     const int b0 = beats.front();
     if (initial) {
@@ -186,24 +263,17 @@ Synthesis Synthesize(const storage::DatabaseIndex& index, TrackCache& tracks,
   }
   // After the last beat: the last segment's source goes on at its own speed.
   if (beats.back() < F - 1) {
-    const storage::SegmentRecord& seg = index.segments[pool.segments[path.back()]];
+    const storage::SegmentRecord& seg = index.segments[pool.segments[previous_last]];
     const auto source = tracks.Motion(seg.track);
     FillAtOwnSpeed(*source, seg.last_frame + 1, placement.back(), &out.motion, beats.back() + 1,
                    F - 1);
     out.fills.push_back(Fill(seg, beats.back() + 1, F - 1, seg.last_frame + 1, *source));
   }
 
-  if (settings.blend) {
-    // From an initial pose, the bridge meets the first segment at the first beat.
-    if (initial && beats.front() > 1) {
-      motion::BlendTransition(&out.motion, beats.front(), settings.transition);
-      out.segments.front().transition = true;
-    }
-    for (int i : junctions) {
-      motion::BlendTransition(&out.motion, beats[i], settings.transition);
-      out.segments[i].transition = true;
-    }
-  }
+  // From an initial pose, the bridge meets the first segment at the first beat.
+  if (initial && beats.front() > 1) junctions.insert(junctions.begin(), beats.front());
+  if (settings.blend) SmoothSeams(settings, junctions, &out);
+  if (settings.floor_radius > 0.0) KeepOnTheFloor(settings, &out.motion);
   return out;
 }
 

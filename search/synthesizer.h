@@ -41,9 +41,28 @@ class TrackCache {
   std::map<int, Entry> entries_;
 };
 
+// How non-consecutive junctions are smoothed.
+enum class SeamKind {
+  kBlend,        // the paper's: BlendTransition, `transition` frames around the junction
+  kInertialize,  // motion matching's: Inertialize with `half_life_seconds`
+};
+
+inline constexpr double kDefaultSeamHalfLife = 0.1;  // seconds
+inline constexpr double kDefaultFloorRadius = 0.6;   // metres
+inline constexpr double kDefaultFloorPull = 0.4;     // metres per second
+
 struct SynthesisSettings {
   motion::TransitionSettings transition;  // the paper's 5 + 5 -> 3 frames
-  bool blend = true;                      // blend non-consecutive junctions
+  bool blend = true;                      // smooth non-consecutive junctions
+  SeamKind seam = SeamKind::kInertialize;
+  double half_life_seconds = kDefaultSeamHalfLife;  // inertialization's decay, > 0
+  // The floor: where the pelvis is farther than `floor_radius` (horizontally) from its first
+  // position, the whole body is drawn back towards it at up to `floor_pull` m/s (a soft leash,
+  // so the root does not random-walk away over many junctions); floor_radius 0: off.
+  double floor_radius = kDefaultFloorRadius;
+  double floor_pull = kDefaultFloorPull;
+
+  void Validate() const;  // Error(kUsage) naming the option
 };
 
 // Where one stretch of output frames came from (the provenance of a beat interval or a fill).
@@ -55,8 +74,17 @@ struct PlacedSegment {
   int track = -1;       // database track
   int source_first_frame = 0;
   int source_last_frame = 0;
-  double stretch = 1.0;     // output frames / source frames (L_in / L_src)
-  bool transition = false;  // a transition was blended at start_frame
+  double stretch = 1.0;     // output frames / source frames (L_in / L_src) of its unit
+  bool transition = false;  // a transition was blended (or inertialized) at start_frame
+  // Beat multiples: the song beat intervals and source beat intervals its unit maps onto each
+  // other (1 and 1 normally; 2 song beats over 1 source beat in half time, 1 over 2 in double
+  // time), and which of the unit's song intervals this is (0 or 1 in half time). In half time
+  // the source frames are the share of the source beat that falls in this interval; in double
+  // time they span both source beats (the inner one at `inner_source_beat`).
+  int song_beats = 1;
+  int source_beats = 1;
+  int part = 0;
+  int inner_source_beat = -1;  // source frame of the inner source beat in double time, or -1
 };
 
 struct Synthesis {
@@ -72,8 +100,9 @@ struct InitialPose {
   std::vector<float> joints;                  // kJointCount x 3
 };
 
-// `path` holds one pool candidate per input segment of `song` (empty when the song has fewer
-// than two beats: then `fallback` names the candidate whose dance plays at its own speed).
+// `path` holds one DP state per input segment of `song` (a unit id of DecodeUnit over the
+// pool's candidates; without beat multiples the candidate), empty when the song has fewer than
+// two beats: then `fallback` names the candidate whose dance plays at its own speed.
 Synthesis Synthesize(const storage::DatabaseIndex& index, TrackCache& tracks,
                      const SongAnalysis& song, const CandidatePool& pool,
                      const std::vector<int>& path, const InitialPose* initial,

@@ -27,7 +27,7 @@ struct BatchOptions {
 void SetupBatch(CLI::App* command) {
   auto common = AddCommonOptions(command);
   auto options = std::make_shared<BatchOptions>();
-  auto settings = AddGenerateSettings(command);
+  auto settings = AddGenerateSettings(command, /*paper_flag=*/true);
   command->add_option("songs", options->songs, "Song files, or folders of them")->required();
   command->add_option("-o,--output", options->output, "Output folder")->required();
   command->add_option("--format", options->format, "Motion format of the outputs")

@@ -53,7 +53,7 @@ void PrintSummary(const std::string& output, const search::Generation& g,
 void SetupGenerate(CLI::App* command) {
   auto common = AddCommonOptions(command);
   auto options = std::make_shared<GenerateOptions>();
-  auto settings = AddGenerateSettings(command);
+  auto settings = AddGenerateSettings(command, /*paper_flag=*/true);
   command->add_option("song", options->song, "Song to dance to (any format libsndfile reads)")
       ->required();
   command->add_option("-o,--output", options->output, "Output motion: .bvh, .pkl, .npz or .h5")

@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
+#include <string>
 #include <vector>
 
 #include "core/error.h"
@@ -96,6 +98,39 @@ void BlendTransition(Motion* motion, int junction, const TransitionSettings& set
     const Eigen::Vector3d w1 = gap * RotationVelocity(*motion, after, j);
     for (int f = first; f <= last; ++f) {
       motion->Rotation(f, j) = QuaternionHermite(q0, w0, q1, w1, (f - before.anchor) / gap);
+    }
+  }
+}
+
+void Inertialize(Motion* motion, int junction, int end, double half_life) {
+  const int n = motion->FrameCount();
+  Require(half_life > 0 && std::isfinite(half_life), ErrorKind::kInvalidInput,
+          "inertialization: the half-life must be > 0 frames");
+  Require(junction >= 0 && junction < n && end <= n, ErrorKind::kInvalidInput,
+          "inertialization: junction " + std::to_string(junction) + " or end " +
+              std::to_string(end) + " is outside a motion of " + std::to_string(n) + " frames");
+  if (junction < 2 || junction + 1 >= n || end <= junction) return;
+  const double y = 2.0 * std::log(2.0) / half_life;
+  const auto decay = [y](const Eigen::Vector3d& x0, const Eigen::Vector3d& v0, double t) {
+    return std::exp(-y * t) * (x0 + (v0 + y * x0) * t);
+  };
+  const int a = junction - 2, b = junction - 1, in = junction, in_next = junction + 1;
+  std::vector<Eigen::Vector3d>& root = motion->root_positions;
+  const Eigen::Vector3d out_velocity = root[b] - root[a];
+  const Eigen::Vector3d root_x0 = root[b] + out_velocity - root[in];
+  const Eigen::Vector3d root_v0 = out_velocity - (root[in_next] - root[in]);
+  for (int f = junction; f < end; ++f) root[f] += decay(root_x0, root_v0, f - junction);
+  for (int j = 0; j < kJointCount; ++j) {
+    // Angular velocities as left rotation vectors per frame (2 Log: Log is half the angle).
+    const Eigen::Quaterniond qa = motion->Rotation(a, j), qb = motion->Rotation(b, j);
+    const Eigen::Quaterniond qi = motion->Rotation(in, j), qn = motion->Rotation(in_next, j);
+    const Eigen::Quaterniond out_step = Canonical(qb * qa.conjugate());
+    const Eigen::Quaterniond extrapolated = out_step * qb;
+    const Eigen::Vector3d x0 = 2.0 * Log(Canonical(extrapolated * qi.conjugate()));
+    const Eigen::Vector3d v0 = 2.0 * Log(out_step) - 2.0 * Log(Canonical(qn * qi.conjugate()));
+    for (int f = junction; f < end; ++f) {
+      const Eigen::Vector3d offset = decay(x0, v0, f - junction);
+      motion->Rotation(f, j) = (Exp(0.5 * offset) * motion->Rotation(f, j)).normalized();
     }
   }
 }

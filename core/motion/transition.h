@@ -26,4 +26,16 @@ struct TransitionSettings {
 // of range or a junction outside the motion.
 void BlendTransition(Motion* motion, int junction, const TransitionSettings& settings = {});
 
+// Inertialization (motion matching: Bollo's inertialization, with the critically damped offset
+// of Holden's "Dead Blending"/spring articles): the incoming motion from `junction` on is offset
+// so that at the junction it continues the outgoing pose and velocity (extrapolated from the two
+// frames before the junction), and the offset decays as a critically damped spring of
+// `half_life` frames, x(t) = e^(-y t) (x0 + (v0 + y x0) t) with y = 2 ln 2 / half_life, until
+// frame `end` (exclusive; the next junction or the motion's end). The root offset and every
+// joint's rotation offset (a rotation vector, applied on the left) decay alike. Frames before
+// the junction do not change, so no beat moves and position and velocity stay continuous.
+// Needs two frames before the junction and one after it; otherwise nothing changes. Throws
+// Error(kInvalidInput) for half_life <= 0 or frames outside the motion.
+void Inertialize(Motion* motion, int junction, int end, double half_life);
+
 }  // namespace choreo::motion

@@ -253,5 +253,57 @@ TEST(BatchCommand, MissingInputsAndBadFormatsAreUsageOrNotFound) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+// Every setting of DESIGN.md section 6a: a bad value is a usage error (exit 2) naming the option,
+// for generate and for batch, before any work.
+TEST(GenerateCommand, BadValuesOfEverySettingNameTheOption) {
+  const CliDatabase& d = Shared();
+  const std::string dir = testing::ScratchDir();
+  const std::vector<std::vector<std::string>> bad = {
+      {"--tempo-weight", "-1"},   {"--tempo-weight", "fast"},   {"--fitting-candidates", "-5"},
+      {"--max-music", "0"},       {"--stretch-weight", "-0.5"}, {"--seam", "crossfade"},
+      {"--seam-half-life", "0"},  {"--floor-radius", "-1"},     {"--floor-pull", "0"},
+      {"--stretch-weight", "nan"}};
+  for (const char* command : {"generate", "batch"}) {
+    for (const auto& option : bad) {
+      const std::string out = dir + "/" + command + "-out" + (command[0] == 'g' ? ".pkl" : "");
+      const auto r =
+          RunChoreo({command, d.db, d.test_songs[0], "-o", out, option[0], option[1], "-q"});
+      EXPECT_EQ(r.exit_code, 2) << command << " " << option[0] << " " << option[1] << ": " << r.err;
+      EXPECT_NE(r.err.find(option[0]), std::string::npos)
+          << command << " " << option[0] << " " << option[1] << ": " << r.err;
+      EXPECT_FALSE(fs::exists(out)) << command << " " << option[0];
+    }
+  }
+}
+
+// --paper is the paper's method: retrieval by label PDF alone (n = 1), one source beat per song
+// beat, the 5 + 5 -> 3 blend, no floor; other options still apply on top of it.
+TEST(GenerateCommand, PaperFlagSelectsThePapersMethod) {
+  const CliDatabase& d = Shared();
+  const std::string dir = testing::ScratchDir();
+  auto r = RunChoreo({"generate", d.db, d.test_songs[0], "-o", dir + "/paper.pkl", "--paper",
+                      "--beam", "0", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json p = json::parse(storage::ReadFile(dir + "/paper.provenance.json"));
+  EXPECT_EQ(p["settings"]["beat_multiples"], false);
+  EXPECT_EQ(p["settings"]["stretch_weight"], 0.0);
+  EXPECT_EQ(p["settings"]["tempo_weight"], 0.0);
+  EXPECT_EQ(p["settings"]["seam"], "blend");
+  EXPECT_EQ(p["settings"]["floor_radius"], 0.0);
+  EXPECT_EQ(p["settings"]["mode"], "exact");  // --beam 0 on top of --paper
+  EXPECT_EQ(p["retrieved_music"].size(), 1u);
+  for (const json& s : p["segments"]) {
+    EXPECT_EQ(s["song_beats"], 1);
+    EXPECT_EQ(s["source_beats"], 1);
+  }
+  r = RunChoreo({"generate", d.db, d.test_songs[0], "-o", dir + "/new.pkl", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json n = json::parse(storage::ReadFile(dir + "/new.provenance.json"));
+  EXPECT_EQ(n["settings"]["beat_multiples"], true);
+  EXPECT_EQ(n["settings"]["seam"], "inertialize");
+  r = RunChoreo({"batch", d.db, d.test_songs[0], "-o", dir + "/batch", "--paper", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+}
+
 }  // namespace
 }  // namespace choreo

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/error.h"
 #include "core/motion/quaternion.h"
 #include "tests/support/random_motion.h"
@@ -97,6 +99,60 @@ TEST(MotionTransition, NearTheEndsContextsShrinkOrNothingHappens) {
   TransitionSettings bad;
   bad.blend_frames = 0;
   EXPECT_THROW(BlendTransition(&edge, 4, bad), Error);
+}
+
+// The largest change of any joint rotation (rotation angle) or of the root between two frames.
+double Step(const Motion& m, int f) {
+  double worst = (m.root_positions[f + 1] - m.root_positions[f]).norm();
+  for (int j = 0; j < kJointCount; ++j) {
+    worst = std::max(
+        worst, 2.0 * Log(Canonical(m.Rotation(f + 1, j) * m.Rotation(f, j).conjugate())).norm());
+  }
+  return worst;
+}
+
+TEST(MotionInertialize, ContinuesTheOutgoingPoseAndVelocityAndDecays) {
+  const Motion original = Spliced(30, 120);
+  Motion m = original;
+  Inertialize(&m, 30, 120, 6.0);
+  // Before the junction nothing changes.
+  for (int f = 0; f < 30; ++f) {
+    EXPECT_EQ(m.root_positions[f], original.root_positions[f]) << f;
+    for (int j = 0; j < kJointCount; ++j) {
+      EXPECT_EQ(m.Rotation(f, j).coeffs(), original.Rotation(f, j).coeffs()) << f;
+    }
+  }
+  // At the junction: the outgoing motion extrapolated one frame (position and velocity go on).
+  const Eigen::Vector3d extrapolated =
+      2.0 * original.root_positions[29] - original.root_positions[28];
+  EXPECT_LT((m.root_positions[30] - extrapolated).norm(), 1e-9);
+  const Eigen::Quaterniond q28 = original.Rotation(28, 5), q29 = original.Rotation(29, 5);
+  const Eigen::Quaterniond q30 = Canonical(q29 * q28.conjugate()) * q29;
+  EXPECT_GT(std::abs(m.Rotation(30, 5).dot(q30)), 1.0 - 1e-9);
+  // The jump is gone: no step near the junction is larger than the motions' own steps.
+  double own = 0.0;
+  for (int f = 0; f + 1 < 120; ++f) {
+    if (f != 29) own = std::max(own, Step(original, f));
+  }
+  EXPECT_GT(Step(original, 29), 3.0 * own);  // the splice did jump
+  EXPECT_LE(Step(m, 29), own * 1.05);        // the junction's step is an outgoing one
+  for (int f = 26; f < 40; ++f) EXPECT_LE(Step(m, f), 2.0 * own) << f;
+  // Eight half-lives on, the offset has all but vanished.
+  EXPECT_LT((m.root_positions[30 + 48] - original.root_positions[30 + 48]).norm(), 0.01);
+  for (const auto& q : m.local_rotations) EXPECT_NEAR(q.norm(), 1.0, 1e-9);
+}
+
+TEST(MotionInertialize, StopsAtTheEndAndRejectsBadSettings) {
+  const Motion original = Spliced(30, 80);
+  Motion m = original;
+  Inertialize(&m, 30, 40, 6.0);
+  for (int f = 40; f < 80; ++f) EXPECT_EQ(m.root_positions[f], original.root_positions[f]) << f;
+  EXPECT_THROW(Inertialize(&m, 30, 80, 0.0), Error);
+  EXPECT_THROW(Inertialize(&m, 30, 81, 6.0), Error);
+  EXPECT_THROW(Inertialize(&m, 80, 80, 6.0), Error);
+  Motion short_one = original;
+  Inertialize(&short_one, 1, 80, 6.0);  // one frame before: nothing to extrapolate from
+  EXPECT_EQ(short_one.root_positions, original.root_positions);
 }
 
 }  // namespace

@@ -15,11 +15,73 @@
 namespace choreo::search {
 namespace {
 
+// The paper's recursion in exact mode (one candidate per input segment, no stretch cost).
 DpSettings Exact(double lambda = 1.0) {
   DpSettings s;
   s.beam = 0;
   s.lambda = lambda;
+  s.beat_multiples = false;
+  s.stretch_weight = 0.0;
   return s;
+}
+
+// The default settings (beat multiples, stretch cost) in exact mode.
+DpSettings ExactMultiples(double lambda = 1.0) {
+  DpSettings s;
+  s.beam = 0;
+  s.lambda = lambda;
+  return s;
+}
+
+// The continuation of every synthetic candidate: the next one of its track.
+std::vector<int> Continuations(const SyntheticDp& dp) {
+  const int C = dp.problem.candidates;
+  std::vector<int> next(C, -1);
+  for (int c = 0; c + 1 < C; ++c) {
+    if (dp.tracks[c + 1] == dp.tracks[c]) next[c] = c + 1;
+  }
+  return next;
+}
+
+bool Fits(const DpSettings& s, double stretch) {
+  return stretch >= s.min_stretch && stretch <= s.max_stretch;
+}
+
+// The cheapest of every path of units (singles, double-time pairs, half-time pairs), by the
+// definition.
+double BruteForceUnits(const DpProblem& p, const DpSettings& s, std::vector<int>* best_path) {
+  const int C = p.candidates;
+  std::vector<int> path(p.steps, 0);
+  double best = INFINITY;
+  std::function<void(int)> visit = [&](int i) {
+    if (i == p.steps) {
+      const double c = EvaluatePathCost(p, s, path);
+      if (c < best) {
+        best = c;
+        *best_path = path;
+      }
+      return;
+    }
+    for (int j = 0; j < C; ++j) {
+      const int L = p.input_lengths[i];
+      if (Fits(s, double(L) / p.candidate_lengths[j])) {
+        path[i] = EncodeUnit(UnitKind::kSingle, j, C);
+        visit(i + 1);
+      }
+      const int next = p.continuation[j];
+      if (next >= 0 && Fits(s, double(L) / (p.candidate_lengths[j] + p.candidate_lengths[next]))) {
+        path[i] = EncodeUnit(UnitKind::kDoubleTime, j, C);
+        visit(i + 1);
+      }
+      if (i + 1 < p.steps && Fits(s, double(L + p.input_lengths[i + 1]) / p.candidate_lengths[j])) {
+        path[i] = EncodeUnit(UnitKind::kHalfTimeFirst, j, C);
+        path[i + 1] = EncodeUnit(UnitKind::kHalfTimeSecond, j, C);
+        visit(i + 2);
+      }
+    }
+  };
+  visit(0);
+  return best;
 }
 
 // The cheapest of all C^M paths, by the definition.
@@ -108,28 +170,124 @@ TEST(DpSolver, ReportedCostIsTheCostOfTheReturnedPath) {
   }
 }
 
-TEST(DpSolver, BeamStaysWithinOnePercentOfExact) {
+// The default beam against exact mode, with the paper's recursion and with beat multiples.
+void ExpectBeamWithinOnePercent(bool multiples, int max_candidates) {
   double worst = 0.0;
   for (double lambda : {0.3, 1.0, 3.0}) {
     for (int candidates : {60, 150, 300}) {
+      if (candidates > max_candidates) continue;
       for (std::uint64_t seed = 1; seed <= 4; ++seed) {
         SyntheticDpSettings settings = Medium(40, candidates, seed * 31 + candidates);
         settings.segments_per_track = 20;
         SyntheticDp dp;
         MakeSyntheticDp(settings, 1e-3, &dp);
-        DpSettings beam_settings;  // the default beam
-        beam_settings.lambda = lambda;
-        const DpSolution exact = SolveDp(dp.problem, Exact(lambda));
+        const std::vector<int> next = Continuations(dp);
+        dp.problem.continuation = next.data();
+        DpSettings exact_settings = multiples ? ExactMultiples(lambda) : Exact(lambda);
+        DpSettings beam_settings = exact_settings;
+        beam_settings.beam = DpSettings{}.beam;  // the default beam
+        const DpSolution exact = SolveDp(dp.problem, exact_settings);
         const DpSolution beam = SolveDp(dp.problem, beam_settings);
         const double gap = (beam.cost - exact.cost) / exact.cost;
         worst = std::max(worst, gap);
         EXPECT_LE(gap, 0.01) << candidates << " candidates, seed " << settings.seed << ", lambda "
-                             << lambda;
+                             << lambda << (multiples ? ", beat multiples" : "");
         EXPECT_LT(beam.evaluated, exact.evaluated);
       }
     }
   }
-  RecordProperty("worst_beam_gap", std::to_string(worst));
+  ::testing::Test::RecordProperty("worst_beam_gap", std::to_string(worst));
+}
+
+TEST(DpSolver, BeamStaysWithinOnePercentOfExact) {
+  ExpectBeamWithinOnePercent(false, 300);
+}
+
+TEST(DpSolver, BeamStaysWithinOnePercentOfExactWithBeatMultiples) {
+  ExpectBeamWithinOnePercent(true, 150);
+}
+
+TEST(DpSolver, BeatMultiplesDpIsTheGlobalOptimumOfUnitPaths) {
+  // Pose only (the recursion is exact then) and two steps with the music term (every state's
+  // history is one choice), against every path of units.
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    for (const int steps : {2, 4}) {
+      SyntheticDp dp;
+      MakeSyntheticDp(Small(steps, 8, 4, seed), 1e-3, &dp);
+      // Half the beats twice as long, so half time and double time both fit somewhere.
+      for (int i = 0; i < steps; i += 2) dp.input_lengths[i] *= 2;
+      const std::vector<int> next = Continuations(dp);
+      dp.problem.continuation = next.data();
+      const DpSettings s = ExactMultiples(steps == 2 ? 1.0 : 0.0);
+      std::vector<int> truth;
+      const double best = BruteForceUnits(dp.problem, s, &truth);
+      const DpSolution solution = SolveDp(dp.problem, s);
+      EXPECT_NEAR(solution.cost, best, 1e-5 * (1 + best)) << "seed " << seed << ", " << steps;
+      EXPECT_NEAR(EvaluatePathCost(dp.problem, s, solution.path), best, 1e-5 * (1 + best));
+    }
+  }
+}
+
+TEST(DpSolver, HalfAndDoubleTimeKeepTheStretchNearOne) {
+  // Candidates of 30 frames; the song's beats 60 frames (half the tempo) or 15 (double): one
+  // source beat per song beat would be stretched 2x or 0.5x, the multiples fit exactly.
+  for (const int beat : {60, 15}) {
+    SyntheticDp dp;
+    MakeSyntheticDp(Medium(24, 120, 3), 1e-3, &dp);
+    for (int& l : dp.candidate_lengths) l = 30;
+    for (int& l : dp.input_lengths) l = beat;
+    const std::vector<int> next = Continuations(dp);
+    dp.problem.continuation = next.data();
+    for (const int beam : {0, 24}) {
+      DpSettings s = ExactMultiples();
+      s.beam = beam;
+      s.stretch_weight = 5.0;  // outweighs the pose term of the jumps the pairs take
+      const DpSolution solution = SolveDp(dp.problem, s);
+      for (int i = 0; i < dp.problem.steps; ++i) {
+        const Unit u = DecodeUnit(solution.path[i], dp.problem.candidates);
+        EXPECT_EQ(u.kind == UnitKind::kDoubleTime, beat == 60) << "beat " << beat << ", step " << i;
+        EXPECT_EQ(u.kind == UnitKind::kHalfTimeFirst || u.kind == UnitKind::kHalfTimeSecond,
+                  beat == 15)
+            << "beat " << beat << ", step " << i;
+      }
+    }
+  }
+}
+
+TEST(DpSolver, StretchCostPrefersTheLeastStretchedCandidates) {
+  SyntheticDp dp;
+  MakeSyntheticDp(Medium(30, 200, 21), 1e-3, &dp);
+  const auto mean_log_stretch = [&](const std::vector<int>& path) {
+    double sum = 0.0;
+    for (int i = 0; i < dp.problem.steps; ++i) {
+      sum += std::abs(std::log(double(dp.input_lengths[i]) / dp.candidate_lengths[path[i]]));
+    }
+    return sum / dp.problem.steps;
+  };
+  DpSettings weighted = Exact();
+  weighted.stretch_weight = 5.0;
+  const DpSolution plain = SolveDp(dp.problem, Exact());
+  const DpSolution stretched = SolveDp(dp.problem, weighted);
+  EXPECT_LT(mean_log_stretch(stretched.path), mean_log_stretch(plain.path));
+  EXPECT_NEAR(EvaluatePathCost(dp.problem, weighted, stretched.path), stretched.cost,
+              1e-4 * stretched.cost);
+}
+
+TEST(DpSolver, PathsTheUnitsDoNotAllowAreRejected) {
+  SyntheticDp dp;
+  MakeSyntheticDp(Small(4, 8, 4, 1), 1e-3, &dp);
+  const int C = dp.problem.candidates;
+  const std::vector<int> next = Continuations(dp);
+  dp.problem.continuation = next.data();
+  const DpSettings s = ExactMultiples();
+  const int half = EncodeUnit(UnitKind::kHalfTimeFirst, 2, C);
+  const int other_half = EncodeUnit(UnitKind::kHalfTimeSecond, 3, C);
+  EXPECT_THROW(EvaluatePathCost(dp.problem, s, {0, half, other_half, 0}), Error);
+  EXPECT_THROW(EvaluatePathCost(dp.problem, s, {0, 1, 2, half}), Error);
+  EXPECT_THROW(EvaluatePathCost(dp.problem, s, {0, other_half, 2, 3}), Error);
+  EXPECT_THROW(EvaluatePathCost(dp.problem, s, {0, EncodeUnit(UnitKind::kDoubleTime, 3, C), 2, 3}),
+               Error);  // candidate 3 ends its track of 4
+  EXPECT_THROW(EvaluatePathCost(dp.problem, Exact(), {0, half, 1, 2}), Error);  // no multiples
 }
 
 TEST(DpSolver, BeamAsWideAsThePoolIsExact) {
@@ -146,9 +304,12 @@ TEST(DpSolver, BeamAsWideAsThePoolIsExact) {
 TEST(DpSolver, ByteIdenticalAtAnyThreadCountAndGrain) {
   SyntheticDp dp;
   MakeSyntheticDp(Medium(30, 250, 99), 1e-3, &dp);
-  for (int beam : {0, 8, 32}) {
+  const std::vector<int> next = Continuations(dp);
+  dp.problem.continuation = next.data();
+  for (int beam : {0, 8, 32, -1}) {
     DpSettings s;
-    s.beam = beam;
+    s.beam = std::max(beam, 8);
+    s.beat_multiples = beam >= 0;  // the last run: beam 8 without multiples
     DpSolution reference;
     {
       ThreadLimit one(1);
@@ -207,7 +368,7 @@ TEST(DpSolver, InitialPoseTermSteersTheFirstChoice) {
   for (float& c : dp.initial_costs) c = 100.0f;
   dp.initial_costs[23] = 0.0f;
   EXPECT_EQ(SolveDp(dp.problem, Exact()).path[0], 23);
-  EXPECT_EQ(SolveDp(dp.problem, DpSettings{}).path[0], 23);
+  EXPECT_EQ(DecodeUnit(SolveDp(dp.problem, DpSettings{}).path[0], 40).candidate, 23);
   dp.problem.initial_costs = nullptr;  // no initial pose: the term vanishes
   const DpSolution free = SolveDp(dp.problem, Exact());
   EXPECT_NEAR(EvaluatePathCost(dp.problem, Exact(), free.path), free.cost, 1e-4 * free.cost);

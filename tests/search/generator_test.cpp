@@ -17,7 +17,9 @@
 #include "core/parallel.h"
 #include "search/provenance.h"
 #include "storage/audio_file.h"
+#include "storage/checksum.h"
 #include "storage/file_util.h"
+#include "tests/indexer/corpus_test_data.h"
 #include "tests/search/test_database.h"
 #include "tests/support/test_support.h"
 
@@ -279,6 +281,50 @@ TEST(Generator, ExactAndBeamModesBothGiveValidDances) {
   const Generation b = generator.GenerateForFile(song, GenerateSettings{});
   EXPECT_EQ(a.synthesis.motion.FrameCount(), b.synthesis.motion.FrameCount());
   EXPECT_LE(b.solution.cost, a.solution.cost * 1.01);
+}
+
+// XXH64 of everything a generation outputs: every frame's root and rotations, and every beat
+// interval's provenance.
+std::string GenerationDigest(const Generation& g) {
+  storage::Xxh64 h;
+  const motion::Motion& m = g.synthesis.motion;
+  for (const Eigen::Vector3d& p : m.root_positions) h.Update(p.data(), 3 * sizeof(double));
+  for (const Eigen::Quaterniond& q : m.local_rotations)
+    h.Update(q.coeffs().data(), 4 * sizeof(double));
+  for (const PlacedSegment& p : g.synthesis.segments) {
+    const int ints[] = {p.start_frame,        p.end_frame,         p.segment,
+                        p.source_first_frame, p.source_last_frame, int(p.transition)};
+    h.Update(ints, sizeof ints);
+    h.Update(&p.stretch, sizeof p.stretch);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h.Digest()));
+  return hex;
+}
+
+// The paper's method as choreo implemented it before issue 12, recorded on a database that does
+// not depend on the dance synthesizer: PaperSettings() must keep reproducing it byte for byte.
+TEST(Generator, PaperSettingsReproduceThePaperMethodExactly) {
+  const std::string dir = testing::ScratchDir();
+  const testdata::ClickDatabase db = testdata::MakeClickDatabase(dir, {96.0, 110.0, 124.0, 150.0});
+  const Generator generator(db.index);
+  const std::string song = dir + "/song.wav";
+  indexer::testdata::WriteClickWav(song, 12.0, 132.0, 520.0);
+  GenerateSettings paper = PaperSettings();
+  paper.seed = 2;
+  const InitialPose pose = generator.LoadInitialPose("random", paper.seed);
+  const Generation plain = generator.GenerateForFile(song, paper);
+  const Generation posed = generator.GenerateForFile(song, paper, &pose);
+  paper.dp.beam = 0;
+  const Generation exact = generator.GenerateForFile(song, paper, &pose);
+  ASSERT_GE(plain.synthesis.segments.size(), 10u);
+  // Recorded with the code of commit e924ede (GenerateSettings{} then), before issue 12.
+  EXPECT_EQ(GenerationDigest(plain), "a83b76919c6db7db") << "plain";
+  EXPECT_EQ(GenerationDigest(posed), "5bda77bcc9a277b5") << "from a random pose";
+  EXPECT_EQ(GenerationDigest(exact), "5bda77bcc9a277b5") << "exact mode";
+  // The default method is another one.
+  EXPECT_NE(GenerationDigest(generator.GenerateForFile(song, GenerateSettings{}, &pose)),
+            "5bda77bcc9a277b5");
 }
 
 }  // namespace

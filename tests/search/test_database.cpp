@@ -14,6 +14,7 @@
 #include "core/synth/music_synthesizer.h"
 #include "indexer/index_builder.h"
 #include "indexer/synthetic_corpus.h"
+#include "tests/indexer/corpus_test_data.h"
 #include "tests/support/test_support.h"
 
 namespace choreo::search::testdata {
@@ -114,6 +115,32 @@ TestDatabase Make() {
 const TestDatabase& SharedDatabase() {
   static const TestDatabase database = Make();
   return database;
+}
+
+ClickDatabase MakeClickDatabase(const std::string& dir, const std::vector<double>& bpms,
+                                int dances_per_song, double seconds) {
+  namespace corpus = indexer::testdata;
+  ClickDatabase c;
+  c.corpus = dir + "/click-corpus";
+  c.database = dir + "/click-db";
+  for (int s = 0; s < static_cast<int>(bpms.size()); ++s) {
+    const std::string song = c.corpus + "/music/" + corpus::SongId(s) + ".wav";
+    corpus::WriteClickWav(song, seconds, bpms[s], 330.0 * (1 + s % 4));
+    c.songs.push_back(song);
+    for (int d = 0; d < dances_per_song; ++d) {
+      corpus::WriteDancePickle(c.corpus + "/motions/" + corpus::DanceName(s, d) + ".pkl",
+                               int(seconds * 60), s * 10 + d);
+    }
+  }
+  NullProgress progress;
+  indexer::IndexSettings index;
+  index.corpus.corpus = c.corpus;
+  index.output = c.database;
+  index.codebook.clusters = 8;
+  index.codebook.pca_dim = 6;
+  indexer::BuildDatabase(index, progress);
+  c.index = std::make_shared<const storage::DatabaseIndex>(storage::ReadDatabaseIndex(c.database));
+  return c;
 }
 
 std::string StyleOf(const std::string& music_file) {

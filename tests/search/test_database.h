@@ -22,6 +22,19 @@ struct TestDatabase {
 // 40 songs (4 per style), 2 dances of 12 s per song, K = 16 clusters.
 const TestDatabase& SharedDatabase();
 
+// A small database that does not depend on the dance synthesizer (core/synth): one click-track
+// song per entry of `bpms` (indexer test data: a click on every beat over a chord, pitch by
+// song) with `dances_per_song` smooth sinusoidal dances of `seconds` each, K = 8 clusters.
+// Built under `dir` (a test's scratch folder) in the calling process.
+struct ClickDatabase {
+  std::string corpus;
+  std::string database;
+  std::vector<std::string> songs;  // the music files, one per bpm
+  std::shared_ptr<const storage::DatabaseIndex> index;
+};
+ClickDatabase MakeClickDatabase(const std::string& dir, const std::vector<double>& bpms,
+                                int dances_per_song = 2, double seconds = 8.0);
+
 // The style code of a synthetic song file: "mBR3.wav" -> "BR".
 std::string StyleOf(const std::string& music_file);
 

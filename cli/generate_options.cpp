@@ -81,6 +81,9 @@ std::shared_ptr<GenerateSettingsOptions> AddGenerateSettings(CLI::App* command, 
       command, p, "--no-beat-multiples",
       [](GenerateSettings& s) -> bool& { return s.dp.beat_multiples; }, false,
       "One source beat per song beat only (no half or double time)");
+  AddSettingFlag(
+      command, p, "--no-half-time", [](GenerateSettings& s) -> bool& { return s.dp.half_time; },
+      false, "Beat multiples without half time (one source beat over two song beats)");
   command
       ->add_option("--seam", o->seam,
                    "Seam smoothing: inertialize (motion matching) or blend (the paper's 5+5->3)")

@@ -142,7 +142,7 @@ std::vector<std::vector<int>> AllowedStates(const DpProblem& p, const DpSettings
         const int id = EncodeUnit(UnitKind::kDoubleTime, j, C);
         if (u.next[j] >= 0 && violation(UnitStretch(p, u, id, i)) == 0.0) ids.push_back(id);
       }
-      for (int j = 0; j < C && i + 1 < p.steps; ++j) {
+      for (int j = 0; j < C && i + 1 < p.steps && settings.half_time; ++j) {
         const int id = EncodeUnit(UnitKind::kHalfTimeFirst, j, C);
         half_starts[j] = violation(UnitStretch(p, u, id, i)) == 0.0;
         if (half_starts[j]) ids.push_back(id);

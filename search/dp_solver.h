@@ -55,7 +55,7 @@ inline int EncodeUnit(UnitKind kind, int candidate, int candidates) {
   return static_cast<int>(kind) * candidates + candidate;
 }
 
-inline constexpr double kDefaultStretchWeight = 1.0;
+inline constexpr double kDefaultStretchWeight = 0.1;
 
 struct DpSettings {
   double lambda = 1.0;       // weight of the music term against the pose term, >= 0
@@ -66,6 +66,7 @@ struct DpSettings {
   double pdf_epsilon = 1e-3;   // additive smoothing per bin (the database's), > 0
   int grain = 32;              // states per parallel task, >= 1 (any value gives the same result)
   bool beat_multiples = true;  // half-time and double-time units (off: the paper's recursion)
+  bool half_time = true;       // with beat multiples: also half-time units
   double stretch_weight = kDefaultStretchWeight;  // w_s of w_s |log stretch| per step, >= 0
 
   void Validate() const;  // Error(kUsage) naming the setting

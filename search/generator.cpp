@@ -76,16 +76,19 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// The beat multiples a source beat of the song's median length can be played at: 1, and with
-// beat multiples 2 (half time) and 1/2 (double time), as song beats per source beat.
-std::vector<double> Multiples(bool beat_multiples) {
-  return beat_multiples ? std::vector<double>{1.0, 2.0, 0.5} : std::vector<double>{1.0};
+// The song beats one source beat can be played over: 1, and with beat multiples 1/2 (double
+// time) and 2 (half time, unless it is off).
+std::vector<double> Multiples(const DpSettings& dp) {
+  std::vector<double> m = {1.0};
+  if (dp.beat_multiples) m.push_back(0.5);
+  if (dp.beat_multiples && dp.half_time) m.push_back(2.0);
+  return m;
 }
 
 // d_t: how far (log ratio) a piece's beat is from the song's at the best multiple.
-double TempoTerm(double song_beat, double piece_beat, bool beat_multiples) {
+double TempoTerm(double song_beat, double piece_beat, const DpSettings& dp) {
   double best = std::numeric_limits<double>::infinity();
-  for (double m : Multiples(beat_multiples)) {
+  for (double m : Multiples(dp)) {
     best = std::min(best, std::abs(std::log(m * song_beat / piece_beat)));
   }
   return best;
@@ -109,6 +112,7 @@ GenerateSettings PaperSettings() {
   s.tempo_weight = 0.0;
   s.fitting_candidates = 0;
   s.max_music = std::max(s.max_music, s.n_music);
+  s.dp.lambda = DpSettings{}.lambda;  // the paper's 1.0
   s.dp.beat_multiples = false;
   s.dp.stretch_weight = 0.0;
   s.synthesis.seam = SeamKind::kBlend;
@@ -153,7 +157,7 @@ void Generator::RetrieveMusic(const SongAnalysis& song, const GenerateSettings& 
   std::vector<double> terms(ranked.size(), 0.0), key(ranked.size());
   for (std::size_t r = 0; r < ranked.size(); ++r) {
     const double beat = piece_beat_frames_[ranked[r].index];
-    if (tempo && beat > 0.0) terms[r] = TempoTerm(song_beat, beat, settings.dp.beat_multiples);
+    if (tempo && beat > 0.0) terms[r] = TempoTerm(song_beat, beat, settings.dp);
     key[r] = ranked[r].distance + settings.tempo_weight * terms[r];
   }
   std::vector<std::size_t> order(ranked.size());
@@ -161,7 +165,7 @@ void Generator::RetrieveMusic(const SongAnalysis& song, const GenerateSettings& 
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
   // Take pieces until enough of their segments fit the song's median beat.
-  const std::vector<double> multiples = Multiples(settings.dp.beat_multiples);
+  const std::vector<double> multiples = Multiples(settings.dp);
   int fitting = 0;
   for (std::size_t r : order) {
     const bool enough = int(g->music.size()) >= settings.n_music &&

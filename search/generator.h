@@ -25,6 +25,15 @@ inline constexpr int kDefaultMusicPieces = 1;
 inline constexpr double kDefaultTempoWeight = 1.0;
 inline constexpr int kDefaultFittingCandidates = 200;
 inline constexpr int kDefaultMaxMusic = 8;
+// lambda of choreo's method: measured on real songs (docs/search.md), the music term at the
+// paper's 1.0 made four in five junctions jumps, which the seams then had to hide.
+inline constexpr double kDefaultLambda = 0.02;
+
+inline DpSettings DefaultDpSettings() {
+  DpSettings dp;
+  dp.lambda = kDefaultLambda;
+  return dp;
+}
 
 // A default-constructed GenerateSettings is choreo's method (DESIGN.md section 6a): tempo-aware
 // retrieval, beat multiples, the stretch cost, inertialized seams and the floor. PaperSettings()
@@ -40,7 +49,8 @@ struct GenerateSettings {
   // and at least n_music and at most max_music pieces; 0: exactly n_music pieces.
   int fitting_candidates = kDefaultFittingCandidates;
   int max_music = kDefaultMaxMusic;  // >= n_music
-  DpSettings dp;  // lambda, beam, stretch limits and cost, multiples (pdf_epsilon: the database's)
+  // lambda, beam, stretch limits and cost, multiples (pdf_epsilon: the database's)
+  DpSettings dp = DefaultDpSettings();
   SynthesisSettings synthesis;
   std::uint64_t seed = 0;  // the retriever's index and a random initial pose
   std::string init_pose;   // as the user gave it (FILE[:FRAME] or "random"); for the provenance

@@ -54,6 +54,7 @@ json SettingsJson(const Generator& generator, const GenerateSettings& settings) 
             {"fitting_candidates", settings.fitting_candidates},
             {"max_music", settings.max_music},
             {"beat_multiples", dp.beat_multiples},
+            {"half_time", dp.beat_multiples && dp.half_time},
             {"stretch_weight", dp.stretch_weight},
             {"seed", settings.seed}};
   if (!settings.init_pose.empty()) j["init_pose"] = settings.init_pose;

@@ -214,7 +214,17 @@ TEST(Generator, ProvenanceHasTheKeysThePreviewReads) {
   EXPECT_EQ(p["beat_frames"].size(), g.song.beats.size());
   EXPECT_EQ(p["database"]["schema_version"], storage::kDatabaseSchemaVersion);
   EXPECT_EQ(p["settings"]["n_music"], kDefaultMusicPieces);
-  EXPECT_EQ(p["retrieved_music"].size(), std::size_t(kDefaultMusicPieces));
+  // At least n_music pieces, more while too few segments fit the song's beat, at most max_music.
+  EXPECT_EQ(p["retrieved_music"].size(), g.music.size());
+  EXPECT_GE(g.music.size(), std::size_t(kDefaultMusicPieces));
+  EXPECT_LE(g.music.size(), std::size_t(kDefaultMaxMusic));
+  for (const auto& m : p["retrieved_music"]) {
+    EXPECT_TRUE(m["tempo_term"].is_number());
+    EXPECT_GT(m["beat_frames"].get<double>(), 0.0);
+  }
+  for (const auto& s : p["segments"]) {
+    for (const char* key : {"song_beats", "source_beats", "part"}) EXPECT_TRUE(s.contains(key));
+  }
 }
 
 TEST(Generator, InitialPoseStartsTheDance) {

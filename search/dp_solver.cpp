@@ -114,8 +114,9 @@ SparseHistograms MakeSparse(const DpProblem& p, const Units& u) {
   return s;
 }
 
-// States allowed at each step, ascending: units whose stretch is within the limits (a half-time
-// second half wherever its first half was allowed) or, at a step where no state could end
+// States allowed at each step, ascending: single candidates whose stretch is within the limits,
+// multiples within them that fit better than their candidate alone (a half-time second half
+// wherever its first half was allowed) or, at a step where no state could end
 // there, the single candidates that come closest (within 10% of the least stretch violation).
 std::vector<std::vector<int>> AllowedStates(const DpProblem& p, const DpSettings& settings,
                                             const Units& u, std::vector<int>* relaxed_steps) {
@@ -127,6 +128,15 @@ std::vector<std::vector<int>> AllowedStates(const DpProblem& p, const DpSettings
   };
   const int C = p.candidates;
   std::vector<double> single_violation(C);
+  // A multiple is offered where it is within the limits and plays its first candidate nearer
+  // its own speed than the candidate alone over the input segment would (so at most one
+  // multiple per candidate and step: half time for long sources, double time for short ones).
+  const auto multiple_fits = [&](const DpProblem& q, const Units& units, int id, int i) {
+    const double stretch = UnitStretch(q, units, id, i);
+    return violation(stretch) == 0.0 &&
+           std::abs(std::log(stretch)) <
+               std::abs(std::log(UnitStretch(q, units, units.First(id), i)));
+  };
   std::vector<char> half_started(C, 0), half_starts(C, 0);
   for (int i = 0; i < p.steps; ++i) {
     std::vector<int>& ids = allowed[i];
@@ -140,11 +150,11 @@ std::vector<std::vector<int>> AllowedStates(const DpProblem& p, const DpSettings
     if (u.count > C) {
       for (int j = 0; j < C; ++j) {
         const int id = EncodeUnit(UnitKind::kDoubleTime, j, C);
-        if (u.next[j] >= 0 && violation(UnitStretch(p, u, id, i)) == 0.0) ids.push_back(id);
+        if (u.next[j] >= 0 && multiple_fits(p, u, id, i)) ids.push_back(id);
       }
       for (int j = 0; j < C && i + 1 < p.steps && settings.half_time; ++j) {
         const int id = EncodeUnit(UnitKind::kHalfTimeFirst, j, C);
-        half_starts[j] = violation(UnitStretch(p, u, id, i)) == 0.0;
+        half_starts[j] = multiple_fits(p, u, id, i);
         if (half_starts[j]) ids.push_back(id);
       }
       for (int j = 0; j < C; ++j) {

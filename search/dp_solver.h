@@ -28,10 +28,12 @@
 //   half time   j over input segments i and i + 1, as two states: its first half at step i
 //               (followed only by its second half) and its second half at step i + 1 (whose only
 //               predecessor is the first half, at D = 0).
-// Each step still adds its own music term (Eq. 12 per song beat): a half-time unit adds j's
-// histogram scaled to each of its two input segments. The stretch of a unit is its input frames
-// over its source frames. The stretch cost w_s |log stretch| is added at every step a unit
-// covers. With beat multiples off and w_s = 0 the recursion is the paper's, bit for bit.
+// A multiple is a state only where it plays its candidate nearer its own speed (|log stretch|)
+// than the candidate alone over the input segment would. Each step still adds its own music term
+// (Eq. 12 per song beat): a half-time unit adds j's histogram scaled to each of its two input
+// segments. The stretch of a unit is its input frames over its source frames. The stretch cost w_s
+// |log stretch| is added at every step a unit covers. With beat multiples off and w_s = 0 the
+// recursion is the paper's, bit for bit.
 #pragma once
 
 #include <cstdint>

@@ -68,12 +68,17 @@ double BruteForceUnits(const DpProblem& p, const DpSettings& s, std::vector<int>
         path[i] = EncodeUnit(UnitKind::kSingle, j, C);
         visit(i + 1);
       }
+      // Multiples where they fit better than the candidate alone (DpSettings).
+      const double single = std::abs(std::log(double(L) / p.candidate_lengths[j]));
+      const auto better = [&](double stretch) {
+        return Fits(s, stretch) && std::abs(std::log(stretch)) < single;
+      };
       const int next = p.continuation[j];
-      if (next >= 0 && Fits(s, double(L) / (p.candidate_lengths[j] + p.candidate_lengths[next]))) {
+      if (next >= 0 && better(double(L) / (p.candidate_lengths[j] + p.candidate_lengths[next]))) {
         path[i] = EncodeUnit(UnitKind::kDoubleTime, j, C);
         visit(i + 1);
       }
-      if (i + 1 < p.steps && Fits(s, double(L + p.input_lengths[i + 1]) / p.candidate_lengths[j])) {
+      if (i + 1 < p.steps && better(double(L + p.input_lengths[i + 1]) / p.candidate_lengths[j])) {
         path[i] = EncodeUnit(UnitKind::kHalfTimeFirst, j, C);
         path[i + 1] = EncodeUnit(UnitKind::kHalfTimeSecond, j, C);
         visit(i + 2);

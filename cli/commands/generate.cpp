@@ -1,5 +1,6 @@
 // choreo generate DB SONG -o OUT.{bvh,pkl,npz,h5} [--init-pose FILE[:FRAME]|random]
-//   [--n-music N] [--lambda L] [--beam B] [--seed S] [--preview OUT.html]: one dance for one song
+//   [--paper] [--n-music N] [--lambda L] [--beam B] [--seed S] [--preview OUT.html] and the
+//   settings of DESIGN.md section 6a: one dance for one song
 //   (docs/search.md).
 #include <cstdio>
 #include <memory>

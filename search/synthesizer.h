@@ -47,9 +47,9 @@ enum class SeamKind {
   kInertialize,  // motion matching's: Inertialize with `half_life_seconds`
 };
 
-inline constexpr double kDefaultSeamHalfLife = 0.1;  // seconds
-inline constexpr double kDefaultFloorRadius = 0.6;   // metres
-inline constexpr double kDefaultFloorPull = 0.4;     // metres per second
+inline constexpr double kDefaultSeamHalfLife = 0.05;  // seconds
+inline constexpr double kDefaultFloorRadius = 0.6;    // metres
+inline constexpr double kDefaultFloorPull = 0.4;      // metres per second
 
 struct SynthesisSettings {
   motion::TransitionSettings transition;  // the paper's 5 + 5 -> 3 frames

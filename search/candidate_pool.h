@@ -1,6 +1,6 @@
-// Candidate pool (DESIGN.md section 6, step 1): all segments of the dances to the retrieved music
-// pieces, as the structure of arrays the DP and the kernel read. Candidates that no input segment
-// could use within the stretch limits are left out (they would only cost time).
+// Candidate pool (docs/architecture.md, Generation step 1): all segments of the dances to the
+// retrieved music pieces, as the structure of arrays the DP and the kernel read. Candidates that no
+// input segment could use within the stretch limits are left out (they would only cost time).
 #pragma once
 
 #include <vector>
@@ -24,12 +24,14 @@ struct CandidatePool {
 struct PoolSettings {
   double min_stretch = 0.5;  // the DP's limits (DpSettings)
   double max_stretch = 2.0;
+  bool beat_multiples = false;  // a segment may also fill two input segments, or half of one
 };
 
 // The segments of every track of `music` (indices into index.music). With `input_lengths`
 // (the song's beat intervals), segments whose stretch L_in / L_src fits no input segment within
-// the limits are dropped, unless that would leave nothing; then every segment is kept (the DP
-// falls back to the least-stretched ones and says so).
+// the limits (with beat multiples: nor two consecutive ones, nor one as half of a double-time
+// pair, taking its partner as long as itself) are dropped, unless that would leave nothing; then
+// every segment is kept (the DP falls back to the least-stretched ones and says so).
 CandidatePool MakeCandidatePool(const storage::DatabaseIndex& index, const std::vector<int>& music,
                                 const std::vector<int>& input_lengths,
                                 const PoolSettings& settings = {});

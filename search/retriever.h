@@ -1,5 +1,5 @@
-// Retriever (DESIGN.md section 6, step 1): the n music pieces whose label PDFs are closest to a
-// song's PDF by symmetric KL divergence (Eq. 1 of the paper).
+// Retriever (docs/architecture.md, Generation step 1): the n music pieces whose label PDFs are
+// closest to a song's PDF by symmetric KL divergence (Eq. 1 of the paper).
 //
 // Two implementations behind one interface (hnswlib style: an exact baseline beside the index):
 //   ExactRetriever  scans every piece (logs precomputed, SIMD over bins): the reference.

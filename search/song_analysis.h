@@ -1,6 +1,7 @@
-// Song analysis for generation (DESIGN.md section 6, input): the song's frames labelled with the
-// database's stored codebook, the input segments between consecutive beats, and the cumulative
-// label PDFs Q(0..i) the DP matches (Eq. 12), plus the whole song's PDF for the retriever.
+// Song analysis for generation (docs/architecture.md, Generation, input): the song's frames
+// labelled with the database's stored codebook, the input segments between consecutive beats, and
+// the cumulative label PDFs Q(0..i) the DP matches (Eq. 12), plus the whole song's PDF for the
+// retriever.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
-// The pose-alignment kernel of the search (DESIGN.md section 6, step 2): D_pose from every
-// candidate's last pose to every candidate's first pose, on root-relative joints, through the
+// The pose-alignment kernel of the search (docs/architecture.md, Generation step 2): D_pose from
+// every candidate's last pose to every candidate's first pose, on root-relative joints, through the
 // motion engineer's batched PoseDistanceJob (threaded, byte-identical at any thread count).
 // A candidate that continues another in its source dance follows it at cost 0.
 #pragma once

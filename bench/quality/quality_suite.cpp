@@ -32,8 +32,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using metrics::EvaluationMotion;
 
-// Stretches inside this range play a segment at nearly the speed it was danced.
-constexpr double kMinGoodStretch = 0.8, kMaxGoodStretch = 1.25;
 constexpr int kControlBlockFrames = 30;  // the control's shuffled blocks: half a second at 60 fps
 
 double Since(Clock::time_point start) {
@@ -301,7 +299,7 @@ QualityColumn ScoreSet(const DanceSet& set, const eval::EntrySource& db,
   c.pelvis_median_distance = motion.pelvis_median_distance;
   if (!set.stretches.empty()) {
     const auto good = std::count_if(set.stretches.begin(), set.stretches.end(), [](double s) {
-      return s >= kMinGoodStretch && s <= kMaxGoodStretch;
+      return s >= search::kFitLow && s <= search::kFitHigh;  // near the danced speed
     });
     c.stretch_in_range = double(good) / double(set.stretches.size());
     c.median_stretch = PercentileOf(set.stretches, 50.0);

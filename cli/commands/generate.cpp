@@ -1,5 +1,6 @@
 // choreo generate DB SONG -o OUT.{bvh,pkl,npz,h5} [--init-pose FILE[:FRAME]|random]
-//   [--n-music N] [--lambda L] [--beam B] [--seed S] [--preview OUT.html]: one dance for one song
+//   [--paper] [--n-music N] [--lambda L] [--beam B] [--seed S] [--preview OUT.html] and the
+//   settings of docs/architecture.md, "Beyond the paper": one dance for one song
 //   (docs/search.md).
 #include <cstdio>
 #include <memory>
@@ -53,7 +54,7 @@ void PrintSummary(const std::string& output, const search::Generation& g,
 void SetupGenerate(CLI::App* command) {
   auto common = AddCommonOptions(command);
   auto options = std::make_shared<GenerateOptions>();
-  auto settings = AddGenerateSettings(command);
+  auto settings = AddGenerateSettings(command, /*paper_flag=*/true);
   command->add_option("song", options->song, "Song to dance to (any format libsndfile reads)")
       ->required();
   command->add_option("-o,--output", options->output, "Output motion: .bvh, .pkl, .npz or .h5")

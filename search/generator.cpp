@@ -124,9 +124,7 @@ Generator::Generator(std::shared_ptr<const storage::DatabaseIndex> index,
                      const RetrieverSettings& retriever)
     : index_(std::move(index)) {
   index_->codebook.Validate();
-  pdf_epsilon_ = index_->settings.value("pdf_epsilon", 0.5);
-  Require(pdf_epsilon_ > 0 && std::isfinite(pdf_epsilon_), ErrorKind::kFormat,
-          index_->folder + ": the database's pdf_epsilon is not positive");
+  pdf_epsilon_ = index_->typed_settings.pdf_epsilon;  // validated when the manifest was read
   retriever_ = MakeRetriever(MusicTable(*index_), retriever);
   tracks_ = std::make_unique<TrackCache>(*index_);
   for (const storage::MusicRecord& m : index_->music) {
@@ -190,7 +188,7 @@ Generation Generator::Generate(const audio::MusicFeatures& features,
                                const GenerateSettings& settings, const InitialPose* initial) const {
   settings.Validate();
   const storage::DatabaseIndex& index = *index_;
-  const double fps = index.settings.value("fps", 60.0);
+  const double fps = index.typed_settings.fps;
   Require(std::abs(features.fps - fps) < 1e-9, ErrorKind::kInvalidInput,
           "the song was analysed at " + std::to_string(features.fps) + " fps, the database is at " +
               std::to_string(fps) + " fps");
@@ -263,9 +261,9 @@ Generation Generator::GenerateForFile(const std::string& song_path,
                                       const InitialPose* initial) const {
   PhaseClock clock;
   audio::AnalysisSettings analysis;
-  analysis.fps = index_->settings.value("fps", 60.0);
+  analysis.fps = index_->typed_settings.fps;
   // As the database's music was analysed; databases from before the setting used librosa's.
-  analysis.cqt = audio::ParseCqtAlgorithm(index_->settings.value("chroma_cqt", "librosa"));
+  analysis.cqt = index_->typed_settings.chroma_cqt;
   const audio::MusicFeatures features = storage::AnalyzeAudioFile(song_path, analysis);
   double wall = 0.0, cpu = 0.0;
   clock.Stop(&wall, &cpu);

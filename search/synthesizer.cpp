@@ -138,7 +138,7 @@ Synthesis Synthesize(const storage::DatabaseIndex& index, TrackCache& tracks,
                      const SongAnalysis& song, const CandidatePool& pool,
                      const std::vector<int>& path, const InitialPose* initial,
                      const SynthesisSettings& settings, int fallback) {
-  const double db_fps = index.settings.value("fps", 60.0);
+  const double db_fps = index.typed_settings.fps;
   Require(std::abs(db_fps - song.fps) < 1e-9, ErrorKind::kInvalidInput,
           index.folder + ": the database is at " + std::to_string(db_fps) +
               " fps, the song was analysed at " + std::to_string(song.fps) + " fps");

@@ -72,16 +72,15 @@ Data BuildSyntheticData(const QualitySettings& s, ProgressSink& progress) {
 // --db DB: its corpus is --corpus, else the folder its manifest names.
 Data GivenData(const QualitySettings& s, const storage::DatabaseIndex& db) {
   Data data{s.database, s.corpus, ""};
-  const nlohmann::json corpus = db.settings.value("corpus", nlohmann::json::object());
   if (!s.corpus.empty()) {
     Require(IsDirectory(s.corpus), ErrorKind::kNotFound, s.corpus + ": no such folder (--corpus)");
   } else {
-    data.corpus = corpus.value("folder", std::string());
+    data.corpus = db.typed_settings.corpus.folder;
     Require(!data.corpus.empty() && IsDirectory(data.corpus), ErrorKind::kNotFound,
             s.database + ": its corpus folder '" + data.corpus +
                 "' is not a folder; give the AIST++-layout corpus with --corpus DIR");
   }
-  const std::string music = s.corpus.empty() ? corpus.value("music_folder", "") : "";
+  const std::string music = s.corpus.empty() ? db.typed_settings.corpus.music_folder : "";
   data.music = music.empty() ? (fs::path(data.corpus) / "music").string() : music;
   return data;
 }
@@ -389,8 +388,7 @@ QualityResult RunQualitySuite(const QualitySettings& s, ProgressSink& progress) 
       std::make_shared<const storage::DatabaseIndex>(storage::ReadDatabaseIndex(db_folder));
   const Data data = s.database.empty() ? built : GivenData(s, *index);
   QualityResult result;
-  const std::string split =
-      index->settings.value("corpus", nlohmann::json::object()).value("split", "");
+  const std::string& split = index->typed_settings.corpus.split;
   if (split != "train") {
     result.notes.push_back(db_folder + " was indexed from split '" + split +
                            "', not 'train': the held-out dances may be in it");

@@ -48,8 +48,11 @@ enum class SeamKind {
 };
 
 inline constexpr double kDefaultSeamHalfLife = 0.05;  // seconds
-inline constexpr double kDefaultFloorRadius = 0.6;    // metres
-inline constexpr double kDefaultFloorPull = 0.4;      // metres per second
+// A leash much tighter than how far the corpus's own dances travel (up to 1.3 m in 13 s) engages
+// all the time and slides planted feet: at 0.6 m and 0.4 m/s PFC on the real songs was 0.044,
+// at 1.0 m and 0.2 m/s 0.021 (no leash: 0.011, but 2.4 m of wander).
+inline constexpr double kDefaultFloorRadius = 1.0;  // metres
+inline constexpr double kDefaultFloorPull = 0.2;    // metres per second
 
 struct SynthesisSettings {
   motion::TransitionSettings transition;  // the paper's 5 + 5 -> 3 frames

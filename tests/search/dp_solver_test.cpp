@@ -49,7 +49,8 @@ bool Fits(const DpSettings& s, double stretch) {
 
 // The cheapest of every path of units (singles, double-time pairs, half-time pairs), by the
 // definition.
-double BruteForceUnits(const DpProblem& p, const DpSettings& s, std::vector<int>* best_path) {
+double BruteForceUnits(const DpProblem& p, const DpSettings& s, std::vector<int>* best_path,
+                       bool multiples = true) {
   const int C = p.candidates;
   std::vector<int> path(p.steps, 0);
   double best = INFINITY;
@@ -68,6 +69,7 @@ double BruteForceUnits(const DpProblem& p, const DpSettings& s, std::vector<int>
         path[i] = EncodeUnit(UnitKind::kSingle, j, C);
         visit(i + 1);
       }
+      if (!multiples) continue;
       // Multiples where they fit better than the candidate alone (DpSettings).
       const double single = std::abs(std::log(double(L) / p.candidate_lengths[j]));
       const auto better = [&](double stretch) {
@@ -89,28 +91,9 @@ double BruteForceUnits(const DpProblem& p, const DpSettings& s, std::vector<int>
   return best;
 }
 
-// The cheapest of all C^M paths, by the definition.
+// The cheapest of all C^M paths of single candidates, by the definition.
 double BruteForce(const DpProblem& p, const DpSettings& s, std::vector<int>* best_path) {
-  std::vector<int> path(p.steps, 0);
-  double best = INFINITY;
-  std::function<void(int)> visit = [&](int i) {
-    if (i == p.steps) {
-      const double c = EvaluatePathCost(p, s, path);
-      if (c < best) {
-        best = c;
-        *best_path = path;
-      }
-      return;
-    }
-    for (int j = 0; j < p.candidates; ++j) {
-      const double stretch = double(p.input_lengths[i]) / p.candidate_lengths[j];
-      if (stretch < s.min_stretch || stretch > s.max_stretch) continue;
-      path[i] = j;
-      visit(i + 1);
-    }
-  };
-  visit(0);
-  return best;
+  return BruteForceUnits(p, s, best_path, /*multiples=*/false);
 }
 
 SyntheticDpSettings Small(int steps, int candidates, int per_track, std::uint64_t seed) {

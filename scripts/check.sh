@@ -22,7 +22,10 @@ echo "== ASan + UBSan build =="
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCHOREO_WERROR=ON -DCHOREO_SANITIZE=ON \
   -DCHOREO_BUILD_BENCH=OFF
 cmake --build build-asan -j "$jobs"
+# Tests labelled `tools` drive outside programs (Blender, the glTF validator, mpirun, Python) on
+# choreo's outputs: the release pass runs them; under ASan they would check nothing new.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build-asan --output-on-failure -j "$jobs"
+  ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE '^tools$'
+
 
 echo "== all tests passed in both builds =="

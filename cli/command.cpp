@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "cli/argument_checks.h"
 #include "core/log.h"
 
 namespace choreo::cli {
@@ -19,7 +20,7 @@ int g_exit_code = 0;
 std::shared_ptr<CommonOptions> AddCommonOptions(CLI::App* command) {
   auto options = std::make_shared<CommonOptions>();
   command->add_option("-j,--threads", options->threads, "Worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   command->add_flag("-q,--quiet", options->quiet, "Print errors only");
   command->add_flag("-v,--verbose", options->verbose, "Print more (repeat for debug output)");
   return options;

@@ -1,5 +1,6 @@
 #include "cli/generate_options.h"
 
+#include "cli/argument_checks.h"
 #include "core/error.h"
 #include "storage/file_util.h"
 
@@ -40,15 +41,15 @@ std::shared_ptr<GenerateSettingsOptions> AddGenerateSettings(CLI::App* command, 
   AddSetting(
       command, p, "--n-music", [](GenerateSettings& s) -> int& { return s.n_music; },
       "Fewest music pieces whose dances are candidates")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   AddSetting(
       command, p, "--lambda", [](GenerateSettings& s) -> double& { return s.dp.lambda; },
       "Weight of the music term against the pose term")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   AddSetting(
       command, p, "--beam", [](GenerateSettings& s) -> int& { return s.dp.beam; },
       "Predecessors per DP state (0 = exact: all of them)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   AddSetting(
       command, p, "--seed", [](GenerateSettings& s) -> std::uint64_t& { return s.seed; },
       "Seed of the music index and of --init-pose random");

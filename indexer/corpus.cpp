@@ -44,6 +44,25 @@ std::set<std::string> NameList(const std::string& path) {
   return names;
 }
 
+// A line or a field as a message echoes it: at most 200 characters (a manifest line can be a
+// 50 MB line of garbage).
+std::string Shortened(const std::string& text) {
+  constexpr std::size_t kEcho = 200;
+  return text.size() <= kEcho ? text : text.substr(0, kEcho) + "...";
+}
+
+// Why `path` is not a file that can be read ("no such motion file", "name too long"), or empty
+// when it is one. Never throws: a name the file system refuses is a bad line like any other.
+std::string NotAFile(const fs::path& path, const char* what) {
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec)) return {};
+  const std::string reason =
+      ec && ec != std::errc::no_such_file_or_directory
+          ? ": cannot be a " + std::string(what) + " file (" + ec.message() + ")"
+          : ": no such " + std::string(what) + " file";
+  return Shortened(path.string()) + reason + "; skipped";
+}
+
 // `path` relative to `root` when it lies inside it, else as given.
 std::string Display(const fs::path& path, const fs::path& root) {
   if (root.empty()) return path.string();
@@ -72,15 +91,17 @@ void SortCorpus(Corpus* corpus) {
 
 Corpus DiscoverAist(const CorpusOptions& options) {
   const fs::path root(options.corpus);
-  Require(fs::is_directory(root), ErrorKind::kNotFound, options.corpus + ": no such corpus folder");
+  std::error_code ec;  // a name the file system refuses (too long) is a folder not found
+  Require(fs::is_directory(root, ec), ErrorKind::kNotFound,
+          options.corpus + ": no such corpus folder");
   const fs::path motions = root / "motions";
-  Require(fs::is_directory(motions), ErrorKind::kNotFound,
+  Require(fs::is_directory(motions, ec), ErrorKind::kNotFound,
           motions.string() +
               ": no such folder (an AIST++ corpus keeps its motions there; for another layout "
               "pass --manifest FILE.csv)");
   const fs::path music_folder =
       options.music_folder.empty() ? root / "music" : fs::path(options.music_folder);
-  Require(fs::is_directory(music_folder), ErrorKind::kNotFound,
+  Require(fs::is_directory(music_folder, ec), ErrorKind::kNotFound,
           music_folder.string() + ": no such music folder" +
               (options.music_folder.empty() ? " (pass --music DIR)" : ""));
 
@@ -163,7 +184,8 @@ Corpus DiscoverAist(const CorpusOptions& options) {
 Corpus ReadManifest(const CorpusOptions& options) {
   const fs::path manifest(options.manifest);
   const fs::path base = options.corpus.empty() ? manifest.parent_path() : fs::path(options.corpus);
-  Require(base.empty() || fs::is_directory(base), ErrorKind::kNotFound,
+  std::error_code ec;  // a name the file system refuses (too long) is a folder not found
+  Require(base.empty() || fs::is_directory(base, ec), ErrorKind::kNotFound,
           base.string() + ": no such corpus folder");
   const std::vector<std::string> lines = Lines(storage::ReadFile(options.manifest));
   Corpus corpus;
@@ -189,38 +211,41 @@ Corpus ReadManifest(const CorpusOptions& options) {
     if (!parsed || fields.size() < 2 || fields.size() > 4 ||
         (fields[0].empty() && fields[1].empty())) {
       corpus.problems.push_back(
-          {subject, "bad line (expected motion,music[,name[,genre]]): " + line});
+          {subject, "bad line (expected motion,music[,name[,genre]]): " + Shortened(line)});
       continue;
     }
     if (fields[0].empty()) {
-      corpus.problems.push_back({subject, "music without a motion: " + fields[1] + "; skipped"});
+      corpus.problems.push_back(
+          {subject, "music without a motion: " + Shortened(fields[1]) + "; skipped"});
       continue;
     }
     if (fields[1].empty()) {
-      corpus.problems.push_back({subject, "motion without music: " + fields[0] + "; skipped"});
+      corpus.problems.push_back(
+          {subject, "motion without music: " + Shortened(fields[0]) + "; skipped"});
       continue;
     }
     const fs::path motion =
         fs::path(fields[0]).is_absolute() ? fs::path(fields[0]) : base / fields[0];
     const fs::path music =
         fs::path(fields[1]).is_absolute() ? fs::path(fields[1]) : base / fields[1];
-    if (!fs::is_regular_file(motion)) {
-      corpus.problems.push_back({subject, motion.string() + ": no such motion file; skipped"});
+    if (const std::string problem = NotAFile(motion, "motion"); !problem.empty()) {
+      corpus.problems.push_back({subject, problem});
       continue;
     }
-    if (!fs::is_regular_file(music)) {
-      corpus.problems.push_back({subject, music.string() + ": no such music file; skipped"});
+    if (const std::string problem = NotAFile(music, "music"); !problem.empty()) {
+      corpus.problems.push_back({subject, problem});
       continue;
     }
     const std::string name =
         fields.size() > 2 && !fields[2].empty() ? fields[2] : motion.stem().string();
     const auto [at, inserted] = name_line.emplace(name, int(n + 1));
     if (!inserted) {
-      corpus.problems.push_back({subject, "duplicate track name " + name + " (first on line " +
-                                              std::to_string(at->second) + "); skipped"});
+      corpus.problems.push_back({subject, "duplicate track name " + Shortened(name) +
+                                              " (first on line " + std::to_string(at->second) +
+                                              "); skipped"});
       continue;
     }
-    const std::string key = fs::weakly_canonical(music).string();
+    const std::string key = fs::weakly_canonical(music, ec).string();
     auto found = music_by_path.find(key);
     if (found == music_by_path.end()) {
       std::string id = music.stem().string();

@@ -23,6 +23,9 @@ using json = nlohmann::ordered_json;
 namespace {
 
 constexpr const char* kManifest = "synth.json";
+// synth.json of the corpus being replaced, while a run is under way: an interrupted run does not
+// look complete, and its rerun still knows the folder is a synth corpus and which files are its.
+constexpr const char* kPartialManifest = ".synth.json.partial";
 
 // Three decimals are plenty for seconds and BPM, and keep the JSON readable.
 double Round3(double x) {
@@ -59,10 +62,26 @@ bool MatchesShape(const std::string& name, const std::string& shape) {
   return true;
 }
 
-// Files listed by an earlier synth.json in `folder`; only names this writer makes.
+// Refuses a folder that holds anything but an earlier synth corpus (its synth.json, or the mark
+// of an interrupted run): synth would replace a user's files that have the names it writes.
+void RequireEmptyOrSynthFolder(const fs::path& folder) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return;
+  if (fs::exists(folder / kManifest, ec) || fs::exists(folder / kPartialManifest, ec)) return;
+  const fs::directory_iterator first(folder, ec);
+  if (ec || first == fs::directory_iterator()) return;
+  throw Error(ErrorKind::kUsage, folder.string() +
+                                     ": not empty and not an earlier `choreo synth` corpus (no " +
+                                     kManifest + "; it holds " + first->path().filename().string() +
+                                     "): write the corpus into a new or empty folder");
+}
+
+// Files listed by an earlier synth.json (or the partial one of an interrupted run) in `folder`;
+// only names this writer makes.
 std::set<std::string> PreviousFiles(const fs::path& folder) {
   std::set<std::string> files;
-  const fs::path manifest = folder / kManifest;
+  fs::path manifest = folder / kManifest;
+  if (!fs::exists(manifest)) manifest = folder / kPartialManifest;
   if (!fs::exists(manifest)) return files;
   json old;
   try {
@@ -116,13 +135,18 @@ SyntheticCorpusSummary WriteSyntheticCorpus(const std::string& folder_name,
                                             ProgressSink& progress) {
   const synth::CorpusPlan plan = synth::PlanCorpus(settings.plan);
   const fs::path folder(folder_name);
+  RequireEmptyOrSynthFolder(folder);
   MakeFolder(folder);
   MakeFolder(folder / "motions");
   MakeFolder(folder / "music");
   MakeFolder(folder / "splits");
   const std::set<std::string> previous = PreviousFiles(folder);
   std::error_code ec;
-  fs::remove(folder / kManifest, ec);  // an interrupted run must not look complete
+  if (fs::exists(folder / kManifest, ec)) {
+    fs::rename(folder / kManifest, folder / kPartialManifest, ec);
+    Require(!ec, ErrorKind::kIo,
+            (folder / kManifest).string() + ": cannot rename: " + ec.message());
+  }
 
   SyntheticCorpusSummary summary;
   summary.folder = folder.string();
@@ -262,6 +286,7 @@ SyntheticCorpusSummary WriteSyntheticCorpus(const std::string& folder_name,
       {"music", music},
       {"sequences", sequences}};
   storage::WriteFileAtomically((folder / kManifest).string(), manifest.dump(1) + "\n");
+  fs::remove(folder / kPartialManifest, ec);
 
   for (const std::string& name : current) summary.bytes += FileSize(folder / name);
   summary.bytes += FileSize(folder / kManifest);

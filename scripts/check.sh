@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The test command (README.md, and .ci/run through it): the folder-include and formatting checks,
 # a warnings-as-errors release build with every test, then an AddressSanitizer +
-# UndefinedBehaviorSanitizer build with every test again.
+# UndefinedBehaviorSanitizer build with every test again, then coverage-guided fuzzing of the readers
+# (scripts/fuzz.sh, about 20 s per target).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
@@ -10,7 +11,7 @@ echo "== folder includes (docs/architecture.md, \"Folders\") =="
 scripts/check_includes.sh
 
 echo "== clang-format (.clang-format) =="
-find core storage preview eval indexer search cli bench tests \( -name '*.cpp' -o -name '*.h' \) -print0 |
+find core storage preview eval indexer search cli bench tests fuzz \( -name '*.cpp' -o -name '*.h' \) -print0 |
   xargs -0 clang-format --dry-run --Werror
 
 echo "== release build (warnings are errors) =="
@@ -27,5 +28,7 @@ cmake --build build-asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE '^tools$'
 
+echo "== fuzzing the readers (libFuzzer + ASan + UBSan, scripts/fuzz.sh) =="
+scripts/fuzz.sh build-check 20
 
-echo "== all tests passed in both builds =="
+echo "== all tests passed in both builds, no fuzz finding =="

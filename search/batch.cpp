@@ -119,7 +119,6 @@ BatchSummary RunBatch(const Generator& generator, const std::vector<BatchJob>& j
     } catch (const std::exception& e) {
       out.status = SongOutcome::Status::kFailed;
       out.error = e.what();
-      log::Warn(job.song + ": " + e.what());
     }
     progress.Advance(++done);
   });

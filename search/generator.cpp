@@ -273,6 +273,15 @@ Generation Generator::GenerateForFile(const std::string& song_path,
   return g;
 }
 
+InitPoseSpec ParseInitPoseSpec(const std::string& spec) {
+  const std::size_t colon = spec.rfind(':');
+  if (colon == std::string::npos || colon + 1 == spec.size() || colon + 1 + 9 < spec.size() ||
+      spec.find_first_not_of("0123456789", colon + 1) != std::string::npos) {
+    return {spec, 0};  // no frame, or too many digits to be one (then the file is not found)
+  }
+  return {spec.substr(0, colon), std::stoll(spec.substr(colon + 1))};
+}
+
 InitialPose Generator::LoadInitialPose(const std::string& spec, std::uint64_t seed) const {
   if (spec == "random") {
     Require(!index_->segments.empty(), ErrorKind::kInvalidInput,
@@ -282,19 +291,14 @@ InitialPose Generator::LoadInitialPose(const std::string& spec, std::uint64_t se
     const storage::SegmentRecord& seg = index_->segments[s];
     return PoseOf(*tracks_->Motion(seg.track), seg.first_frame);
   }
-  std::string file = spec;
-  int frame = 0;
-  const std::size_t colon = spec.rfind(':');
-  if (colon != std::string::npos && colon + 1 < spec.size() &&
-      spec.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
-    file = spec.substr(0, colon);
-    frame = std::stoi(spec.substr(colon + 1));
-  }
+  const InitPoseSpec parsed = ParseInitPoseSpec(spec);
+  const std::string& file = parsed.file;
+  const long long frame = parsed.frame;
   const motion::Motion m = storage::ReadMotion(file);
   Require(frame < m.FrameCount(), ErrorKind::kUsage,
           file + ": --init-pose frame " + std::to_string(frame) + " is past its last frame (" +
               std::to_string(m.FrameCount() - 1) + ")");
-  return PoseOf(m, frame);
+  return PoseOf(m, static_cast<int>(frame));
 }
 
 void WriteGeneration(const std::string& output, const std::string& song_path,

@@ -90,6 +90,13 @@ struct Generation {
   std::vector<std::string> warnings;  // e.g. "no beats", relaxed stretch limits
 };
 
+// A --init-pose value FILE[:FRAME] split into the file and the frame (0 when not given).
+struct InitPoseSpec {
+  std::string file;
+  long long frame = 0;
+};
+InitPoseSpec ParseInitPoseSpec(const std::string& spec);
+
 class Generator {
  public:
   // Uses the database's retriever settings as given (kAuto: FLANN from 20000 pieces on).

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "storage/file_util.h"
 
 namespace choreo::storage {
@@ -86,6 +87,36 @@ class Resampler {
   std::vector<float> buffer_;
 };
 
+// Why libsndfile could not open `path`, which exists and is a regular file. (For content it does
+// not recognise, libsndfile's MPEG probe says "File does not exist or is not a regular file".)
+std::string OpenFailure(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::file_size(path, ec) == 0 && !ec) return "the file is empty (0 bytes)";
+  const int error = sf_error(nullptr);
+  if (error == SF_ERR_SYSTEM || error == SF_ERR_UNRECOGNISED_FORMAT) {
+    return "its content is not audio in a format libsndfile reads (WAV, FLAC, Ogg, MP3, ...)";
+  }
+  return sf_error_number(error);
+}
+
+// A decode that stopped early (an error, or fewer frames than the header declares): a warning
+// naming how much was read, or an error when that is less than half of the declared length.
+void CheckDecodedLength(const std::string& path, std::size_t decoded, sf_count_t declared,
+                        double rate, int sf_status) {
+  const bool known = declared > 0 && declared < (sf_count_t{1} << 40);
+  const bool short_read = known && decoded < static_cast<std::size_t>(declared);
+  if (sf_status == SF_ERR_NO_ERROR && !short_read) return;
+  const std::string what =
+      path + ": decoding stopped after " + Seconds(decoded / rate) +
+      (known ? " of the " + Seconds(declared / rate) + " its header declares" : "") +
+      (sf_status != SF_ERR_NO_ERROR ? " (" + std::string(sf_error_number(sf_status)) + ")"
+                                    : " (the file is damaged or truncated)");
+  const bool less_than_half =
+      known ? 2 * decoded < static_cast<std::size_t>(declared) : decoded == 0;
+  Require(!less_than_half, ErrorKind::kFormat, what);
+  log::Warn(what);
+}
+
 }  // namespace
 
 DecodedAudio LoadAudio(const std::string& path, double target_rate) {
@@ -99,8 +130,7 @@ DecodedAudio LoadAudio(const std::string& path, double target_rate) {
   SF_INFO info{};
   std::unique_ptr<SNDFILE, SndfileCloser> file(sf_open(path.c_str(), SFM_READ, &info));
   if (file == nullptr) {
-    throw Error(ErrorKind::kFormat,
-                path + ": cannot decode audio (" + std::string(sf_strerror(nullptr)) + ")");
+    throw Error(ErrorKind::kFormat, path + ": cannot decode audio: " + OpenFailure(path));
   }
   Require(info.channels >= 1, ErrorKind::kFormat, path + ": audio has no channels");
   Require(info.samplerate >= 1000 && info.samplerate <= 768000, ErrorKind::kFormat,
@@ -152,10 +182,7 @@ DecodedAudio LoadAudio(const std::string& path, double target_rate) {
     }
     total_frames += static_cast<std::size_t>(got);
   }
-  const int sf_status = sf_error(file.get());
-  Require(sf_status == SF_ERR_NO_ERROR, ErrorKind::kFormat,
-          path + ": decoding failed after " + std::to_string(total_frames) + " frames (" +
-              sf_error_number(sf_status) + ")");
+  CheckDecodedLength(path, total_frames, info.frames, source_rate, sf_error(file.get()));
   Require(total_frames > 0, ErrorKind::kInvalidInput, path + ": contains no audio samples");
   decoded.source_frames = total_frames;
   if (resampler) {

@@ -54,8 +54,16 @@ nlohmann::json ReadManifestJson(const std::string& path) {
               ": no manifest (not a choreo database, or its build has not finished; rerun "
               "`choreo index` to complete it)");
   const std::string text = ReadFile(path, std::uint64_t{1} << 30);
+  // nlohmann's parser stops at a NUL byte as at the end of the text: whatever follows one would
+  // be accepted unread.
+  const std::size_t nul = text.find('\0');
+  Require(nul == std::string::npos, ErrorKind::kFormat,
+          path + ": not valid JSON: a NUL byte at offset " + std::to_string(nul) +
+              " (a damaged manifest)");
   nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  Require(!j.is_discarded() && j.is_object(), ErrorKind::kFormat, path + ": not valid JSON");
+  Require(!j.is_discarded(), ErrorKind::kFormat, path + ": not valid JSON");
+  Require(j.is_object(), ErrorKind::kFormat,
+          path + ": the manifest must be a JSON object, not " + std::string(j.type_name()));
   Require(j.value("format", std::string()) == schema::kManifestFormat, ErrorKind::kFormat,
           path + ": not a choreo dance-database manifest");
   Require(j.contains("schema_version") && j["schema_version"].is_number_integer(),

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "core/audio/analysis.h"
 #include "core/error.h"
@@ -24,11 +25,13 @@ struct AnalyzeOptions {
   bool json = false;
 };
 
-void RunAnalyze(const AnalyzeOptions& options) {
+// `quiet`: with -o, print nothing (errors only); without -o the printed result is the output.
+void RunAnalyze(const AnalyzeOptions& options, bool quiet) {
   Require(options.fps == 60.0 || options.fps == 30.0, ErrorKind::kUsage,
           "--fps must be 60 or 30, got " + std::to_string(options.fps));
-  Require(options.start_bpm > 0, ErrorKind::kUsage, "--start-bpm must be positive");
-  Require(options.bpm >= 0, ErrorKind::kUsage, "--bpm must be positive");
+  if (!options.output.empty()) {
+    CheckOutput(options.output, {"-o", {"h5"}, {{"AUDIO", options.input}}});
+  }
   audio::AnalysisSettings settings;
   settings.fps = options.fps;
   settings.start_bpm = options.start_bpm;
@@ -66,7 +69,7 @@ void RunAnalyze(const AnalyzeOptions& options) {
     out["beat_frames"] = analysis.beats_default;
     if (!options.output.empty()) out["output"] = options.output;
     std::printf("%s\n", out.dump().c_str());
-  } else {
+  } else if (!quiet || options.output.empty()) {
     std::printf("%s: %.2f s, tempo %.2f BPM, %zu beats%s%s\n", options.input.c_str(), duration,
                 analysis.beats_default_tempo_bpm, analysis.beats_default.size(),
                 options.output.empty() ? "" : " -> ", options.output.c_str());
@@ -86,10 +89,13 @@ void SetupAnalyze(CLI::App* command) {
       ->capture_default_str();
   command
       ->add_option("--start-bpm", options->start_bpm, "Centre of the tempo prior for beat tracking")
+      ->check(Tempo())
       ->capture_default_str();
-  command->add_option("--bpm", options->bpm,
-                      "Known tempo: track beats at this BPM instead of estimating it (librosa "
-                      "beat_track's bpm); `beats` and `tempo` stay the estimates");
+  command
+      ->add_option("--bpm", options->bpm,
+                   "Known tempo: track beats at this BPM instead of estimating it (librosa "
+                   "beat_track's bpm); `beats` and `tempo` stay the estimates")
+      ->check(Tempo());
   command
       ->add_option("--cqt", options->cqt,
                    "CQT for chroma CENS: full-rate (fast; chroma within 0.9999 cosine of "
@@ -99,7 +105,7 @@ void SetupAnalyze(CLI::App* command) {
   command->add_flag("--json", options->json, "Print tempo and beat times as JSON");
   command->callback([options, common] {
     CommandScope scope(*common);
-    RunAnalyze(*options);
+    RunAnalyze(*options, common->quiet);
   });
 }
 

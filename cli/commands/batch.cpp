@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "cli/generate_options.h"
 #include "cli/progress_bar.h"
@@ -42,6 +43,9 @@ void SetupBatch(CLI::App* command) {
     batch.generate = settings->Resolve();
     batch.skip_finished = !options->force;
     batch.preview = options->preview;
+    std::vector<NamedPath> inputs = {{"DB", settings->database}};
+    for (const std::string& song : options->songs) inputs.push_back({"SONGS", song});
+    CheckOutput(options->output, {"-o", {}, inputs});
     const std::vector<std::string> songs = search::FindSongs(options->songs);
     Require(!songs.empty(), ErrorKind::kInvalidInput, "no songs to dance to");
     const std::vector<search::BatchJob> jobs =

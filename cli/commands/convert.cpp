@@ -5,6 +5,7 @@
 #include <string>
 
 #include "choreo/build_info.h"
+#include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "core/error.h"
 #include "core/motion/resample.h"
@@ -21,15 +22,14 @@ struct ConvertOptions {
   double input_fps = 0.0;  // 0: as the file says, or 60
 };
 
-void RunConvert(const ConvertOptions& options) {
+void RunConvert(const ConvertOptions& options, bool quiet) {
   const std::string output = options.output.empty() ? options.output_flag : options.output;
   Require(!output.empty(), ErrorKind::kUsage, "convert: give an output file (OUT or -o OUT)");
   Require(options.output.empty() || options.output_flag.empty(), ErrorKind::kUsage,
           "convert: give the output once (OUT or -o OUT, not both)");
   Require(storage::IsMotionFile(output), ErrorKind::kUsage,
           output + ": unsupported output extension (use .pkl, .npz, .bvh or .h5)");
-  Require(options.fps >= 0 && options.input_fps >= 0, ErrorKind::kUsage,
-          "convert: frame rates must be positive");
+  CheckOutput(output, {options.output.empty() ? "-o" : "OUT", {}, {{"IN", options.input}}});
   storage::MotionReadOptions read;
   read.fps = options.input_fps;
   motion::Motion motion = storage::ReadMotion(options.input, read);
@@ -42,6 +42,7 @@ void RunConvert(const ConvertOptions& options) {
   write.attributes["source"] = options.input;
   write.attributes["converted_by"] = std::string("choreo ") + CHOREO_VERSION_STRING + " convert";
   storage::WriteMotion(output, motion, write);
+  if (quiet) return;
   std::printf("%s (%d frames, %g fps) -> %s (%d frames, %g fps, %.2f s)\n", options.input.c_str(),
               input_frames, input_fps, output.c_str(), motion.FrameCount(), motion.fps,
               motion.DurationSeconds());
@@ -55,13 +56,17 @@ void SetupConvert(CLI::App* command) {
   command->add_option("OUT", options->output,
                       "Motion file to write; the extension picks the format");
   command->add_option("-o,--output", options->output_flag, "The output file (instead of OUT)");
-  command->add_option("--fps", options->fps,
-                      "Resample to this frame rate with the motion splines (default: keep)");
-  command->add_option("--input-fps", options->input_fps,
-                      "Frame rate of an input that does not state one (.pkl; default 60)");
+  command
+      ->add_option("--fps", options->fps,
+                   "Resample to this frame rate with the motion splines (default: keep)")
+      ->check(FrameRate());
+  command
+      ->add_option("--input-fps", options->input_fps,
+                   "Frame rate of an input that does not state one (.pkl; default 60)")
+      ->check(FrameRate());
   command->callback([options, common] {
     CommandScope scope(*common);
-    RunConvert(*options);
+    RunConvert(*options, common->quiet);
   });
 }
 

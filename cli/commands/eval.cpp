@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "cli/progress_bar.h"
 #include "core/metrics/evaluation.h"
@@ -77,14 +78,22 @@ void RunEval(const EvalOptions& options, const CommonOptions& common) {
   request.settings.mode = metrics::ParseMetricsMode(options.mode);
   request.settings.crop_frames = options.crop;
   eval::ValidateRequest(request);
-  if (!options.json_out.empty()) storage::EnsureParentFolder(options.json_out);
+  if (!options.json_out.empty()) {
+    std::vector<NamedPath> inputs = {{"--music", options.music_dir}};
+    for (const std::string& p : options.pred) inputs.push_back({"--pred", p});
+    for (const std::string& p : options.gt) inputs.push_back({"--gt", p});
+    CheckOutput(options.json_out, {"--json", {"json"}, inputs});
+    storage::EnsureParentFolder(options.json_out);
+  }
 
   ProgressBar progress(!common.quiet);
   const eval::EvaluationRun run = eval::RunEvaluation(request, progress);
-  PrintTable(run.report);
+  // -q with --json: errors only; without --json the table is the output.
+  const bool print = !common.quiet || options.json_out.empty();
+  if (print) PrintTable(run.report);
   if (!options.json_out.empty()) {
     storage::WriteFileAtomically(options.json_out, eval::ReportJson(run, request).dump(1) + "\n");
-    std::printf("  wrote %s\n", options.json_out.c_str());
+    if (print) std::printf("  wrote %s\n", options.json_out.c_str());
   }
 }
 

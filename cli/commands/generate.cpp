@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "cli/generate_options.h"
 #include "core/error.h"
@@ -68,10 +69,15 @@ void SetupGenerate(CLI::App* command) {
     CommandScope scope(*common);
     search::GenerateSettings generate = settings->Resolve();
     generate.init_pose = options->init_pose;
+    std::vector<NamedPath> inputs = {
+        {"SONG", options->song},
+        {"--init-pose", search::ParseInitPoseSpec(generate.init_pose).file},
+        {"DB", settings->database}};
+    CheckOutput(options->output, {"-o", {}, inputs});
     CheckMotionOutput(options->output);
     if (!options->preview.empty()) {
-      Require(storage::LowerExtension(options->preview) == "html", ErrorKind::kUsage,
-              options->preview + ": --preview must name an .html file");
+      inputs.push_back({"-o", options->output});
+      CheckOutput(options->preview, {"--preview", {"html"}, inputs});
       storage::EnsureParentFolder(options->preview);
     }
     auto index = std::make_shared<const storage::DatabaseIndex>(

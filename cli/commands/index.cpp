@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "cli/progress_bar.h"
 #include "core/error.h"
@@ -97,7 +98,7 @@ void SetupIndex(CLI::App* command) {
   command
       ->add_option("--gzip", settings->gzip_level,
                    "Deflate level of the per-frame datasets (0 = none, fastest)")
-      ->check(CLI::Range(0, 9))
+      ->check(Between(0, 9))
       ->capture_default_str();
   auto cqt = std::make_shared<std::string>("full-rate");
   command
@@ -120,9 +121,15 @@ void SetupIndex(CLI::App* command) {
     }
     Require(!s.corpus.corpus.empty() || !s.corpus.manifest.empty(), ErrorKind::kUsage,
             "index: give a CORPUS folder or --manifest FILE.csv");
+    CheckOutput(s.output, {"-o",
+                           {},
+                           {{"CORPUS", s.corpus.corpus},
+                            {"--manifest", s.corpus.manifest},
+                            {"--music", s.corpus.music_folder}},
+                           /*is_database=*/true});
     ProgressBar bar(!common->quiet);
     const indexer::IndexSummary summary = indexer::BuildDatabase(s, bar);
-    PrintSummary(s, summary);
+    if (!common->quiet) PrintSummary(s, summary);
   });
 }
 

@@ -9,10 +9,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "cli/commands/info_database.h"
 #include "core/error.h"
 #include "core/motion/motion_summary.h"
+#include "storage/database_schema.h"
 #include "storage/motion_io.h"
 
 namespace choreo::cli {
@@ -100,7 +102,8 @@ struct Describer {
 };
 
 bool IsMotionPath(const std::string& path) {
-  return storage::IsMotionFile(path) && !std::filesystem::is_directory(path);
+  std::error_code ec;
+  return storage::IsMotionFile(path) && !std::filesystem::is_directory(path, ec);
 }
 
 const Describer kDescribers[] = {
@@ -115,6 +118,9 @@ void RunInfo(const InfoOptions& options) {
   std::error_code ec;
   Require(std::filesystem::exists(options.path, ec), ErrorKind::kNotFound,
           options.path + ": no such file or folder");
+  Require(!std::filesystem::is_directory(options.path, ec), ErrorKind::kFormat,
+          options.path + ": a folder without a " + storage::schema::kManifestFile +
+              ", so not a dance database (choreo info describes motion files and databases)");
   throw Error(ErrorKind::kFormat, options.path +
                                       ": choreo info does not know this kind of file (motion "
                                       "files: .pkl, .npz, .bvh, .h5; dance database folders)");
@@ -128,8 +134,10 @@ void SetupInfo(CLI::App* command) {
                    "A motion file (.pkl, .npz, .bvh, .h5) or a dance database folder")
       ->required();
   command->add_flag("--json", options->json, "Print the description as JSON");
-  command->add_option("--input-fps", options->input_fps,
-                      "Frame rate of a file that does not state one (.pkl; default 60)");
+  command
+      ->add_option("--input-fps", options->input_fps,
+                   "Frame rate of a file that does not state one (.pkl; default 60)")
+      ->check(FrameRate());
   command->callback([options, common] {
     CommandScope scope(*common);
     RunInfo(*options);

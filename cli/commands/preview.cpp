@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "preview/html.h"
 #include "storage/motion_io.h"
@@ -37,12 +38,17 @@ void SetupPreview(CLI::App* command) {
                       "Provenance JSON of a generated dance: segment sources and seams");
   command->add_option("--title", args->title, "Page title (default: the output file's name)");
   command->add_option("--fps", args->fps, "Frame rate of a .pkl/.npz motion (default 60)")
-      ->check(CLI::PositiveNumber);
+      ->check(FrameRate());
   command->add_flag("--song-as-is", args->song_as_is,
                     "Embed the song file unchanged (default: WAV and other uncompressed audio "
                     "is transcoded to Ogg Vorbis)");
   command->callback([common, args] {
     CommandScope scope(*common);
+    CheckOutput(
+        args->output,
+        {"-o",
+         {"html"},
+         {{"MOTION", args->motion}, {"--song", args->song}, {"--provenance", args->provenance}}});
     storage::MotionReadOptions read;
     read.fps = args->fps;
     const motion::Motion motion = storage::ReadMotion(args->motion, read);

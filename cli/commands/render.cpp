@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "preview/contact_sheet.h"
 #include "storage/motion_io.h"
@@ -24,22 +25,23 @@ void SetupRender(CLI::App* command) {
   command->add_option("MOTION", args->motion, "Motion file (.pkl, .npz, .bvh, .h5)")->required();
   command->add_option("-o,--output", args->output, "PNG file to write")->required();
   command->add_option("--frames", args->sheet.poses, "Number of poses (panels)")
-      ->check(CLI::Range(1, 1000));
+      ->check(Between(1, 1000));
   command
       ->add_option("--every", args->sheet.every,
                    "Frames between poses (default: spread over the whole motion)")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   command->add_option("--first", args->sheet.first_frame, "Frame of the first pose")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   command->add_option("--columns", args->sheet.columns, "Panels per row (default: up to 8)")
-      ->check(CLI::Range(1, 1000));
+      ->check(Between(1, 1000));
   command->add_option("--panel-size", args->sheet.panel_width, "Panel width in pixels")
-      ->check(CLI::Range(60, 2000));
+      ->check(Between(60, 2000));
   command->add_option("--fps", args->fps, "Frame rate of a .pkl/.npz motion (default 60)")
-      ->check(CLI::PositiveNumber);
+      ->check(FrameRate());
   command->add_flag("--no-title", args->no_title, "Leave out the title line");
   command->callback([common, args] {
     CommandScope scope(*common);
+    CheckOutput(args->output, {"-o", {"png"}, {{"MOTION", args->motion}}});
     storage::MotionReadOptions read;
     read.fps = args->fps;
     const motion::Motion motion = storage::ReadMotion(args->motion, read);

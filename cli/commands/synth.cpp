@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "cli/progress_bar.h"
 #include "indexer/synthetic_corpus.h"
@@ -23,14 +24,14 @@ void SetupSynth(CLI::App* command) {
   command
       ->add_option("--songs", options->plan.songs, "Number of songs, 1-90 (10 styles x 9 tempos)")
       ->capture_default_str()
-      ->check(CLI::Range(1, synth::kMaxSongs));
+      ->check(Between(1, synth::kMaxSongs));
   command
       ->add_option("--dances-per-song", options->plan.dances_per_song, "Dances to each song, 1-99")
       ->capture_default_str()
-      ->check(CLI::Range(1, synth::kMaxDancesPerSong));
+      ->check(Between(1, synth::kMaxDancesPerSong));
   command->add_option("--seconds", options->plan.seconds, "Length of every song and dance, 2-600")
       ->capture_default_str()
-      ->check(CLI::Range(2.0, 600.0));
+      ->check(Between(2.0, 600.0));
   command
       ->add_option("--seed", options->plan.seed, "Random seed: the same seed gives the same corpus")
       ->capture_default_str();
@@ -40,6 +41,7 @@ void SetupSynth(CLI::App* command) {
       "corpus: --songs 60 --dances-per-song 23.");
   command->callback([common, options] {
     CommandScope scope(*common);
+    CheckOutput(options->folder, {"-o", {}, {}});
     ProgressBar bar(!common->quiet);
     const auto start = std::chrono::steady_clock::now();
     indexer::SyntheticCorpusSettings settings;

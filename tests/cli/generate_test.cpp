@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "storage/file_util.h"
 #include "tests/support/test_support.h"
@@ -168,6 +169,7 @@ TEST(BatchCommand, OneBadSongDoesNotStopTheRestAndARerunSkipsFinishedSongs) {
   auto r = RunChoreo({"batch", d.db, dir + "/songs", "-o", dir + "/out", "--format", "pkl"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("broken.wav"), std::string::npos) << r.err;
+
   json summary = json::parse(storage::ReadFile(dir + "/out/batch-summary.json"));
   const int good = static_cast<int>(std::min<std::size_t>(2, d.test_songs.size()));
   EXPECT_EQ(summary["generated"], good);
@@ -214,6 +216,21 @@ TEST(BatchCommand, OneBadSongDoesNotStopTheRestAndARerunSkipsFinishedSongs) {
 
 // The pipeline's last step: `choreo eval` on dances `choreo batch` generated, against the
 // database's own dances, with the songs for BeatAlign and the provenance for the seams.
+TEST(BatchCommand, AZeroByteSongIsReportedOnceSayingItIsEmpty) {
+  const CliDatabase& d = Shared();
+  const std::string dir = testing::ScratchDir();
+  storage::WriteFileAtomically(dir + "/empty.wav", "");
+  const auto r = RunChoreo({"batch", d.db, dir + "/empty.wav", "-o", dir + "/out"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  std::istringstream lines(r.err);
+  int reported = 0;
+  for (std::string line; std::getline(lines, line);)
+    reported += line.find("empty.wav") != line.npos;
+  EXPECT_EQ(reported, 1) << r.err;
+  EXPECT_NE(r.err.find("empty.wav: cannot decode audio: the file is empty"), std::string::npos)
+      << r.err;
+}
+
 TEST(BatchCommand, GeneratedDancesEvaluateWithEveryMetric) {
   const CliDatabase& d = Shared();
   const std::string dir = testing::ScratchDir();

@@ -79,5 +79,18 @@ TEST(CliInfo, UnknownPathsAreErrors) {
   EXPECT_EQ(RunChoreo({"info"}).exit_code, 2);
 }
 
+TEST(CliInfo, AFolderWithoutAManifestOrAnOverlongNameIsSaidSo) {
+  const std::string dir = testing::ScratchDir();
+  auto result = RunChoreo({"info", dir});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.err.find(dir + ": a folder without a manifest.json"), std::string::npos)
+      << result.err;
+  for (const std::string& name : {std::string(300, 'a') + ".pkl", std::string(300, 'b')}) {
+    result = RunChoreo({"info", dir + "/" + name});
+    EXPECT_EQ(result.exit_code, 1) << result.err;
+    EXPECT_EQ(result.err.find("filesystem error"), std::string::npos) << result.err;
+  }
+}
+
 }  // namespace
 }  // namespace choreo

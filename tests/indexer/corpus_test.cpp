@@ -183,6 +183,29 @@ TEST(Corpus, ReadsAManifestReportingBadLinesByNumber) {
   EXPECT_THROW(DiscoverCorpus(options), Error);
 }
 
+// A path component longer than the file system allows (255 bytes) and a 1 MB line are bad lines
+// like any other, and a message echoes them shortened.
+TEST(Corpus, AnOverlongNameOrLineIsABadLineEchoedShortened) {
+  const std::string root = testing::ScratchDir();
+  Touch(root + "/m/a.pkl");
+  Touch(root + "/s/song.wav");
+  const std::string long_name(300, 'n');
+  storage::WriteFileAtomically(root + "/list.csv", "m/a.pkl,s/song.wav\nm/" + long_name +
+                                                       ".pkl,s/song.wav\n" +
+                                                       std::string(1 << 20, 'x') + "\n");
+  CorpusOptions options;
+  options.manifest = root + "/list.csv";
+  const Corpus c = DiscoverCorpus(options);
+  EXPECT_EQ(c.tracks.size(), 1u);
+  ASSERT_EQ(c.problems.size(), 2u);
+  EXPECT_TRUE(HasProblem(c, "list.csv:2", "cannot be a motion file")) << c.problems[0].ToString();
+  EXPECT_TRUE(HasProblem(c, "list.csv:3", "bad line"));
+  for (const Problem& p : c.problems) {
+    EXPECT_LT(p.ToString().size(), 600u) << p.ToString().substr(0, 600);
+    EXPECT_NE(p.what.find("..."), std::string::npos) << p.what;
+  }
+}
+
 TEST(Corpus, SplitsCsvLines) {
   std::vector<std::string> f;
   ASSERT_TRUE(SplitCsvLine("a,\"b,c\",\"d \"\"e\"\"\",", &f));

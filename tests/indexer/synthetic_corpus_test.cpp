@@ -235,6 +235,32 @@ TEST(SyntheticCorpus, ReplacesAnEarlierCorpusAndLeavesOtherFilesAlone) {
   EXPECT_TRUE(fs::exists(dir / "notes.txt"));
 }
 
+TEST(SyntheticCorpus, RefusesAFolderOfOtherFilesAndResumesAnInterruptedRun) {
+  const fs::path root = testing::ScratchDir();
+  const fs::path dir = root / "corpus";
+  fs::create_directories(dir / "music");
+  fs::create_directories(dir / "splits");
+  std::ofstream(dir / "music" / "mBR0.wav") << "the user's song";
+  NullProgress progress;
+  try {
+    WriteSyntheticCorpus(dir.string(), Small(2, 1, 2.0), progress);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_NE(std::string(e.what()).find("not an earlier `choreo synth` corpus"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(storage::ReadFile((dir / "music" / "mBR0.wav").string()), "the user's song");
+  EXPECT_EQ(AllFiles(dir), std::vector<std::string>{"music/mBR0.wav"});
+  // A run interrupted after it set the earlier synth.json aside still counts as a synth corpus.
+  const fs::path other = root / "other";
+  WriteSyntheticCorpus(other.string(), Small(2, 1, 2.0), progress);
+  fs::rename(other / "synth.json", other / ".synth.json.partial");
+  WriteSyntheticCorpus(other.string(), Small(2, 1, 2.0), progress);
+  EXPECT_TRUE(fs::exists(other / "synth.json"));
+  EXPECT_FALSE(fs::exists(other / ".synth.json.partial"));
+}
+
 TEST(SyntheticCorpus, UnwritableFolderIsAnIoErrorAndWritesNothing) {
   const fs::path root = testing::ScratchDir();
   std::ofstream(root / "file") << "a file, not a folder";

@@ -182,6 +182,60 @@ TEST(AudioFile, BadInputGetsAClearErrorNamingTheFile) {
   EXPECT_EQ(KindOf([&] { LoadAudio(dir + "/bad.wav", 50); }), ErrorKind::kInvalidInput);
 }
 
+TEST(AudioFile, AnEmptyOrRandomMp3SaysWhatIsWrong) {
+  const std::string dir = testing::ScratchDir();
+  std::ofstream(dir + "/empty.mp3", std::ios::binary).flush();
+  std::string message;
+  EXPECT_EQ(KindOf([&] { LoadAudio(dir + "/empty.mp3", 30720); }, &message), ErrorKind::kFormat);
+  EXPECT_NE(message.find("empty.mp3: cannot decode audio: the file is empty"), std::string::npos)
+      << message;
+  std::mt19937_64 rng(9);
+  std::string noise(5000, '\0');
+  for (char& c : noise) c = static_cast<char>(rng());
+  std::ofstream(dir + "/noise.mp3", std::ios::binary) << noise;
+  EXPECT_EQ(KindOf([&] { LoadAudio(dir + "/noise.mp3", 30720); }, &message), ErrorKind::kFormat);
+  EXPECT_NE(message.find("noise.mp3: cannot decode audio: its content is not audio"),
+            std::string::npos)
+      << message;
+  EXPECT_EQ(message.find("does not exist"), std::string::npos) << message;
+}
+
+// A FLAC whose header declares 6 s: cut to 70% it decodes with a warning saying how much was
+// read; cut to 30% (less than half), or garbled after its header, it is an error.
+TEST(AudioFile, ADamagedFileIsAWarningOrBelowHalfItsLengthAnError) {
+  const std::string dir = testing::ScratchDir();
+  const std::vector<float> song = StereoSine(44100, 6.0);
+  const std::string whole = dir + "/whole.flac";
+  ASSERT_TRUE(WriteAudio(whole, SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 44100, 2, song));
+  std::ifstream in(whole, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 10000u);
+  const std::string cut70 = dir + "/cut70.flac", cut30 = dir + "/cut30.flac";
+  std::ofstream(cut70, std::ios::binary) << bytes.substr(0, bytes.size() * 7 / 10);
+  std::ofstream(cut30, std::ios::binary) << bytes.substr(0, bytes.size() * 3 / 10);
+  std::string garbled = bytes;
+  std::mt19937_64 rng(3);
+  for (std::size_t i = 2000; i < garbled.size(); ++i) garbled[i] = static_cast<char>(rng());
+  const std::string garbled_path = dir + "/garbled.flac";
+  std::ofstream(garbled_path, std::ios::binary) << garbled;
+
+  const log::Level level = log::GetLevel();
+  log::SetLevel(log::Level::kWarning);
+  ::testing::internal::CaptureStderr();
+  const DecodedAudio partial = LoadAudio(cut70, 0);
+  const std::string warning = ::testing::internal::GetCapturedStderr();
+  log::SetLevel(level);
+  EXPECT_NEAR(partial.samples.size() / 44100.0, 4.2, 0.3);
+  EXPECT_NE(warning.find("cut70.flac: decoding stopped after 4."), std::string::npos) << warning;
+  EXPECT_NE(warning.find("of the 6.000 s its header declares"), std::string::npos) << warning;
+  std::string message;
+  for (const std::string& path : {cut30, garbled_path}) {
+    EXPECT_EQ(KindOf([&] { LoadAudio(path, 0); }, &message), ErrorKind::kFormat) << path;
+    EXPECT_NE(message.find(path + ": decoding stopped after"), std::string::npos) << message;
+    EXPECT_NE(message.find("6.000 s its header declares"), std::string::npos) << message;
+  }
+}
+
 TEST(AudioFile, SilenceHasNoBeatsAndAWarningShortFilesAreDefined) {
   const std::string dir = testing::ScratchDir();
   ASSERT_TRUE(WriteAudio(dir + "/silence.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 44100, 2,

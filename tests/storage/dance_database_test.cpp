@@ -150,5 +150,27 @@ TEST(DanceDatabase, NamesAMissingOrMalformedManifest) {
   ExpectError([&] { ReadDatabaseIndex(db); }, ErrorKind::kFormat, "manifest.json");
 }
 
+TEST(DanceDatabase, AManifestMustBeOneJsonObjectWithNothingAfterIt) {
+  const std::string db = testing::ScratchDir();
+  testdata::WriteSmallDatabase(db);
+  const std::string manifest = db + "/manifest.json";
+  const std::string good = ReadFile(manifest);
+  ASSERT_NO_THROW(ReadDatabaseIndex(db));
+  WriteFileAtomically(manifest, "[" + good + "]");
+  ExpectError([&] { ReadDatabaseIndex(db); }, ErrorKind::kFormat, "must be a JSON object");
+  WriteFileAtomically(manifest, good + std::string(4096, '\0'));
+  ExpectError([&] { ReadDatabaseIndex(db); }, ErrorKind::kFormat, "NUL byte");
+  WriteFileAtomically(manifest, good + " garbage");
+  ExpectError([&] { ReadDatabaseIndex(db); }, ErrorKind::kFormat, "not valid JSON");
+  nlohmann::json j = nlohmann::json::parse(good);
+  j["settings"]["fps"] = 0;
+  WriteFileAtomically(manifest, j.dump());
+  ExpectError([&] { ReadDatabaseIndex(db); }, ErrorKind::kFormat, "settings.fps");
+  j = nlohmann::json::parse(good);
+  j["settings"]["chroma_cqt"] = "bogus";
+  WriteFileAtomically(manifest, j.dump());
+  ExpectError([&] { ReadDatabaseIndex(db); }, ErrorKind::kFormat, "manifest.json");
+}
+
 }  // namespace
 }  // namespace choreo::storage

@@ -92,11 +92,12 @@ class Resampler {
 std::string OpenFailure(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::file_size(path, ec) == 0 && !ec) return "the file is empty (0 bytes)";
-  const int error = sf_error(nullptr);
-  if (error == SF_ERR_SYSTEM || error == SF_ERR_UNRECOGNISED_FORMAT) {
+  const std::string said = sf_strerror(nullptr);
+  if (said.find("does not exist") != std::string::npos ||
+      said.find("not recognised") != said.npos) {
     return "its content is not audio in a format libsndfile reads (WAV, FLAC, Ogg, MP3, ...)";
   }
-  return sf_error_number(error);
+  return said;
 }
 
 // A decode that stopped early (an error, or fewer frames than the header declares): a warning

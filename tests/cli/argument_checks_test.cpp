@@ -51,7 +51,9 @@ void ExpectRefused(const std::vector<std::string>& args, const std::vector<std::
     EXPECT_NE(result.err.find(w), std::string::npos) << command << ": " << w << " not in\n"
                                                      << result.err;
   }
-  if (!unchanged.empty()) EXPECT_EQ(storage::ReadFile(unchanged), before) << command;
+  if (!unchanged.empty()) {
+    EXPECT_EQ(storage::ReadFile(unchanged), before) << command;
+  }
 }
 
 TEST(ArgumentChecks, AnOutputThatIsAnInputIsRefusedNamingBoth) {
@@ -78,7 +80,8 @@ TEST(ArgumentChecks, GenerateNeverWritesOverItsInitPoseOrIntoTheDatabase) {
   ExpectRefused({"generate", in.database, in.song, "-o", shard}, {shard, "dance database"}, shard);
   ExpectRefused({"generate", in.database, in.song, "-o", in.dir + "/g.bvh", "--preview", in.song},
                 {"--preview", ".html"}, in.song);
-  ExpectRefused({"batch", in.database, in.song, "-o", in.database}, {"dance database"});
+  ExpectRefused({"batch", in.database, in.song, "-o", in.database}, {"is the input DB"});
+  ExpectRefused({"batch", in.database, in.song, "-o", in.database + "/dances"}, {"dance database"});
   ExpectRefused({"index", in.dir + "/corpus", "-o", in.database + "/inner"}, {"dance database"});
   ExpectRefused({"synth", "-o", in.database + "/corpus"}, {"dance database"});
   // Rebuilding a database where it is stays allowed.

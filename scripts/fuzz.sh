@@ -23,11 +23,12 @@ rm -rf "$seeds" "$out/findings"
 mkdir -p "$seeds"/{pickle,npz,bvh,csv_manifest,database_manifest,wav} "$out/findings"
 "$choreo" synth -q -o "$seeds/synth" --songs 2 --dances-per-song 1 --seconds 2
 "$choreo" index -q -o "$seeds/db" "$seeds/synth" --clusters 4 --pca 4 >/dev/null
+# At 5 fps a 2 s dance is 10 frames: seeds of a few kB, which libFuzzer mutates fast.
 for pkl in "$seeds"/synth/motions/*.pkl; do
   name=$(basename "$pkl" .pkl)
-  cp "$pkl" "$seeds/pickle/"
-  "$choreo" convert -q "$pkl" "$seeds/npz/$name.npz" >/dev/null
-  "$choreo" convert -q "$pkl" "$seeds/bvh/$name.bvh" >/dev/null
+  for format in pickle:pkl npz:npz bvh:bvh; do
+    "$choreo" convert -q "$pkl" "$seeds/${format%%:*}/$name.${format##*:}" --fps 5
+  done
 done
 cp "$seeds/db/manifest.json" "$seeds/database_manifest/"
 for target in pickle npz bvh csv_manifest database_manifest wav; do
@@ -39,7 +40,7 @@ for target in pickle npz bvh csv_manifest database_manifest wav; do
   mkdir -p "$out/corpus/$target"
   log="$out/$target.log"
   if "$out/${target}_fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -max_len=65536 -print_final_stats=1 -artifact_prefix="$out/findings/$target-" \
+    -max_len=16384 -print_final_stats=1 -artifact_prefix="$out/findings/$target-" \
     "$out/corpus/$target" "$seeds/$target" >"$log" 2>&1; then
     status=ok
   else

@@ -88,12 +88,10 @@ void RunEval(const EvalOptions& options, const CommonOptions& common) {
 
   ProgressBar progress(!common.quiet);
   const eval::EvaluationRun run = eval::RunEvaluation(request, progress);
-  // -q with --json: errors only; without --json the table is the output.
-  const bool print = !common.quiet || options.json_out.empty();
-  if (print) PrintTable(run.report);
+  PrintTable(run.report);
   if (!options.json_out.empty()) {
     storage::WriteFileAtomically(options.json_out, eval::ReportJson(run, request).dump(1) + "\n");
-    if (print) std::printf("  wrote %s\n", options.json_out.c_str());
+    std::printf("  wrote %s\n", options.json_out.c_str());
   }
 }
 

@@ -18,6 +18,7 @@ declare -A allowed=(
   [cli]="*"
   [bench]="*"
   [tests]="*"
+  [fuzz]="core storage indexer fuzz"
 )
 
 # Includes that break the rule until a pending move lands, as "file include". Keep this empty:

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -20,13 +21,15 @@ inline std::string_view Bytes(const std::uint8_t* data, std::size_t size) {
   return {reinterpret_cast<const char*>(data), size};
 }
 
-// A folder of this process for input files: in /dev/shm when there is one (no disk writes).
+// The folder for input files: $CHOREO_FUZZ_SCRATCH (scripts/fuzz.sh makes one per run in /dev/shm
+// and removes it; libFuzzer's timed exit runs no atexit handlers), else a folder of this process.
 inline const std::filesystem::path& ScratchFolder() {
   static const std::filesystem::path folder = [] {
-    const std::filesystem::path base = std::filesystem::is_directory("/dev/shm")
-                                           ? "/dev/shm"
-                                           : std::filesystem::temp_directory_path();
-    std::filesystem::path f = base / ("choreo-fuzz-" + std::to_string(::getpid()));
+    const char* given = std::getenv("CHOREO_FUZZ_SCRATCH");
+    std::filesystem::path f = given != nullptr && *given != '\0'
+                                  ? std::filesystem::path(given)
+                                  : std::filesystem::temp_directory_path() /
+                                        ("choreo-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(f);
     return f;
   }();

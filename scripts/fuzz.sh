@@ -35,18 +35,22 @@ for target in pickle npz bvh csv_manifest database_manifest wav; do
   if [[ -d "fuzz/corpus/$target" ]]; then cp fuzz/corpus/"$target"/* "$seeds/$target/"; fi
 done
 
+scratch_base=/dev/shm
+[[ -d $scratch_base ]] || scratch_base=${TMPDIR:-/tmp}
 failed=0
 for target in pickle npz bvh csv_manifest database_manifest wav; do
   mkdir -p "$out/corpus/$target"
   log="$out/$target.log"
-  if "$out/${target}_fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -max_len=16384 -print_final_stats=1 -artifact_prefix="$out/findings/$target-" \
+  scratch=$(mktemp -d "$scratch_base/choreo-fuzz.XXXXXX")  # the target's input files
+  if CHOREO_FUZZ_SCRATCH="$scratch" "$out/${target}_fuzzer" -max_total_time="$seconds" \
+    -timeout=10 -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 -artifact_prefix="$out/findings/$target-" \
     "$out/corpus/$target" "$seeds/$target" >"$log" 2>&1; then
     status=ok
   else
     status=FINDING
     failed=1
   fi
+  rm -rf "$scratch"
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
   echo "fuzz $target: $status, ${runs:-?} executions in ${seconds} s ($log)"
   if [[ $status != ok ]]; then grep -m 20 -E "ERROR|runtime error|terminate|Test unit" "$log" || true; fi

@@ -1,15 +1,17 @@
-// bench_motion: forward kinematics and the batched D_pose kernel. Prints a table of medians over
-// several runs: wall time, process CPU time, items per wall second and per CPU second (per
-// core), and the per-core ratio to a baseline measured in the same run.
+// bench_motion: forward kinematics, the batched D_pose kernel and the motion writers. Prints a
+// table of medians over several runs: wall time, process CPU time, items per wall second and per
+// CPU second (per core), and the per-core ratio to a baseline measured in the same run.
 //   bench_motion [--runs N] [--quick]
 // Targets: FK of an hour of 60 fps motion (216,000 frames) in under a second; the
-// all-pairs D_pose kernel at >= 100 million pose pairs per second per core.
+// all-pairs D_pose kernel at >= 100 million pose pairs per second per core; a 5-minute dance
+// (18,000 frames) exported to .glb in under 50 ms, the file under 8 MB.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <functional>
 #include <random>
 #include <string>
@@ -19,6 +21,9 @@
 #include "core/motion/pose_alignment.h"
 #include "core/motion/pose_distance.h"
 #include "core/parallel.h"
+#include "storage/bvh.h"
+#include "storage/gltf.h"
+#include "storage/motion_io.h"
 
 namespace {
 
@@ -194,7 +199,30 @@ int main(int argc, char** argv) {
       }
     }
   }
+  // ---- motion writers: a 5-minute dance at 60 fps, one thread ----
+  const int dance_frames = 18000;
+  const Motion five_minutes = RandomMotion(dance_frames, 3);
+  const std::string dance_size = std::to_string(dance_frames) + "f";
+  std::size_t bvh_bytes = 0, glb_bytes = 0, gltf_bytes = 0;
+  const Timing bvh = Time(runs, 1, [&] { bvh_bytes = storage::SerializeBvh(five_minutes).size(); });
+  const double writer_base = dance_frames / bvh.cpu;
+  Row("writer baseline: BVH text in memory", dance_size, 1, bvh, dance_frames, "frames/s",
+      writer_base);
+  Row("glTF .glb in memory", dance_size, 1,
+      Time(runs, 1, [&] { glb_bytes = storage::SerializeGlb(five_minutes).size(); }), dance_frames,
+      "frames/s", writer_base);
+  Row("glTF .gltf (base64 buffer) in memory", dance_size, 1,
+      Time(runs, 1, [&] { gltf_bytes = storage::SerializeGltf(five_minutes).size(); }),
+      dance_frames, "frames/s", writer_base);
+  const std::string glb_path =
+      (std::filesystem::temp_directory_path() / "bench_motion_writer.glb").string();
+  Row("glTF .glb to a file (WriteMotion)", dance_size, 1,
+      Time(runs, 1, [&] { storage::WriteMotion(glb_path, five_minutes); }), dance_frames,
+      "frames/s", writer_base);
+  std::remove(glb_path.c_str());
   std::printf("FK quaternion chain vs rotation matrices: max |difference| %.3g m; checksum %.6g\n",
               worst, sink);
+  std::printf("5-minute dance files: .glb %.2f MB (target < 8 MB), .gltf %.2f MB, .bvh %.2f MB\n",
+              glb_bytes / 1e6, gltf_bytes / 1e6, bvh_bytes / 1e6);
   return 0;
 }

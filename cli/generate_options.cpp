@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "storage/file_util.h"
+#include "storage/motion_io.h"
 
 namespace choreo::cli {
 namespace {
@@ -140,9 +141,8 @@ search::RetrieverSettings GenerateSettingsOptions::Retriever() const {
 }
 
 void CheckMotionOutput(const std::string& path) {
-  const std::string extension = storage::LowerExtension(path);
-  Require(extension == "bvh" || extension == "pkl" || extension == "npz" || extension == "h5",
-          ErrorKind::kUsage, path + ": the output must be a .bvh, .pkl, .npz or .h5 motion file");
+  Require(storage::IsMotionOutputFile(path), ErrorKind::kUsage,
+          path + ": the output must be a .bvh, .pkl, .npz, .h5, .gltf or .glb motion file");
   storage::EnsureParentFolder(path);
 }
 

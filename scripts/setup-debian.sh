@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages choreo needs to build, test and preview. Idempotent: installs
-# only what is missing, and does nothing (not even apt-get update) when everything is present.
+# Installs the Debian 12 packages choreo needs to build, test and preview, and the Khronos
+# glTF-Validator (npm package, into build-tools/gltf-validator: git ignores build*/). Idempotent:
+# installs only what is missing, and does nothing (not even apt-get update) when everything is
+# present.
 set -euo pipefail
 
 packages=(
@@ -11,7 +13,24 @@ packages=(
   clang-format
   python3 python3-numpy python3-h5py  # tests load what choreo writes with pickle, numpy, h5py
   chromium                # tests open the HTML preview in headless Chromium
+  blender                 # tests import choreo's BVH, glTF and FBX (scripts/blender_joints.py)
+  nodejs                  # tests run the glTF validator (scripts/gltf_validate.js)
 )
+
+# The glTF validator's version is pinned so that its verdicts do not change under the tests.
+validator_version=2.0.0-dev.3.10
+validator_dir="$(cd "$(dirname "$0")/.." && pwd)/build-tools/gltf-validator"
+install_validator() {
+  if [ -f "$validator_dir/node_modules/gltf-validator/package.json" ] &&
+    grep -q "\"version\": \"$validator_version\"" \
+      "$validator_dir/node_modules/gltf-validator/package.json"; then
+    echo "setup-debian: gltf-validator $validator_version present"
+    return
+  fi
+  echo "setup-debian: installing gltf-validator $validator_version into $validator_dir"
+  mkdir -p "$validator_dir"
+  npm install --prefix "$validator_dir" --no-audit --no-fund "gltf-validator@$validator_version"
+}
 
 missing=()
 for package in "${packages[@]}"; do
@@ -19,9 +38,12 @@ for package in "${packages[@]}"; do
     missing+=("$package")
   fi
 done
+# Debian's nodejs comes without npm (the package `npm`); NodeSource's nodejs includes it.
+if ! command -v npm >/dev/null; then missing+=(npm); fi
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup-debian: all ${#packages[@]} packages present"
+  install_validator
   exit 0
 fi
 
@@ -30,3 +52,4 @@ if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
 echo "setup-debian: installing ${missing[*]}"
 $sudo apt-get update -qq
 DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_validator

@@ -305,9 +305,11 @@ void WriteGeneration(const std::string& output, const std::string& song_path,
   options.attributes["generator"] = "choreo generate";
   options.attributes["song"] = song_path;
   options.attributes["database"] = generator.index().folder;
+  const nlohmann::json provenance =
+      ProvenanceJson(*generation, generator, settings, song_path, output);
+  options.provenance_json = provenance.dump();
   storage::WriteMotion(output, generation->synthesis.motion, options);
-  WriteProvenance(ProvenancePath(output),
-                  ProvenanceJson(*generation, generator, settings, song_path, output));
+  WriteProvenance(ProvenancePath(output), provenance);
   clock.Stop(&generation->timings.writing, &generation->cpu_timings.writing);
 }
 

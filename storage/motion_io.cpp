@@ -8,6 +8,7 @@
 #include "core/log.h"
 #include "storage/bvh.h"
 #include "storage/file_util.h"
+#include "storage/gltf.h"
 #include "storage/motion_h5.h"
 #include "storage/npz.h"
 #include "storage/smpl_pickle.h"
@@ -22,6 +23,12 @@ double AssumedFps(const MotionReadOptions& options) {
 }
 
 [[noreturn]] void Unsupported(const std::string& path) {
+  const std::string extension = LowerExtension(path);
+  if (extension == "gltf" || extension == "glb") {
+    throw Error(ErrorKind::kFormat, path +
+                                        ": choreo writes glTF but does not read it; read the "
+                                        ".bvh, .h5, .pkl or .npz the dance came from");
+  }
   throw Error(ErrorKind::kFormat, path + ": unsupported motion file extension '." +
                                       LowerExtension(path) + "' (use .pkl, .npz, .bvh or .h5)");
 }
@@ -58,6 +65,16 @@ std::vector<double> MeanBoneLengths(const std::vector<double>& joints, int frame
 bool IsMotionFile(const std::string& path) {
   const std::string extension = LowerExtension(path);
   return extension == "pkl" || extension == "npz" || extension == "bvh" || extension == "h5";
+}
+
+const std::vector<std::string>& MotionOutputExtensions() {
+  static const std::vector<std::string> extensions = {"bvh", "pkl", "npz", "h5", "gltf", "glb"};
+  return extensions;
+}
+
+bool IsMotionOutputFile(const std::string& path) {
+  const auto& extensions = MotionOutputExtensions();
+  return std::find(extensions.begin(), extensions.end(), LowerExtension(path)) != extensions.end();
 }
 
 MotionFileDetails InspectMotionFile(const std::string& path, const MotionReadOptions& options) {
@@ -123,8 +140,11 @@ void WriteMotion(const std::string& path, const motion::Motion& motion,
     WriteBvh(path, motion);
   } else if (extension == "h5") {
     WriteMotionH5(path, motion, options.attributes);
+  } else if (extension == "gltf" || extension == "glb") {
+    WriteGltf(path, motion, {options.attributes, options.provenance_json});
   } else {
-    Unsupported(path);
+    throw Error(ErrorKind::kFormat, path + ": unsupported motion file extension '." + extension +
+                                        "' (use .bvh, .pkl, .npz, .h5, .gltf or .glb)");
   }
 }
 

@@ -1,5 +1,6 @@
 // Reading and writing motion files by extension: .pkl (AIST++ SMPL pickle), .npz (the same keys),
-// .bvh (SMPL skeleton, Y up), .h5 (choreo's motion HDF5 file, with FK joint positions).
+// .bvh (SMPL skeleton, Y up), .h5 (choreo's motion HDF5 file, with FK joint positions); written
+// only: .gltf / .glb (glTF 2.0 with a skinned body, for engines and viewers; storage/gltf.h).
 // Contract shared by convert/info/generate/eval/preview; implemented in storage/motion_*.cpp.
 #pragma once
 
@@ -16,8 +17,12 @@ struct MotionReadOptions {
 };
 
 struct MotionWriteOptions {
-  // Provenance attributes stored where the format has room for them (HDF5 attributes).
+  // Provenance attributes stored where the format has room for them (HDF5 attributes, glTF
+  // asset extras).
   std::map<std::string, std::string> attributes;
+  // The provenance JSON text of the output, embedded where the format has room for a document
+  // (glTF animation extras); empty: none.
+  std::string provenance_json;
 };
 
 // Throws Error naming the file: kNotFound, kFormat (malformed, unsupported extension), or
@@ -29,6 +34,10 @@ void WriteMotion(const std::string& path, const motion::Motion& motion,
 
 // True if `path` has an extension ReadMotion understands.
 bool IsMotionFile(const std::string& path);
+// The extensions WriteMotion writes (lower case, no dot: bvh, pkl, npz, h5, gltf, glb), and
+// whether `path` has one of them.
+const std::vector<std::string>& MotionOutputExtensions();
+bool IsMotionOutputFile(const std::string& path);
 
 // A motion file as read, before ReadMotion's checks, with what the format says beyond the
 // Motion: for `choreo info`, which reports problems instead of refusing the file.

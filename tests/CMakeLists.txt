@@ -21,7 +21,11 @@ function(choreo_test_executable target sources)
                                           nlohmann_json::nlohmann_json)
   add_dependencies(${target} choreo)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 DISCOVERY_MODE PRE_TEST
-                       PROPERTIES TIMEOUT 900 ${ARGN})
+                       TEST_FILTER "-*Tools.*" PROPERTIES TIMEOUT 900 ${ARGN})
+  # Suites named <Something>Tools drive outside programs on choreo's outputs (Blender, the glTF
+  # validator): ctest label `tools`, which the ASan pass of scripts/check.sh leaves out.
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 DISCOVERY_MODE PRE_TEST
+                       TEST_FILTER "*Tools.*" PROPERTIES TIMEOUT 900 LABELS tools ${ARGN})
 endfunction()
 
 # Browser tests (<folder>/*_browser_test.cpp) measure a page's frame rate in headless Chromium:

@@ -12,6 +12,7 @@
 #include "search/batch.h"
 #include "storage/dance_database.h"
 #include "storage/file_util.h"
+#include "storage/motion_io.h"
 
 namespace choreo::cli {
 namespace {
@@ -31,7 +32,7 @@ void SetupBatch(CLI::App* command) {
   command->add_option("songs", options->songs, "Song files, or folders of them")->required();
   command->add_option("-o,--output", options->output, "Output folder")->required();
   command->add_option("--format", options->format, "Motion format of the outputs")
-      ->check(CLI::IsMember({"bvh", "pkl", "npz", "h5"}))
+      ->check(CLI::IsMember(storage::MotionOutputExtensions()))
       ->capture_default_str();
   command->add_flag("--force", options->force, "Generate again songs that are already done");
   command->add_flag("--preview", options->preview,

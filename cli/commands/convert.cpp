@@ -1,6 +1,8 @@
 // choreo convert IN OUT [--fps F] [--input-fps F]: a motion file in another format (by extension:
-// .pkl .npz .bvh .h5), optionally resampled to another frame rate (docs/motion.md).
+// .pkl .npz .bvh .h5 in, also .gltf .glb out), optionally resampled to another frame rate
+// (docs/motion.md).
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -8,6 +10,8 @@
 #include "cli/command.h"
 #include "core/error.h"
 #include "core/motion/resample.h"
+#include "search/provenance.h"
+#include "storage/file_util.h"
 #include "storage/motion_io.h"
 
 namespace choreo::cli {
@@ -26,8 +30,8 @@ void RunConvert(const ConvertOptions& options) {
   Require(!output.empty(), ErrorKind::kUsage, "convert: give an output file (OUT or -o OUT)");
   Require(options.output.empty() || options.output_flag.empty(), ErrorKind::kUsage,
           "convert: give the output once (OUT or -o OUT, not both)");
-  Require(storage::IsMotionFile(output), ErrorKind::kUsage,
-          output + ": unsupported output extension (use .pkl, .npz, .bvh or .h5)");
+  Require(storage::IsMotionOutputFile(output), ErrorKind::kUsage,
+          output + ": unsupported output extension (use .pkl, .npz, .bvh, .h5, .gltf or .glb)");
   Require(options.fps >= 0 && options.input_fps >= 0, ErrorKind::kUsage,
           "convert: frame rates must be positive");
   storage::MotionReadOptions read;
@@ -41,6 +45,11 @@ void RunConvert(const ConvertOptions& options) {
   storage::MotionWriteOptions write;
   write.attributes["source"] = options.input;
   write.attributes["converted_by"] = std::string("choreo ") + CHOREO_VERSION_STRING + " convert";
+  // A generated dance's provenance travels into formats that can hold it (glTF).
+  const std::string provenance = search::ProvenancePath(options.input);
+  if (std::filesystem::is_regular_file(provenance)) {
+    write.provenance_json = storage::ReadFile(provenance, std::uint64_t{1} << 28);
+  }
   storage::WriteMotion(output, motion, write);
   std::printf("%s (%d frames, %g fps) -> %s (%d frames, %g fps, %.2f s)\n", options.input.c_str(),
               input_frames, input_fps, output.c_str(), motion.FrameCount(), motion.fps,
@@ -67,7 +76,8 @@ void SetupConvert(CLI::App* command) {
 
 }  // namespace
 
-CHOREO_REGISTER_COMMAND("convert", "Convert a motion file between .pkl, .npz, .bvh and .h5", 80,
+CHOREO_REGISTER_COMMAND("convert",
+                        "Convert a motion file between .pkl, .npz, .bvh and .h5, or to glTF", 80,
                         SetupConvert);
 
 }  // namespace choreo::cli

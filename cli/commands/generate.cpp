@@ -1,4 +1,4 @@
-// choreo generate DB SONG -o OUT.{bvh,pkl,npz,h5} [--init-pose FILE[:FRAME]|random]
+// choreo generate DB SONG -o OUT.{bvh,pkl,npz,h5,gltf,glb} [--init-pose FILE[:FRAME]|random]
 //   [--paper] [--n-music N] [--lambda L] [--beam B] [--seed S] [--preview OUT.html] and the
 //   settings of docs/architecture.md, "Beyond the paper": one dance for one song
 //   (docs/search.md).
@@ -57,7 +57,9 @@ void SetupGenerate(CLI::App* command) {
   auto settings = AddGenerateSettings(command, /*paper_flag=*/true);
   command->add_option("song", options->song, "Song to dance to (any format libsndfile reads)")
       ->required();
-  command->add_option("-o,--output", options->output, "Output motion: .bvh, .pkl, .npz or .h5")
+  command
+      ->add_option("-o,--output", options->output,
+                   "Output motion: .bvh, .pkl, .npz, .h5, .gltf or .glb")
       ->required();
   command->add_option("--init-pose", options->init_pose,
                       "Start from this pose: FILE[:FRAME] (a motion file, frame 0 by default), "

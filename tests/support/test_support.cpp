@@ -61,6 +61,15 @@ std::string Slurp(const fs::path& path) {
 
 }  // namespace
 
+bool ProgramAvailable(const std::string& program) {
+  return RunShell("command -v " + Quote(program)).exit_code == 0;
+}
+
+bool UnderCi() {
+  const char* ci = std::getenv("CI");
+  return ci != nullptr && std::string(ci) == "true";
+}
+
 RunResult RunShell(const std::string& command_line) {
   static int counter = 0;
   const fs::path dir = fs::path(CHOREO_TEST_TMP) / "run-output";

@@ -26,6 +26,11 @@ struct RunResult {
 RunResult RunChoreo(const std::vector<std::string>& args);
 // Runs a shell command line (through /bin/sh) and captures its exit code and output.
 RunResult RunShell(const std::string& command_line);
+// True if `program` is an executable on PATH (or an executable path).
+bool ProgramAvailable(const std::string& program);
+// True under CI (the environment variable CI is "true"): there a missing tool fails the test.
+bool UnderCi();
+
 // Runs a Python script with /usr/bin/python3 (which has numpy and h5py): sys.argv[1:] = args.
 RunResult RunPython(const std::string& script, const std::vector<std::string>& args = {});
 
@@ -36,4 +41,14 @@ RunResult RunPython(const std::string& script, const std::vector<std::string>& a
   do {                                                                                \
     if (::choreo::testing::SharedDir().empty())                                       \
       GTEST_SKIP() << "../shared not found (set CHOREO_SHARED to the shared folder)"; \
+  } while (0)
+
+// Skips the current test with `why` when `available` is false, except under CI (CI=true), where
+// it fails: CI must run the tests that drive outside programs (Blender, node, ...).
+#define CHOREO_REQUIRE_TOOL(available, why)                                            \
+  do {                                                                                 \
+    if (!(available)) {                                                                \
+      if (::choreo::testing::UnderCi()) FAIL() << (why) << " (required when CI=true)"; \
+      GTEST_SKIP() << (why);                                                           \
+    }                                                                                  \
   } while (0)

@@ -21,7 +21,13 @@ constexpr std::array<std::int8_t, 256> DecodeTable() {
 
 std::string Base64Encode(std::string_view bytes) {
   std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
+  AppendBase64(bytes, &out);
+  return out;
+}
+
+void AppendBase64(std::string_view bytes, std::string* out_text) {
+  std::string& out = *out_text;
+  out.reserve(out.size() + (bytes.size() + 2) / 3 * 4);
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
   std::size_t i = 0;
   for (; i + 3 <= bytes.size(); i += 3) {
@@ -41,7 +47,6 @@ std::string Base64Encode(std::string_view bytes) {
     out += rest == 2 ? kAlphabet[(v >> 6) & 63] : '=';
     out += '=';
   }
-  return out;
 }
 
 std::string Base64Decode(std::string_view text) {

@@ -8,6 +8,8 @@
 namespace choreo::storage {
 
 std::string Base64Encode(std::string_view bytes);
+// Appends the encoding of `bytes` to `out` (no copy of the encoded text: glTF buffers are MBs).
+void AppendBase64(std::string_view bytes, std::string* out);
 // Ignores ASCII whitespace; throws Error(kFormat) on any other character outside the alphabet or
 // on bad padding.
 std::string Base64Decode(std::string_view text);

@@ -282,8 +282,24 @@ void AppendUint32(std::string* out, std::uint32_t value) {
 std::string SerializeGltf(const motion::Motion& motion, const GltfWriteOptions& options) {
   std::string bytes;
   json document = Document(motion, options, &bytes);
-  document["buffers"][0]["uri"] = "data:application/octet-stream;base64," + Base64Encode(bytes);
-  return document.dump() + "\n";
+  // The base64 text goes in after dumping: the JSON dump would scan its megabytes for escapes.
+  const std::string prefix = "data:application/octet-stream;base64,";
+  document["buffers"][0]["uri"] = prefix;
+  const std::string text = document.dump();
+  // The last "buffers" key is the document's own: the user's extras come earlier (asset,
+  // animations), and the keys after it (materials ... skins) hold none.
+  const std::size_t buffers = text.rfind("\"buffers\":[{");
+  const std::size_t uri = text.find("\"uri\":\"" + prefix + "\"", buffers);
+  Require(buffers != std::string::npos && uri != std::string::npos, ErrorKind::kInternal,
+          "glTF export: the buffer's uri is not where it was put");
+  const std::size_t split = uri + 7 + prefix.size();
+  std::string out;
+  out.reserve(text.size() + (bytes.size() + 2) / 3 * 4 + 1);
+  out.append(text, 0, split);
+  AppendBase64(bytes, &out);
+  out.append(text, split);
+  out += '\n';
+  return out;
 }
 
 std::string SerializeGlb(const motion::Motion& motion, const GltfWriteOptions& options) {

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "storage/file_util.h"
 #include "storage/hdf5_file.h"
 #include "storage/motion_io.h"
 #include "tests/support/motion_refs.h"
@@ -72,6 +73,28 @@ TEST(CliConvert, FrameRateChange) {
       RunChoreo({"convert", dir + "/half.pkl", dir + "/back.h5", "--input-fps", "30"}).exit_code,
       0);
   EXPECT_EQ(storage::ReadMotion(dir + "/back.h5").fps, 30.0);
+}
+
+// glTF out (not in): a generated dance's provenance beside the input goes into the file.
+TEST(CliConvert, WritesGltfAndGlbWithTheProvenanceBesideTheInput) {
+  const std::string dir = testing::ScratchDir();
+  storage::WriteMotion(dir + "/dance.bvh", testing::RandomMotion(20, 15));
+  storage::WriteFileAtomically(dir + "/dance.provenance.json",
+                               R"({"format": "choreo-provenance", "frames": 20})");
+  for (const char* extension : {"gltf", "glb"}) {
+    const std::string out = dir + "/out." + extension;
+    const auto result = RunChoreo({"convert", dir + "/dance.bvh", out});
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    EXPECT_NE(result.out.find("20 frames"), std::string::npos) << result.out;
+    const std::string bytes = storage::ReadFile(out);
+    // Both containers hold the JSON as text (the .glb in its first chunk).
+    EXPECT_NE(bytes.find(R"("provenance":{"format":"choreo-provenance","frames":20})"),
+              std::string::npos);
+    EXPECT_NE(bytes.find(R"("converted_by":"choreo )"), std::string::npos);
+  }
+  const auto back = RunChoreo({"convert", dir + "/out.glb", dir + "/back.bvh"});
+  EXPECT_EQ(back.exit_code, 1);
+  EXPECT_NE(back.err.find("does not read"), std::string::npos) << back.err;
 }
 
 TEST(CliConvert, ErrorsAndExitCodes) {

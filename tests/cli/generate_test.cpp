@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -251,6 +252,29 @@ TEST(BatchCommand, MissingInputsAndBadFormatsAreUsageOrNotFound) {
   EXPECT_NE(r.err.find("nothing-here"), std::string::npos) << r.err;
   r = RunChoreo({"batch", d.db, d.test_songs[0], "-o", dir + "/out", "--format", "fbx"});
   EXPECT_EQ(r.exit_code, 2);
+}
+
+// glTF outputs: generate writes a .glb whose animation extras hold the very provenance written
+// beside it, and batch takes --format glb / gltf.
+TEST(GenerateCommand, GlbCarriesTheProvenanceAndBatchWritesGltf) {
+  const CliDatabase& d = Shared();
+  const std::string dir = testing::ScratchDir();
+  const auto r = RunChoreo({"generate", d.db, d.test_songs[0], "-o", dir + "/dance.glb"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string glb = storage::ReadFile(dir + "/dance.glb");
+  ASSERT_EQ(glb.substr(0, 4), "glTF");
+  std::uint32_t json_length = 0;
+  std::memcpy(&json_length, glb.data() + 12, 4);
+  const json document = json::parse(glb.substr(20, json_length));
+  const json provenance = json::parse(storage::ReadFile(dir + "/dance.provenance.json"));
+  EXPECT_EQ(document["animations"][0]["extras"]["provenance"], provenance);
+  EXPECT_EQ(document["animations"][0]["extras"]["frames"], provenance["frames"]);
+  EXPECT_EQ(document["asset"]["extras"]["song"], d.test_songs[0]);
+  const auto batch =
+      RunChoreo({"batch", d.db, d.test_songs[0], "-o", dir + "/out", "--format", "gltf", "-q"});
+  ASSERT_EQ(batch.exit_code, 0) << batch.err;
+  const std::string stem = fs::path(d.test_songs[0]).stem().string();
+  EXPECT_TRUE(fs::is_regular_file(dir + "/out/" + stem + ".gltf"));
 }
 
 // Every setting of docs/architecture.md, "Beyond the paper": a bad value is a usage error (exit 2)

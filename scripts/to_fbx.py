@@ -1,8 +1,8 @@
 """Converts a choreo motion (.bvh, .gltf or .glb) to FBX, for Unity and Unreal:
 
-    blender -b --factory-startup -P scripts/to_fbx.py -- IN OUT.fbx
+    blender -b --factory-startup -P scripts/to_fbx.py -- IN OUT.fbx [IN OUT.fbx ...]
 
-Imports IN into an empty scene at the motion's own frame rate, then exports the armature (and the
+(several pairs in one run save Blender's start-up time.) Imports IN into an empty scene at the motion's own frame rate, then exports the armature (and the
 glTF's skinned body, if any) with the animation baked at every frame, unsimplified: one key per
 frame, so the FBX plays exactly the frames choreo wrote. Axes: FBX Y up, -Z forward (Blender's
 defaults, which Unity and Unreal import upright); units metres (Blender's unit scale 1, written as
@@ -18,13 +18,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import blender_motion  # noqa: E402
 
 
-def main():
-    arguments = blender_motion.script_arguments()
-    if len(arguments) != 2 or not arguments[1].lower().endswith(".fbx"):
-        print("usage: blender -b --factory-startup -P scripts/to_fbx.py -- IN OUT.fbx",
-              file=sys.stderr)
-        sys.exit(2)
-    source, target = arguments
+def convert(source, target):
     if not os.path.isfile(source):
         print(f"to_fbx: {source}: no such file", file=sys.stderr)
         sys.exit(1)
@@ -46,6 +40,17 @@ def main():
         axis_up="Y",
     )
     print(f"to_fbx: {source} ({frames} frames, {blender_motion.scene_fps():g} fps) -> {target}")
+
+
+def main():
+    arguments = blender_motion.script_arguments()
+    if (not arguments or len(arguments) % 2 != 0 or
+            not all(out.lower().endswith(".fbx") for out in arguments[1::2])):
+        print("usage: blender -b --factory-startup -P scripts/to_fbx.py -- IN OUT.fbx "
+              "[IN OUT.fbx ...]", file=sys.stderr)
+        sys.exit(2)
+    for source, target in zip(arguments[0::2], arguments[1::2]):
+        convert(source, target)
 
 
 try:

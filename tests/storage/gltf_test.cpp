@@ -314,8 +314,8 @@ TEST(GltfTools, BlenderImportsBvhGltfAndFbxWithTheJointsOfChoreosFk) {
   WriteMotion(dir + "/dance.bvh", m);
   WriteMotion(dir + "/dance.gltf", m);
   WriteMotion(dir + "/dance.glb", m);
-  Blender("to_fbx.py", {dir + "/dance.glb", dir + "/from_glb.fbx"});
-  Blender("to_fbx.py", {dir + "/dance.bvh", dir + "/from_bvh.fbx"});
+  Blender("to_fbx.py",
+          {dir + "/dance.glb", dir + "/from_glb.fbx", dir + "/dance.bvh", dir + "/from_bvh.fbx"});
   const std::vector<std::string> files = {dir + "/dance.bvh", dir + "/dance.gltf",
                                           dir + "/dance.glb", dir + "/from_glb.fbx",
                                           dir + "/from_bvh.fbx"};

@@ -9,3 +9,7 @@ target_link_libraries(choreo PRIVATE choreo_options choreo_core choreo_storage c
                                      nlohmann_json::nlohmann_json)
 # build/choreo, where the README says it is.
 set_target_properties(choreo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+if(CHOREO_MPI)
+  target_link_libraries(choreo PRIVATE choreo_mpi)
+  target_compile_definitions(choreo PRIVATE CHOREO_MPI=1)
+endif()

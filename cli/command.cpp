@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/communicator.h"
 #include "core/log.h"
 
 namespace choreo::cli {
@@ -26,7 +27,8 @@ std::shared_ptr<CommonOptions> AddCommonOptions(CLI::App* command) {
 }
 
 CommandScope::CommandScope(const CommonOptions& options) : limit_(options.threads) {
-  if (options.quiet) {
+  // One voice per MPI job: ranks other than 0 print errors only.
+  if (options.quiet || World().rank() != 0) {
     log::SetLevel(log::Level::kQuiet);
   } else if (options.verbose > 1) {
     log::SetLevel(log::Level::kDebug);

@@ -3,6 +3,7 @@
 #include <exception>
 
 #include "cli/command.h"
+#include "cli/job.h"
 #include "cli/version.h"
 #include "core/error.h"
 
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "choreo: unknown command '%s' (see choreo --help)\n", argv[1]);
     return 2;
   }
+  const auto job = cli::JoinJob();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -40,11 +42,9 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;
   } catch (const Error& e) {
-    std::fprintf(stderr, "choreo: %s\n", e.what());
-    return e.kind() == ErrorKind::kUsage ? 2 : 1;
+    return cli::FailJob(e.what(), e.kind() == ErrorKind::kUsage ? 2 : 1);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "choreo: error: %s\n", e.what());
-    return 1;
+    return cli::FailJob(std::string("error: ") + e.what(), 1);
   }
   return cli::ExitCode();
 }

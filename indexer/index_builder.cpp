@@ -14,9 +14,11 @@
 #include <optional>
 
 #include "choreo/build_info.h"
+#include "core/communicator.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "indexer/build_cache.h"
+#include "indexer/distributed_build.h"
 #include "indexer/output_folder.h"
 #include "indexer/segments.h"
 #include "indexer/source_scan.h"
@@ -143,11 +145,17 @@ struct Scans {
   std::vector<MotionScan> motion;  // one per track
 };
 
-// Pass 1: every distinct music file and every motion file, in parallel, longest jobs first.
+// Pass 1: this rank's distinct music files and motion files (`owner`), in parallel, longest jobs
+// first; the other ranks' scans are left empty.
 Scans ScanSources(const Corpus& corpus, const IndexSettings& settings, const BuildCache& cache,
-                  ProgressSink& progress) {
-  const std::size_t music_jobs = corpus.music.size(), jobs = music_jobs + corpus.tracks.size();
+                  const std::vector<int>& owner, ProgressSink& progress) {
+  const std::size_t music_jobs = corpus.music.size();
   Scans scans{std::vector<MusicScan>(music_jobs), std::vector<MotionScan>(corpus.tracks.size())};
+  std::vector<std::size_t> mine;
+  for (std::size_t job = 0; job < owner.size(); ++job) {
+    if (owner[job] == World().rank()) mine.push_back(job);
+  }
+  const std::size_t jobs = mine.size();
   std::atomic<std::size_t> done{0};
   progress.Begin("read & analyse", jobs);
   // One job per task (grain 1, simple partitioner): the long music analyses come first and the
@@ -155,7 +163,8 @@ Scans ScanSources(const Corpus& corpus, const IndexSettings& settings, const Bui
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, jobs, 1),
       [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t job = range.begin(); job != range.end(); ++job) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          const std::size_t job = mine[i];
           if (job < music_jobs) {
             const MusicSource& music = corpus.music[job];
             scans.music[job] = ScanMusic(music, AnalysisFor(music, settings), cache);
@@ -169,6 +178,18 @@ Scans ScanSources(const Corpus& corpus, const IndexSettings& settings, const Bui
       tbb::simple_partitioner());
   progress.End();
   return scans;
+}
+
+// The problems of the scans this rank ran, music first.
+Problems ProblemsOfScans(const Scans& scans) {
+  Problems problems;
+  for (const MusicScan& scan : scans.music) {
+    if (!scan.ok && !scan.problem.subject.empty()) problems.push_back(scan.problem);
+  }
+  for (const MotionScan& scan : scans.motion) {
+    if (!scan.ok && !scan.problem.subject.empty()) problems.push_back(scan.problem);
+  }
+  return problems;
 }
 
 // The tracks and music pieces that go into the database.
@@ -352,6 +373,7 @@ void WriteShards(const IndexSettings& settings, const std::vector<ShardPlan>& sh
   };
   const auto build_shard = [&](Work* work) {
     const ShardPlan& plan = *work->plan;
+    if (ShardOwner(plan.index) != World().rank()) return work;  // another rank's
     work->finished = storage::FinishedShard(settings.output, plan.index, plan.build_key);
     if (work->finished) return work;
     storage::ShardContent& c = work->content;
@@ -374,7 +396,9 @@ void WriteShards(const IndexSettings& settings, const std::vector<ShardPlan>& sh
   write_options.gzip_level = settings.gzip_level;
   const auto write_shard = [&](Work* work) {
     const ShardPlan& plan = *work->plan;
-    if (work->finished) {
+    if (ShardOwner(plan.index) != World().rank()) {
+      // another rank's
+    } else if (work->finished) {
       manifest->shards[std::size_t(plan.index)] = *work->finished;
       ++summary->shards_reused;
     } else {
@@ -419,10 +443,16 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
   summary.ignored = corpus.ignored;
   summary.outside_split = corpus.outside_split;
   Problems problems = corpus.problems;
-  OutputFolder output(settings.output);
-  const BuildCache cache(output.CacheFolder(), settings.use_cache);
+  // Rank 0 alone locks the folder and clears leftovers, before any rank writes to it.
+  std::optional<OutputFolder> output;
+  if (World().rank() == 0) output.emplace(settings.output);
+  World().Barrier();
+  const BuildCache cache(OutputFolder::CacheFolderOf(settings.output), settings.use_cache);
 
-  const Scans scans = ScanSources(corpus, settings, cache, progress);
+  const std::vector<int> owner = AssignPassOneJobs(corpus, World().size());
+  Scans scans = ScanSources(corpus, settings, cache, owner, progress);
+  if (World().size() > 1) EnforceStrict(settings, ProblemsOfScans(scans));  // names this rank
+  ShareScans(owner, &scans.music, &scans.motion);
   Selection selected = AlignTracks(corpus, scans, &summary, &problems);
   EnforceStrict(settings, problems);
   Require(!selected.tracks.empty(), ErrorKind::kInvalidInput,
@@ -452,10 +482,14 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
 
   const Clock::time_point pass2_start = Clock::now();
   const double pass2_cpu = ProcessCpuSeconds();
-  output.RemoveManifest();
-  output.RemoveShardsFrom(int(shards.size()));
+  if (output) {
+    output->RemoveManifest();
+    output->RemoveShardsFrom(int(shards.size()));
+  }
+  World().Barrier();
   WriteShards(settings, shards, selected, &manifest, &summary, progress);
-  storage::WriteManifest(settings.output, manifest);
+  GatherShardRecords(&manifest.shards, &summary.shards_reused);
+  if (World().rank() == 0) storage::WriteManifest(settings.output, manifest);
   summary.pass2_seconds = Since(pass2_start);
   summary.pass2_cpu = ProcessCpuSeconds() - pass2_cpu;
 
@@ -466,8 +500,10 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
     summary.frames += s.frames;
     summary.database_bytes += s.bytes;
   }
-  summary.database_bytes +=
-      fs::file_size(fs::path(settings.output) / storage::schema::kManifestFile);
+  if (World().rank() == 0) {
+    summary.database_bytes +=
+        fs::file_size(fs::path(settings.output) / storage::schema::kManifestFile);
+  }
   summary.motion_hours = double(summary.frames) / kFps / 3600.0;
   summary.problems = std::move(problems);
   return summary;

@@ -82,8 +82,8 @@ OutputFolder::~OutputFolder() {
   }
 }
 
-std::string OutputFolder::CacheFolder() const {
-  return (fs::path(path_) / kCacheFolder).string();
+std::string OutputFolder::CacheFolderOf(const std::string& database_folder) {
+  return (fs::path(database_folder) / kCacheFolder).string();
 }
 
 void OutputFolder::RemoveManifest() const {

@@ -15,7 +15,8 @@ class OutputFolder {
   OutputFolder& operator=(const OutputFolder&) = delete;
 
   const std::string& path() const { return path_; }
-  std::string CacheFolder() const;
+  std::string CacheFolder() const { return CacheFolderOf(path_); }
+  static std::string CacheFolderOf(const std::string& database_folder);
   // The database is about to change: a reader must not see the old manifest with new shards.
   void RemoveManifest() const;
   // Removes shard files numbered `count` and up (left by an earlier build of more shards).

@@ -9,6 +9,7 @@ packages=(
   libhdf5-dev hdf5-tools libsndfile1-dev libsoxr-dev libfftw3-dev zlib1g-dev libxxhash-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libcairo2-dev
   clang-format
+  openmpi-bin libopenmpi-dev  # `mpirun -n R choreo index/batch` (CHOREO_MPI, docs/scale.md)
   python3 python3-numpy python3-h5py  # tests load what choreo writes with pickle, numpy, h5py
   chromium                # tests open the HTML preview in headless Chromium
 )

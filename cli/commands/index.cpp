@@ -7,6 +7,7 @@
 
 #include "cli/command.h"
 #include "cli/progress_bar.h"
+#include "core/communicator.h"
 #include "core/error.h"
 #include "indexer/index_builder.h"
 #include "storage/file_util.h"
@@ -120,9 +121,10 @@ void SetupIndex(CLI::App* command) {
     }
     Require(!s.corpus.corpus.empty() || !s.corpus.manifest.empty(), ErrorKind::kUsage,
             "index: give a CORPUS folder or --manifest FILE.csv");
-    ProgressBar bar(!common->quiet);
+    const bool speaks = World().rank() == 0;  // one voice per MPI job
+    ProgressBar bar(!common->quiet && speaks);
     const indexer::IndexSummary summary = indexer::BuildDatabase(s, bar);
-    PrintSummary(s, summary);
+    if (speaks) PrintSummary(s, summary);
   });
 }
 

@@ -106,11 +106,15 @@ std::vector<float> SeedPlusPlus(const float* rows, std::size_t count, std::size_
   return centroids;
 }
 
-struct BlockPartial {
-  std::vector<double> sums;  // clusters x dim
-  std::vector<std::uint64_t> counts;
-  std::size_t changed = 0;
-  double inertia = 0.0;
+// A Lloyd block's partial result, packed in doubles for BlockPartials: per-cluster coordinate
+// sums (clusters x dim), per-cluster row counts, rows whose label changed, and the inertia.
+// Counts below 2^53 are exact in a double.
+struct LloydLayout {
+  std::size_t clusters, dim;
+  std::size_t width() const { return clusters * dim + clusters + 2; }
+  std::size_t counts() const { return clusters * dim; }
+  std::size_t changed() const { return counts() + clusters; }
+  std::size_t inertia() const { return changed() + 1; }
 };
 
 }  // namespace
@@ -148,38 +152,35 @@ KMeans FitKMeans(const float* rows, std::size_t count, int dim, const KMeansSett
   result.centroids = SeedPlusPlus(rows, count, d, k_count, rng);
 
   const std::size_t blocks = BlockCount(count);
+  const LloydLayout layout{k_count, d};
   std::vector<std::uint16_t> labels(count, 0);
   std::vector<float> distances(count, 0.0f);
-  std::vector<BlockPartial> partial(blocks);
   for (int iteration = 0; iteration < settings.max_iterations; ++iteration) {
     const NearestCentroid nearest(result.centroids.data(), settings.clusters, dim);
-    ForEachBlock(count, kBlockRows, [&](std::size_t block, std::size_t begin, std::size_t end) {
-      BlockPartial& p = partial[block];
-      p.sums.assign(k_count * d, 0.0);
-      p.counts.assign(k_count, 0);
-      p.changed = 0;
-      p.inertia = 0.0;
-      std::vector<float> scratch(k_count);
-      for (std::size_t r = begin; r < end; ++r) {
-        const float* row = rows + r * d;
-        const std::uint16_t label = nearest.Find(row, scratch.data(), &distances[r]);
-        if (label != labels[r] || iteration == 0) ++p.changed;
-        labels[r] = label;
-        p.inertia += distances[r];
-        ++p.counts[label];
-        double* sum = p.sums.data() + std::size_t(label) * d;
-        for (std::size_t c = 0; c < d; ++c) sum[c] += row[c];
-      }
-    });
+    const std::vector<double> partial = BlockPartials(
+        count, layout.width(), [&](std::size_t, std::size_t begin, std::size_t end, double* p) {
+          std::vector<float> scratch(k_count);
+          for (std::size_t r = begin; r < end; ++r) {
+            const float* row = rows + r * d;
+            const std::uint16_t label = nearest.Find(row, scratch.data(), &distances[r]);
+            if (label != labels[r] || iteration == 0) p[layout.changed()] += 1.0;
+            labels[r] = label;
+            p[layout.inertia()] += distances[r];
+            p[layout.counts() + label] += 1.0;
+            double* sum = p + std::size_t(label) * d;
+            for (std::size_t c = 0; c < d; ++c) sum[c] += row[c];
+          }
+        });
     std::vector<double> sums(k_count * d, 0.0);
     std::vector<std::uint64_t> counts(k_count, 0);
     std::size_t changed = 0;
     double inertia = 0.0;
-    for (const BlockPartial& p : partial) {
-      for (std::size_t i = 0; i < sums.size(); ++i) sums[i] += p.sums[i];
-      for (std::size_t k = 0; k < k_count; ++k) counts[k] += p.counts[k];
-      changed += p.changed;
-      inertia += p.inertia;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const double* p = partial.data() + b * layout.width();
+      for (std::size_t i = 0; i < sums.size(); ++i) sums[i] += p[i];
+      for (std::size_t k = 0; k < k_count; ++k) counts[k] += std::uint64_t(p[layout.counts() + k]);
+      changed += std::size_t(p[layout.changed()]);
+      inertia += p[layout.inertia()];
     }
     result.iterations = iteration + 1;
     result.inertia = inertia;
@@ -187,13 +188,16 @@ KMeans FitKMeans(const float* rows, std::size_t count, int dim, const KMeansSett
       result.converged = true;
       break;
     }
+    const std::size_t first_empty =
+        std::size_t(std::find(counts.begin(), counts.end(), 0) - counts.begin());
     for (std::size_t k = 0; k < k_count; ++k) {
       float* centre = result.centroids.data() + k * d;
       if (counts[k] > 0) {
         for (std::size_t c = 0; c < d; ++c) centre[c] = float(sums[k * d + c] / double(counts[k]));
         continue;
       }
-      // An empty cluster takes over the worst-served row (first one on a tie).
+      // An empty cluster takes over the worst-served row (first one on a tie), of all ranks.
+      if (k == first_empty) ShareRowsOfBlocks(&distances);
       const std::size_t far = static_cast<std::size_t>(
           std::max_element(distances.begin(), distances.end()) - distances.begin());
       std::copy(rows + far * d, rows + (far + 1) * d, centre);

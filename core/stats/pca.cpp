@@ -12,15 +12,18 @@ std::vector<double> Covariance(const float* rows, std::size_t count, int dim) {
   using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const std::size_t d = static_cast<std::size_t>(dim);
   const std::size_t blocks = BlockCount(count);
-  std::vector<Matrix> partial(blocks);
-  ForEachBlock(count, kBlockRows, [&](std::size_t block, std::size_t begin, std::size_t end) {
-    const Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> x(
-        rows + begin * d, static_cast<Eigen::Index>(end - begin), dim);
-    const Matrix xd = x.cast<double>();
-    partial[block] = xd.transpose() * xd;
-  });
+  const std::vector<double> partial = BlockPartials(
+      count, d * d, [&](std::size_t, std::size_t begin, std::size_t end, double* out) {
+        const Eigen::Map<
+            const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+            x(rows + begin * d, static_cast<Eigen::Index>(end - begin), dim);
+        const Matrix xd = x.cast<double>();
+        Eigen::Map<Matrix>(out, dim, dim) = xd.transpose() * xd;
+      });
   Matrix total = Matrix::Zero(dim, dim);
-  for (const Matrix& m : partial) total += m;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    total += Eigen::Map<const Matrix>(partial.data() + b * d * d, dim, dim);
+  }
   total /= static_cast<double>(count);
   return std::vector<double>(total.data(), total.data() + d * d);
 }

@@ -8,18 +8,17 @@
 namespace choreo::stats {
 namespace {
 
-// Per-column sums of f(row value, column) over all rows, reduced in block order.
+// Per-column sums of f(row value, column) over all rows, reduced in block order (across ranks too).
 template <typename F>
 std::vector<double> ColumnSums(const float* rows, std::size_t count, int dim, F f) {
   const std::size_t d = static_cast<std::size_t>(dim);
-  std::vector<double> partial(BlockCount(count) * d, 0.0);
-  ForEachBlock(count, kBlockRows, [&](std::size_t block, std::size_t begin, std::size_t end) {
-    double* sums = partial.data() + block * d;
-    for (std::size_t r = begin; r < end; ++r) {
-      const float* row = rows + r * d;
-      for (std::size_t c = 0; c < d; ++c) sums[c] += f(row[c], c);
-    }
-  });
+  const std::vector<double> partial =
+      BlockPartials(count, d, [&](std::size_t, std::size_t begin, std::size_t end, double* sums) {
+        for (std::size_t r = begin; r < end; ++r) {
+          const float* row = rows + r * d;
+          for (std::size_t c = 0; c < d; ++c) sums[c] += f(row[c], c);
+        }
+      });
   std::vector<double> total(d, 0.0);
   for (std::size_t b = 0; b < BlockCount(count); ++b) {
     for (std::size_t c = 0; c < d; ++c) total[c] += partial[b * d + c];

@@ -1,0 +1,67 @@
+#include "core/communicator.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "core/error.h"
+
+namespace choreo {
+namespace {
+
+class SingleProcess final : public Communicator {
+ public:
+  int rank() const override { return 0; }
+  int size() const override { return 1; }
+  void Barrier() override {}
+  std::vector<std::string> AllGather(const std::string& bytes) override { return {bytes}; }
+  std::vector<std::string> Gather(const std::string& bytes, int) override { return {bytes}; }
+  void Broadcast(std::string*, int) override {}
+  [[noreturn]] void Abort(const std::string& message, int exit_code) override {
+    std::fprintf(stderr, "choreo: %s\n", message.c_str());
+    std::exit(exit_code);
+  }
+};
+
+Communicator* current = nullptr;
+
+}  // namespace
+
+Communicator& World() {
+  static SingleProcess single;
+  return current ? *current : single;
+}
+
+CommunicatorScope::CommunicatorScope(std::unique_ptr<Communicator> communicator)
+    : communicator_(std::move(communicator)), previous_(current) {
+  current = communicator_.get();
+}
+
+CommunicatorScope::~CommunicatorScope() {
+  current = previous_;
+}
+
+RankRange RangeOfRank(std::size_t count, int rank, int ranks) {
+  const std::size_t r = std::size_t(rank), n = std::size_t(ranks);
+  return {count * r / n, count * (r + 1) / n};
+}
+
+void ByteWriter::PutString(const std::string& text) {
+  Put<std::uint64_t>(text.size());
+  bytes_ += text;
+}
+
+std::string ByteReader::GetString() {
+  std::string text(Get<std::uint64_t>(), '\0');
+  Take(text.data(), text.size());
+  return text;
+}
+
+void ByteReader::Take(void* out, std::size_t size) {
+  Require(size <= bytes_.size() - offset_, ErrorKind::kInternal,
+          "a message between ranks ended early");
+  if (size > 0) std::memcpy(out, bytes_.data() + offset_, size);
+  offset_ += size;
+}
+
+}  // namespace choreo

@@ -41,3 +41,9 @@ file(GLOB browser_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_brow
 if(browser_sources)
   choreo_test_executable(choreo_browser_tests "${browser_sources}" RUN_SERIAL TRUE)
 endif()
+# Runs under mpirun (tests/mpi): they drive an outside program, so they carry the `tools` label
+# (the ASan pass skips it).
+file(GLOB mpi_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
+if(mpi_sources)
+  choreo_test_executable(choreo_mpi_tests "${mpi_sources}" LABELS tools)
+endif()

@@ -1,8 +1,10 @@
 #include "core/communicator.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <numeric>
 
 #include "core/error.h"
 
@@ -44,6 +46,21 @@ CommunicatorScope::~CommunicatorScope() {
 RankRange RangeOfRank(std::size_t count, int rank, int ranks) {
   const std::size_t r = std::size_t(rank), n = std::size_t(ranks);
   return {count * r / n, count * (r + 1) / n};
+}
+
+std::vector<int> AssignByCost(const std::vector<std::uint64_t>& costs, int ranks) {
+  std::vector<std::size_t> order(costs.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return costs[a] > costs[b]; });
+  std::vector<std::uint64_t> load(std::size_t(ranks), 0);
+  std::vector<int> owner(costs.size(), 0);
+  for (std::size_t job : order) {
+    const int rank = int(std::min_element(load.begin(), load.end()) - load.begin());
+    owner[job] = rank;
+    load[std::size_t(rank)] += std::max<std::uint64_t>(costs[job], 1);
+  }
+  return owner;
 }
 
 void ByteWriter::PutString(const std::string& text) {

@@ -50,6 +50,11 @@ struct RankRange {
 };
 RankRange RangeOfRank(std::size_t count, int rank, int ranks);
 
+// The rank of each job, balanced by cost: longest processing time first (ties by job order), each
+// to the rank with the least cost so far (ties to the lower rank). Depends only on the costs and
+// the number of ranks.
+std::vector<int> AssignByCost(const std::vector<std::uint64_t>& costs, int ranks);
+
 // Plain little-endian-as-in-memory packing of values for the collectives (both ends run the same
 // binary on the same kind of machine).
 class ByteWriter {

@@ -1,8 +1,6 @@
 #include "indexer/distributed_build.h"
 
-#include <algorithm>
 #include <filesystem>
-#include <numeric>
 
 #include "core/communicator.h"
 
@@ -83,18 +81,7 @@ std::vector<int> AssignPassOneJobs(const Corpus& corpus, int ranks) {
   std::vector<std::uint64_t> bytes;
   for (const MusicSource& m : corpus.music) bytes.push_back(FileBytes(m.path));
   for (const TrackSource& t : corpus.tracks) bytes.push_back(FileBytes(t.path));
-  std::vector<std::size_t> order(bytes.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return bytes[a] > bytes[b]; });
-  std::vector<std::uint64_t> load(std::size_t(ranks), 0);
-  std::vector<int> owner(bytes.size(), 0);
-  for (std::size_t job : order) {
-    const int rank = int(std::min_element(load.begin(), load.end()) - load.begin());
-    owner[job] = rank;
-    load[std::size_t(rank)] += std::max<std::uint64_t>(bytes[job], 1);
-  }
-  return owner;
+  return AssignByCost(bytes, ranks);
 }
 
 void ShareScans(const std::vector<int>& owner, std::vector<MusicScan>* music,

@@ -14,9 +14,8 @@
 
 namespace choreo::indexer {
 
-// Pass 1 jobs: Corpus::music in order, then Corpus::tracks. The rank running each job: longest
-// processing time first by file size (ties by job order) to the rank with the least bytes so far
-// (ties to the lower rank). Depends only on the corpus and the number of ranks.
+// Pass 1 jobs: Corpus::music in order, then Corpus::tracks. The rank running each job, balanced by
+// file size (AssignByCost). Depends only on the corpus and the number of ranks.
 std::vector<int> AssignPassOneJobs(const Corpus& corpus, int ranks);
 
 // After every rank ran its jobs of `owner` into `music` and `motion` (the rest left empty), gives

@@ -8,8 +8,10 @@
 #include "cli/command.h"
 #include "cli/generate_options.h"
 #include "cli/progress_bar.h"
+#include "core/communicator.h"
 #include "core/error.h"
 #include "search/batch.h"
+#include "search/distributed_batch.h"
 #include "storage/dance_database.h"
 #include "storage/file_util.h"
 
@@ -50,8 +52,17 @@ void SetupBatch(CLI::App* command) {
     auto index = std::make_shared<const storage::DatabaseIndex>(
         storage::ReadDatabaseIndex(settings->database));
     const search::Generator generator(index, settings->Retriever());
-    ProgressBar bar(!common->quiet);
-    const search::BatchSummary summary = search::RunBatch(generator, jobs, batch, bar);
+    // Under MPI each rank makes its share of the songs; rank 0 speaks for the job.
+    const bool speaks = World().rank() == 0;
+    ProgressBar bar(!common->quiet && speaks);
+    search::BatchSummary summary =
+        search::RunBatch(generator, search::JobsOfThisRank(jobs), batch, bar);
+    const bool failed_here = summary.failed > 0;
+    search::GatherBatchSummary(jobs, &summary);
+    if (!speaks) {
+      if (failed_here) SetExitCode(1);
+      return;
+    }
     const std::string summary_path = options->output + "/batch-summary.json";
     storage::WriteFileAtomically(
         summary_path, search::BatchSummaryJson(summary, generator, batch).dump(2) + "\n");

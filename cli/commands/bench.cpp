@@ -17,6 +17,7 @@
 #include "bench/quality/quality_suite.h"
 #include "cli/command.h"
 #include "cli/progress_bar.h"
+#include "cli/scale_bench.h"
 #include "core/error.h"
 #include "core/parallel.h"
 #include "indexer/index_builder.h"
@@ -36,6 +37,8 @@ struct BenchOptions {
   bool quick = false;
   std::string json;
   std::string workdir = "choreo-bench";
+  bool scale = false;  // index and batch under mpirun, and the model (cli/scale_bench.h)
+  int runs = 3;
   bool quality = false;  // the quality suite; its own inputs:
   std::string database, corpus, songs;
 };
@@ -199,6 +202,12 @@ void SetupBench(CLI::App* command) {
   command->add_option("--json", options->json, "Also write every figure to this JSON file");
   command->add_option("-o,--output", options->workdir, "Work folder for the synthetic data")
       ->capture_default_str();
+  command->add_flag("--scale", options->scale,
+                    "index and batch at 1 and 2 MPI ranks against one process at -j 2, and a "
+                    "model of 16-256 ranks (docs/scale.md)");
+  command->add_option("--runs", options->runs, "With --scale: runs of each configuration (median)")
+      ->check(CLI::Range(1, 99))
+      ->capture_default_str();
   CLI::Option* quality = command->add_flag(
       "--quality", options->quality,
       "The quality suite: dances for held-out and real songs, scored against the database's own "
@@ -219,7 +228,9 @@ void SetupBench(CLI::App* command) {
   command->callback([common, options] {
     CommandScope scope(*common);
     ProgressBar bar(!common->quiet);
-    if (options->quality) {
+    if (options->scale) {
+      RunScaleBench({options->workdir, options->quick, options->runs, options->json});
+    } else if (options->quality) {
       RunQualityBench(*options, bar);
     } else {
       RunBench(*options, scope.threads(), bar);

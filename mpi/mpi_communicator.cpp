@@ -29,6 +29,10 @@ int CountOf(std::size_t bytes) {
 class MpiWorld final : public Communicator {
  public:
   MpiWorld() {
+    // A rank waiting in a collective yields its core instead of spinning (unless the user chose):
+    // choreo's collectives are few and coarse, and on a shared or oversubscribed machine the
+    // spinning would take the core a working rank needs.
+    ::setenv("OMPI_MCA_mpi_yield_when_idle", "1", /*overwrite=*/0);
     int provided = 0;
     Check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);

@@ -10,6 +10,7 @@ cd "${1:-$(dirname "$0")/..}"
 # "*" means any.
 declare -A allowed=(
   [core]="core"
+  [mpi]="core mpi"
   [storage]="core storage"
   [preview]="core storage preview"
   [indexer]="core storage indexer"

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "tests/mpi/mpi_run.h"
@@ -76,6 +77,28 @@ TEST(MpiIndex, FailingRankStopsTheJobWithoutManifestAndTheRerunKeepsItsShards) {
   ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
   EXPECT_EQ(rerun.out.find(" 0 kept from an earlier build"), std::string::npos) << rerun.out;
   ExpectSameFiles(single, db);
+}
+
+TEST(MpiIndex, UnreadableFileUnderStrictStopsTheJobNamingTheRankAndTheFile) {
+  CHOREO_REQUIRE_MPIRUN();
+  const std::string dir = ScratchDir(), corpus = dir + "/corpus", db = dir + "/db";
+  ASSERT_EQ(RunChoreo({"synth", "-q", "-o", corpus, "--songs", "3", "--dances-per-song", "2",
+                       "--seconds", "8", "--seed", "4"})
+                .exit_code,
+            0);
+  std::string broken;
+  for (const auto& entry : fs::directory_iterator(corpus + "/motions")) {
+    broken = entry.path().string();
+    break;
+  }
+  ASSERT_FALSE(broken.empty());
+  std::ofstream(broken, std::ios::trunc) << "not a pickle";
+  const RunResult run = RunShell(MpirunChoreo(2) + " index -q '" + corpus + "' -o '" + db +
+                                 "' --split all --strict -j 1");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find(" of 2: "), std::string::npos) << run.err;  // "rank R of 2: ..."
+  EXPECT_NE(run.err.find(fs::path(broken).filename().string()), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(db + "/manifest.json"));
 }
 
 TEST(MpiIndex, KilledJobRerunWithOtherRanksGivesTheSameDatabase) {

@@ -60,8 +60,8 @@ TEST(MpiIndex, FailingRankStopsTheJobWithoutManifestAndTheRerunKeepsItsShards) {
   CHOREO_REQUIRE_MPIRUN();
   const std::string dir = ScratchDir(), corpus = MakeCorpus(dir);
   const std::string single = SingleProcessDatabase(dir, corpus);
-  // Shards go out in turn, so at R = 2 rank 1 writes shard 3: a folder in its place fails it
-  // after rank 0 has written shards of its own.
+  // Shards go out in turn, so at R = 2 rank 1 writes shards 1, 3, ... in order: a folder in
+  // place of shard 3 fails it after it wrote shard 1.
   const std::string db = dir + "/db";
   CopyCache(single, db);
   fs::create_directories(db + "/shard-00003.h5/blocker");
@@ -70,7 +70,7 @@ TEST(MpiIndex, FailingRankStopsTheJobWithoutManifestAndTheRerunKeepsItsShards) {
   EXPECT_NE(failed.err.find("rank 1 of 2"), std::string::npos) << failed.err;
   EXPECT_NE(failed.err.find("shard-00003.h5"), std::string::npos) << failed.err;
   EXPECT_FALSE(fs::exists(db + "/manifest.json"));
-  EXPECT_TRUE(fs::exists(db + "/shard-00000.h5"));
+  EXPECT_TRUE(fs::exists(db + "/shard-00001.h5"));
 
   fs::remove_all(db + "/shard-00003.h5");
   const RunResult rerun = RunShell(MpirunChoreo(3) + IndexArgs(corpus, db) + " -j 1");

@@ -1,6 +1,8 @@
 // choreo convert IN OUT [--fps F] [--input-fps F]: a motion file in another format (by extension:
-// .pkl .npz .bvh .h5), optionally resampled to another frame rate (docs/motion.md).
+// .pkl .npz .bvh .h5 in, also .gltf .glb out), optionally resampled to another frame rate
+// (docs/motion.md).
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -9,6 +11,8 @@
 #include "cli/command.h"
 #include "core/error.h"
 #include "core/motion/resample.h"
+#include "search/provenance.h"
+#include "storage/file_util.h"
 #include "storage/motion_io.h"
 
 namespace choreo::cli {
@@ -27,8 +31,8 @@ void RunConvert(const ConvertOptions& options, bool quiet) {
   Require(!output.empty(), ErrorKind::kUsage, "convert: give an output file (OUT or -o OUT)");
   Require(options.output.empty() || options.output_flag.empty(), ErrorKind::kUsage,
           "convert: give the output once (OUT or -o OUT, not both)");
-  Require(storage::IsMotionFile(output), ErrorKind::kUsage,
-          output + ": unsupported output extension (use .pkl, .npz, .bvh or .h5)");
+  Require(storage::IsMotionOutputFile(output), ErrorKind::kUsage,
+          output + ": unsupported output extension (use .pkl, .npz, .bvh, .h5, .gltf or .glb)");
   CheckOutput(output, {options.output.empty() ? "-o" : "OUT", {}, {{"IN", options.input}}});
   storage::MotionReadOptions read;
   read.fps = options.input_fps;
@@ -41,6 +45,11 @@ void RunConvert(const ConvertOptions& options, bool quiet) {
   storage::MotionWriteOptions write;
   write.attributes["source"] = options.input;
   write.attributes["converted_by"] = std::string("choreo ") + CHOREO_VERSION_STRING + " convert";
+  // A generated dance's provenance travels into formats that can hold it (glTF).
+  const std::string provenance = search::ProvenancePath(options.input);
+  if (std::filesystem::is_regular_file(provenance)) {
+    write.provenance_json = storage::ReadFile(provenance, std::uint64_t{1} << 28);
+  }
   storage::WriteMotion(output, motion, write);
   if (quiet) return;
   std::printf("%s (%d frames, %g fps) -> %s (%d frames, %g fps, %.2f s)\n", options.input.c_str(),
@@ -72,7 +81,8 @@ void SetupConvert(CLI::App* command) {
 
 }  // namespace
 
-CHOREO_REGISTER_COMMAND("convert", "Convert a motion file between .pkl, .npz, .bvh and .h5", 80,
+CHOREO_REGISTER_COMMAND("convert",
+                        "Convert a motion file between .pkl, .npz, .bvh and .h5, or to glTF", 80,
                         SetupConvert);
 
 }  // namespace choreo::cli

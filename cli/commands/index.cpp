@@ -8,6 +8,7 @@
 #include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "cli/progress_bar.h"
+#include "core/communicator.h"
 #include "core/error.h"
 #include "indexer/index_builder.h"
 #include "storage/file_util.h"
@@ -127,9 +128,10 @@ void SetupIndex(CLI::App* command) {
                             {"--manifest", s.corpus.manifest},
                             {"--music", s.corpus.music_folder}},
                            /*is_database=*/true});
-    ProgressBar bar(!common->quiet);
+    const bool speaks = World().rank() == 0;  // one voice per MPI job
+    ProgressBar bar(!common->quiet && speaks);
     const indexer::IndexSummary summary = indexer::BuildDatabase(s, bar);
-    if (!common->quiet) PrintSummary(s, summary);
+    if (speaks && !common->quiet) PrintSummary(s, summary);
   });
 }
 

@@ -3,8 +3,8 @@
 // medians of several runs; then the throughput of analysing the folder on all cores.
 //   bench_audio [--runs N] [--music DIR]      the table
 //   bench_audio --hour [--keep]              peak memory of an hour-long file (1 h, 44.1 kHz)
-// Target: the analysis of a 30 s clip in <= 20 ms on one thread; librosa 0.10.2 took
-// 1.0-1.3 s warm (its timings are stored in the reference files, timing_run2_total_s).
+// Target: the analysis of a 30 s clip in <= 10 ms on one thread; librosa 0.10.2 takes
+// 0.36-0.44 s warm on one thread with OpenBLAS (refs/librosa/timing_openblas.json).
 // Baseline in the same run: the CQT stage with librosa's octave-by-octave algorithm
 // (`cqt-lib`, what --cqt librosa runs) next to the default full-rate one (`cqt`).
 #include <sndfile.h>
@@ -19,13 +19,14 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "core/audio/analysis.h"
 #include "core/parallel.h"
 #include "storage/audio_file.h"
-#include "storage/hdf5_file.h"
 
 namespace {
 
@@ -79,17 +80,20 @@ std::vector<Clip> Clips(const std::string& folder, double min_seconds) {
   return clips;
 }
 
-// librosa's warm time for the same clip from its reference file, if there is one.
+// librosa's warm time for the same clip, one thread, numpy on OpenBLAS as pip installs it:
+// refs/librosa/timing_openblas.json (the timing_run* attributes of the .h5 references were taken
+// on Debian's reference BLAS, about 3x slower, and would overstate the speed-up). 0 if absent.
 double LibrosaSeconds(const std::string& clip_path) {
-  const fs::path ref = fs::path(SharedDir()) / "refs" / "librosa" /
-                       (fs::path(clip_path).stem().string() + ".fps60.h5");
-  if (!fs::exists(ref)) return 0;
-  try {
-    const auto file = choreo::storage::H5File::OpenReadOnly(ref.string());
-    return file.AttributeDouble("/", "timing_run2_total_s");
-  } catch (...) {
-    return 0;
-  }
+  static const nlohmann::json timings = [] {
+    const fs::path file = fs::path(SharedDir()) / "refs" / "librosa" / "timing_openblas.json";
+    std::ifstream in(file);
+    if (!in) return nlohmann::json::object();
+    return nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  }();
+  const std::string key = fs::path(clip_path).stem().string() + ".fps60.h5";
+  if (!timings.is_object() || !timings.contains("warm_s")) return 0;
+  const nlohmann::json& warm = timings["warm_s"];
+  return warm.contains(key) && warm[key].is_number() ? warm[key].get<double>() : 0;
 }
 
 int RunTable(const std::string& folder, int runs) {
@@ -103,7 +107,8 @@ int RunTable(const std::string& folder, int runs) {
   std::printf(
       "music analysis, 60 fps, one thread, median of %d runs, ms of thread CPU time\n"
       "(total = decode + resample + analysis; wall = its wall time on this machine now;\n"
-      " librosa = its warm wall time for the whole feature set from the reference file;\n"
+      " librosa = its warm wall time for the whole feature set, one thread, OpenBLAS\n"
+      "   (refs/librosa/timing_openblas.json);\n"
       " ratio = librosa / analysis; cqt = the default full-rate CQT stage, cqt-lib = the same\n"
       " stage with librosa's octave-by-octave algorithm (--cqt librosa), the baseline)\n\n",
       runs);
@@ -168,7 +173,7 @@ int RunTable(const std::string& folder, int runs) {
   }
   std::printf(
       "\nmedian over clips: analysis %.1f ms, decode-to-beats %.1f ms per clip "
-      "(target <= 20 ms analysis); full-rate CQT %.2fx faster than librosa's octave CQT\n",
+      "(target <= 10 ms analysis); full-rate CQT %.2fx faster than librosa's octave CQT\n",
       1e3 * Median(analyses), 1e3 * Median(totals), Median(cqt_speedups));
 
   // Folder throughput on all cores: every clip analysed `copies` times, one task per file.

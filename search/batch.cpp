@@ -107,7 +107,7 @@ BatchSummary RunBatch(const Generator& generator, const std::vector<BatchJob>& j
         out.status = SongOutcome::Status::kSkipped;
       } else {
         Generation g = generator.GenerateForFile(job.song, settings.generate);
-        WriteGeneration(job.output, job.song, settings.generate, &g, generator);
+        WriteGeneration(job.output, job.song, settings.generate, &g, generator, settings.compress);
         if (settings.preview) {
           WriteGenerationPreview(PreviewPathFor(job.output), job.song, job.output, g);
         }

@@ -22,7 +22,8 @@ struct BatchJob {
 struct BatchSettings {
   GenerateSettings generate;
   bool skip_finished = true;
-  bool preview = false;  // also write each dance's HTML preview, PreviewPathFor(output)
+  bool preview = false;   // also write each dance's HTML preview, PreviewPathFor(output)
+  bool compress = false;  // gzip .h5 outputs (storage::MotionWriteOptions::compress)
 };
 
 struct SongOutcome {

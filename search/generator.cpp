@@ -299,9 +299,10 @@ InitialPose Generator::LoadInitialPose(const std::string& spec, std::uint64_t se
 
 void WriteGeneration(const std::string& output, const std::string& song_path,
                      const GenerateSettings& settings, Generation* generation,
-                     const Generator& generator) {
+                     const Generator& generator, bool compress) {
   PhaseClock clock;
   storage::MotionWriteOptions options;
+  options.compress = compress;
   options.attributes["generator"] = "choreo generate";
   options.attributes["song"] = song_path;
   options.attributes["database"] = generator.index().folder;

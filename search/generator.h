@@ -128,9 +128,9 @@ class Generator {
 };
 
 // Writes the motion (format by extension, atomically) and its provenance JSON beside it
-// (ProvenancePath); adds the time to generation->timings.writing.
+// (ProvenancePath); adds the time to generation->timings.writing. `compress`: gzip an .h5 motion.
 void WriteGeneration(const std::string& output, const std::string& song_path,
                      const GenerateSettings& settings, Generation* generation,
-                     const Generator& generator);
+                     const Generator& generator, bool compress = false);
 
 }  // namespace choreo::search

@@ -29,13 +29,13 @@ void Describe(H5File& file, const std::string& name, const std::string& call,
 
 void WriteAnalysisFile(const std::string& path, const audio::AnalysisResult& a,
                        const std::vector<float>& audio_resampled, const AnalysisSource& source,
-                       const audio::AnalysisSettings& settings) {
+                       const audio::AnalysisSettings& settings, bool compress) {
   Require(!a.melspec_db.empty(), ErrorKind::kInternal,
           "WriteAnalysisFile needs the mel spectrogram (Analyze with keep_melspec)");
   EnsureParentFolder(path);
   const std::string temporary = TemporaryPathFor(path);
   const auto t = static_cast<std::uint64_t>(a.frame_count);
-  const DatasetOptions gzip{4, 0};
+  const DatasetOptions gzip{compress ? 4 : 0, 0};
   const std::string sr = Json(a.sample_rate);
   const std::string hop = std::to_string(audio::kHopLength);
   const std::string start_bpm = Json(settings.start_bpm);

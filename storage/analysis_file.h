@@ -21,8 +21,10 @@ struct AnalysisSource {
   std::size_t frames = 0;  // sample frames in the file
 };
 
+// Datasets are stored uncompressed (fast: gzip took more time than the analysis); `compress`
+// deflates them (gzip 4 with shuffle), files about half the size.
 void WriteAnalysisFile(const std::string& path, const audio::AnalysisResult& analysis,
                        const std::vector<float>& audio_resampled, const AnalysisSource& source,
-                       const audio::AnalysisSettings& settings);
+                       const audio::AnalysisSettings& settings, bool compress = false);
 
 }  // namespace choreo::storage

@@ -421,18 +421,30 @@ std::string SerializeBvh(const motion::Motion& m, const BvhWriteOptions& options
     }
   }
   std::vector<Eigen::Vector3d> previous(kJointCount, Eigen::Vector3d::Zero());
-  std::string line;
+  // Each frame's line into one buffer: std::to_chars prints what "%.6f" prints, without the
+  // locale and format parsing that made snprintf most of the writing time.
+  constexpr std::size_t kMaxValueChars = 32;  // "%.6f" of |v| < 1e24, sign and separator
+  std::vector<char> line((3 + 3 * kJointCount) * kMaxValueChars);
+  const auto append = [&](char*& at, double value) {
+    if (at != line.data()) *at++ = ' ';
+    const std::to_chars_result r =
+        std::to_chars(at, line.data() + line.size() - 1, value, std::chars_format::fixed, 6);
+    Require(r.ec == std::errc(), ErrorKind::kInvalidInput,
+            "BVH: a motion value is too large to write: " + std::to_string(value));
+    at = r.ptr;
+  };
+  out.reserve(out.size() + std::size_t(m.FrameCount()) * (3 + 3 * kJointCount) * 11);
   for (int f = 0; f < m.FrameCount(); ++f) {
-    line.clear();
+    char* at = line.data();
     const Eigen::Vector3d& root = m.root_positions[f];
-    line += Format("%.6f %.6f %.6f", root.x(), root.y(), root.z());
+    for (int k = 0; k < 3; ++k) append(at, root[k]);
     for (int j : order) {
       previous[j] = EulerZyx(m.Rotation(f, j), previous[j]);
       const Eigen::Vector3d degrees = previous[j] * (180.0 / M_PI);
-      line += Format(" %.6f %.6f %.6f", degrees.x(), degrees.y(), degrees.z());
+      for (int k = 0; k < 3; ++k) append(at, degrees[k]);
     }
-    out += line;
-    out += '\n';
+    *at++ = '\n';
+    out.append(line.data(), at);
   }
   return out;
 }

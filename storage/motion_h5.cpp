@@ -86,7 +86,7 @@ MotionH5 ReadMotionH5(const std::string& path) {
 }
 
 void WriteMotionH5(const std::string& path, const motion::Motion& m,
-                   const std::map<std::string, std::string>& attributes) {
+                   const std::map<std::string, std::string>& attributes, bool compress) {
   EnsureParentFolder(path);
   const std::string temporary = TemporaryPathFor(path);
   const std::uint64_t n = static_cast<std::uint64_t>(m.FrameCount());
@@ -111,7 +111,7 @@ void WriteMotionH5(const std::string& path, const motion::Motion& m,
   try {
     H5File file = H5File::Create(temporary);
     DatasetOptions compressed;
-    compressed.gzip_level = 4;
+    compressed.gzip_level = compress ? 4 : 0;
     file.Write("/root_positions", root, {n, 3}, compressed);
     file.Write("/quaternions", quaternions, {n, kJointCount, 4}, compressed);
     file.Write("/joints", joints.xyz, {n, kJointCount, 3}, compressed);

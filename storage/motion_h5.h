@@ -6,7 +6,9 @@
 //   /skeleton/names (24) strings, /skeleton/parents (24) int64, /skeleton/offsets (24, 3) float64
 //   attributes of "/": format = "choreo motion", format_version = 1, fps, frames, joint_order,
 //   rotation_convention, units, and every provenance attribute the writer is given (strings).
-// Datasets are gzip-compressed; files are byte-for-byte deterministic (storage/hdf5_file.h).
+// Datasets are stored uncompressed (writing in a few ms), or gzip-compressed when asked (about a
+// third of the size, ten times the writing time); files are byte-for-byte deterministic
+// (storage/hdf5_file.h).
 #pragma once
 
 #include <map>
@@ -30,6 +32,7 @@ struct MotionH5 {
 MotionH5 ReadMotionH5(const std::string& path);
 // Writes atomically (temporary file, then rename).
 void WriteMotionH5(const std::string& path, const motion::Motion& motion,
-                   const std::map<std::string, std::string>& attributes = {});
+                   const std::map<std::string, std::string>& attributes = {},
+                   bool compress = false);
 
 }  // namespace choreo::storage

@@ -122,7 +122,7 @@ void WriteMotion(const std::string& path, const motion::Motion& motion,
   } else if (extension == "bvh") {
     WriteBvh(path, motion);
   } else if (extension == "h5") {
-    WriteMotionH5(path, motion, options.attributes);
+    WriteMotionH5(path, motion, options.attributes, options.compress);
   } else {
     Unsupported(path);
   }

@@ -18,6 +18,8 @@ struct MotionReadOptions {
 struct MotionWriteOptions {
   // Provenance attributes stored where the format has room for them (HDF5 attributes).
   std::map<std::string, std::string> attributes;
+  // Compress where the format can (.h5: gzip); off, files are written in a few ms.
+  bool compress = false;
 };
 
 // Throws Error naming the file: kNotFound, kFormat (malformed, unsupported extension), or

@@ -22,6 +22,7 @@ struct AnalyzeOptions {
   double bpm = 0.0;
   std::string cqt = "full-rate";
   bool json = false;
+  bool compress = false;
 };
 
 void RunAnalyze(const AnalyzeOptions& options) {
@@ -50,7 +51,8 @@ void RunAnalyze(const AnalyzeOptions& options) {
     source.sample_rate = decoded.source_sample_rate;
     source.channels = decoded.source_channels;
     source.frames = decoded.source_frames;
-    storage::WriteAnalysisFile(options.output, analysis, decoded.samples, source, settings);
+    storage::WriteAnalysisFile(options.output, analysis, decoded.samples, source, settings,
+                               options.compress);
   }
   const double duration = static_cast<double>(analysis.sample_count) / analysis.sample_rate;
   const double frame_seconds = audio::kHopLength / analysis.sample_rate;
@@ -97,6 +99,9 @@ void SetupAnalyze(CLI::App* command) {
       ->check(CLI::IsMember(audio::CqtAlgorithmNames()))
       ->capture_default_str();
   command->add_flag("--json", options->json, "Print tempo and beat times as JSON");
+  command->add_flag("--compress", options->compress,
+                    "Gzip the output's datasets (half the size; writing takes longer than the "
+                    "analysis)");
   command->callback([options, common] {
     CommandScope scope(*common);
     RunAnalyze(*options);

@@ -22,6 +22,7 @@ struct BatchOptions {
   std::string format = "bvh";
   bool force = false;
   bool preview = false;
+  bool compress = false;
 };
 
 void SetupBatch(CLI::App* command) {
@@ -36,12 +37,15 @@ void SetupBatch(CLI::App* command) {
   command->add_flag("--force", options->force, "Generate again songs that are already done");
   command->add_flag("--preview", options->preview,
                     "Also write each dance's HTML preview beside it (OUTDIR/<song>.html)");
+  command->add_flag("--compress", options->compress,
+                    "Gzip the datasets of .h5 outputs (about 3x smaller, 10x slower to write)");
   command->callback([common, options, settings] {
     CommandScope scope(*common);
     search::BatchSettings batch;
     batch.generate = settings->Resolve();
     batch.skip_finished = !options->force;
     batch.preview = options->preview;
+    batch.compress = options->compress;
     const std::vector<std::string> songs = search::FindSongs(options->songs);
     Require(!songs.empty(), ErrorKind::kInvalidInput, "no songs to dance to");
     const std::vector<search::BatchJob> jobs =

@@ -19,6 +19,7 @@ struct ConvertOptions {
   std::string output_flag;
   double fps = 0.0;        // 0: keep the input's frame rate
   double input_fps = 0.0;  // 0: as the file says, or 60
+  bool compress = false;
 };
 
 void RunConvert(const ConvertOptions& options) {
@@ -39,6 +40,7 @@ void RunConvert(const ConvertOptions& options) {
     motion = motion::ResampleFrameRate(motion, options.fps);
   }
   storage::MotionWriteOptions write;
+  write.compress = options.compress;
   write.attributes["source"] = options.input;
   write.attributes["converted_by"] = std::string("choreo ") + CHOREO_VERSION_STRING + " convert";
   storage::WriteMotion(output, motion, write);
@@ -59,6 +61,8 @@ void SetupConvert(CLI::App* command) {
                       "Resample to this frame rate with the motion splines (default: keep)");
   command->add_option("--input-fps", options->input_fps,
                       "Frame rate of an input that does not state one (.pkl; default 60)");
+  command->add_flag("--compress", options->compress,
+                    "Gzip the datasets of .h5 outputs (about 3x smaller, 10x slower to write)");
   command->callback([options, common] {
     CommandScope scope(*common);
     RunConvert(*options);

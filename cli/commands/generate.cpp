@@ -23,6 +23,7 @@ struct GenerateOptions {
   std::string output;
   std::string init_pose;
   std::string preview;
+  bool compress = false;
 };
 
 void PrintSummary(const std::string& output, const search::Generation& g,
@@ -64,6 +65,8 @@ void SetupGenerate(CLI::App* command) {
                       "or `random` (a database pose chosen with --seed)");
   command->add_option("--preview", options->preview,
                       "Also write an HTML page that plays the dance with the song (OUT.html)");
+  command->add_flag("--compress", options->compress,
+                    "Gzip the datasets of .h5 outputs (about 3x smaller, 10x slower to write)");
   command->callback([common, options, settings] {
     CommandScope scope(*common);
     search::GenerateSettings generate = settings->Resolve();
@@ -83,7 +86,8 @@ void SetupGenerate(CLI::App* command) {
           generator.LoadInitialPose(options->init_pose, generate.seed));
     }
     search::Generation g = generator.GenerateForFile(options->song, generate, initial.get());
-    search::WriteGeneration(options->output, options->song, generate, &g, generator);
+    search::WriteGeneration(options->output, options->song, generate, &g, generator,
+                            options->compress);
     if (!common->quiet) PrintSummary(options->output, g, *index);
     if (!options->preview.empty()) {
       const storage::PreviewSummary p =

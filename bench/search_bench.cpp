@@ -4,12 +4,24 @@
 //   batch      100 songs of 30 s on 2 threads: songs per second
 //   scaling    kernel and DP against the number of candidates, 500 to 5,000 (M = the 60 s song)
 //   retrieval  10^5 and 10^6 synthetic music PDFs: FLANN against the exact scan, recall@10
+//   throughput real 30 s FLAC songs (../shared/data/music, repeated to 48+): batch songs/s on 2
+//              threads per output format with per-phase medians; one song's decode, resample and
+//              analysis on one thread; writing a 30 s dance in each format against a raw write
+//              of the same bytes (the floor); `choreo analyze` as a whole process against
+//              `choreo --version` (the process start-up floor)
 // Every figure is the median of --runs runs; ratios are against baselines of the same run.
 //   bench_search [--workdir DIR] [--runs N] [--quick] [--only PART] [--json OUT] [--n-music N]
-//                [--beam B]
+//                [--beam B] [--choreo PATH]
 // Targets: <= 100 ms for a 60 s song after analysis on one thread; >= 15 songs/s in batch on
-// 2 cores; at 10^6 pieces a FLANN query >= 10x faster than the exact scan, recall@10 >= 0.95.
+// 2 cores (synthetic WAV songs), >= 25 songs/s over real FLAC songs in any format; writing any
+// format <= 5 ms for a 30 s dance; synthesis <= 5 ms; `choreo analyze` <= 80 ms as a process;
+// at 10^6 pieces a FLANN query >= 10x faster than the exact scan, recall@10 >= 0.95.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <tbb/parallel_for.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -36,6 +48,10 @@
 #include "search/transition_costs.h"
 #include "storage/audio_file.h"
 #include "storage/audio_writer.h"
+#include "storage/file_util.h"
+#include "storage/motion_io.h"
+
+extern char** environ;
 
 namespace {
 
@@ -57,6 +73,7 @@ struct Options {
   std::string only;
   std::string json;
   search::GenerateSettings generate;  // --n-music, --beam
+  std::string choreo;                 // the choreo executable (default: beside bench/)
 };
 
 // The synthetic corpus and its database, made once per work folder and size.
@@ -252,6 +269,229 @@ void Scaling(const Options& o, const search::Generator& generator, json& out) {
   out["scaling"] = rows;
 }
 
+double ThreadCpu() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+std::string SharedDir() {
+  if (const char* env = std::getenv("CHOREO_SHARED"); env && *env) return env;
+  return (fs::path(CHOREO_SOURCE_DIR).parent_path() / "shared").string();
+}
+
+// The real FLAC songs, each linked `copies` times into the work folder so the batch has 48+.
+std::vector<std::string> RealSongs(const Options& o) {
+  std::vector<fs::path> flacs;
+  const fs::path music = fs::path(SharedDir()) / "data" / "music";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(music, ec)) {
+    if (e.path().extension() == ".flac") flacs.push_back(fs::absolute(e.path()));
+  }
+  std::sort(flacs.begin(), flacs.end());
+  std::vector<std::string> songs;
+  if (flacs.empty()) return songs;
+  const fs::path folder = fs::path(o.workdir) / "real-songs";
+  fs::create_directories(folder);
+  const int copies = int((o.quick ? 16 : 48) + flacs.size() - 1) / int(flacs.size());
+  for (int c = 0; c < copies; ++c) {
+    for (const fs::path& flac : flacs) {
+      const fs::path link = folder / (flac.stem().string() + "-" + std::to_string(c) + ".flac");
+      if (!fs::exists(link)) fs::create_symlink(flac, link);
+      songs.push_back(link.string());
+    }
+  }
+  return songs;
+}
+
+struct ProcessTime {
+  double wall = 0.0, cpu = 0.0;  // seconds; cpu: user + system of the child
+};
+
+// Runs `args` as a child process (output to /dev/null); its wall and CPU time.
+ProcessTime RunProcess(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  const auto start = Clock::now();
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) {
+    posix_spawn_file_actions_destroy(&actions);
+    throw std::runtime_error("cannot run " + args[0]);
+  }
+  posix_spawn_file_actions_destroy(&actions);
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  ProcessTime t;
+  t.wall = Since(start);
+  t.cpu = double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+          1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error(args[0] + " " + args[1] + " failed");
+  }
+  return t;
+}
+
+void ThroughputBatch(const Options& o, const search::Generator& generator,
+                     const std::vector<std::string>& songs, json& out) {
+  std::printf(
+      "\n== throughput: choreo batch over %zu real 30 s FLAC songs, 2 threads, per format "
+      "(songs/s: median of %d runs; phases: median over the songs of the last run, wall ms) ==\n",
+      songs.size(), std::max(1, o.runs / 2));
+  std::printf("%-8s %9s %9s %9s %9s %9s %9s\n", "format", "songs/s", "analysis", "kernel", "dp",
+              "synthesis", "writing");
+  ThreadLimit two(2);
+  json rows = json::array();
+  for (const char* format : {"bvh", "pkl", "npz", "h5"}) {
+    const std::vector<search::BatchJob> jobs =
+        search::PlanBatch(songs, (fs::path(o.workdir) / "real-out").string(), format);
+    search::BatchSettings batch;
+    batch.generate = o.generate;
+    batch.skip_finished = false;
+    NullProgress progress;
+    std::vector<double> rates;
+    search::BatchSummary last;
+    for (int r = 0; r < std::max(1, o.runs / 2); ++r) {
+      last = search::RunBatch(generator, jobs, batch, progress);
+      rates.push_back(last.SongsPerSecond());
+    }
+    std::vector<double> phase[5];
+    for (const search::SongOutcome& s : last.songs) {
+      const search::PhaseTimings& t = s.timings;
+      const double values[5] = {t.analysis, t.kernel, t.dp, t.synthesis, t.writing};
+      for (int k = 0; k < 5; ++k) phase[k].push_back(values[k]);
+    }
+    std::printf("%-8s %9.1f %7.1fms %7.1fms %7.1fms %7.1fms %7.1fms%s\n", format, Median(rates),
+                1e3 * Median(phase[0]), 1e3 * Median(phase[1]), 1e3 * Median(phase[2]),
+                1e3 * Median(phase[3]), 1e3 * Median(phase[4]),
+                last.failed ? "  (some songs failed)" : "");
+    rows.push_back({{"format", format},
+                    {"songs_per_second", Median(rates)},
+                    {"analysis", Median(phase[0])},
+                    {"kernel", Median(phase[1])},
+                    {"dp", Median(phase[2])},
+                    {"synthesis", Median(phase[3])},
+                    {"writing", Median(phase[4])}});
+  }
+  std::printf("target: >= 25 songs/s in every format\n");
+  out["throughput"]["batch"] = rows;
+}
+
+// One song's analysis phase split in its parts, one thread, thread CPU time.
+void ThroughputAnalysis(const Options& o, const std::string& song, json& out) {
+  ThreadLimit one(1);
+  const double rate = audio::AnalysisSampleRate(60.0);
+  std::vector<double> decode, resample, analysis;
+  for (int r = 0; r < o.runs; ++r) {
+    double c0 = ThreadCpu();
+    const storage::DecodedAudio native = storage::LoadAudio(song, 0.0);
+    decode.push_back(ThreadCpu() - c0);
+    c0 = ThreadCpu();
+    const storage::DecodedAudio decoded = storage::LoadAudio(song, rate);
+    resample.push_back(std::max(0.0, ThreadCpu() - c0 - decode.back()));
+    c0 = ThreadCpu();
+    const audio::MusicFeatures f =
+        audio::AnalyzeSamples(decoded.samples.data(), decoded.samples.size(), {});
+    analysis.push_back(ThreadCpu() - c0);
+    if (f.frame_count <= 0 || native.samples.empty()) throw std::runtime_error("no features");
+  }
+  std::printf(
+      "\n== throughput: one real song's analysis phase, 1 thread, thread CPU ms (median of %d) "
+      "==\n%-10s %8.1f\n%-10s %8.1f\n%-10s %8.1f   (target <= 10 ms)\n",
+      o.runs, "decode", 1e3 * Median(decode), "resample", 1e3 * Median(resample), "analysis",
+      1e3 * Median(analysis));
+  out["throughput"]["analysis_phase"] = {{"song", song},
+                                         {"decode", Median(decode)},
+                                         {"resample", Median(resample)},
+                                         {"analysis", Median(analysis)}};
+}
+
+// Writing one 30 s dance in each format, against a raw atomic write of the file's own bytes.
+void ThroughputWriting(const Options& o, const search::Generator& generator,
+                       const std::string& song, json& out) {
+  ThreadLimit one(1);
+  const search::Generation g = generator.GenerateForFile(song, o.generate);
+  std::printf(
+      "\n== throughput: writing a %d-frame dance, 1 thread, wall ms (median of %d); raw = "
+      "the same bytes written atomically, the floor ==\n",
+      g.synthesis.motion.FrameCount(), o.runs);
+  std::printf("%-14s %9s %9s %9s %10s\n", "format", "write", "raw", "ratio", "bytes");
+  json rows = json::array();
+  for (const char* format : {"bvh", "pkl", "npz", "h5", "h5 compress"}) {
+    const std::string extension = std::string(format).substr(0, std::string(format).find(' '));
+    const std::string path = (fs::path(o.workdir) / "write-test.").string() + extension;
+    storage::MotionWriteOptions options;
+    options.compress = std::string(format) == "h5 compress";
+    std::vector<double> write, raw;
+    std::string bytes;
+    for (int r = 0; r < o.runs; ++r) {
+      auto start = Clock::now();
+      storage::WriteMotion(path, g.synthesis.motion, options);
+      write.push_back(Since(start));
+      bytes = storage::ReadFile(path);
+      start = Clock::now();
+      storage::WriteFileAtomically(path, bytes);
+      raw.push_back(Since(start));
+    }
+    std::printf("%-14s %7.2fms %7.2fms %8.1fx %10zu\n", format, 1e3 * Median(write),
+                1e3 * Median(raw), Median(write) / Median(raw), bytes.size());
+    rows.push_back({{"format", format},
+                    {"write", Median(write)},
+                    {"raw_write", Median(raw)},
+                    {"bytes", bytes.size()}});
+  }
+  std::printf("target: <= 5 ms in every format (h5 compress is the --compress option)\n");
+  out["throughput"]["writing"] = rows;
+}
+
+// `choreo analyze` as a user runs it, against a process that starts and does nothing.
+void ThroughputAnalyzeProcess(const Options& o, const std::string& song, json& out) {
+  const std::string h5 = (fs::path(o.workdir) / "analyze-test.h5").string();
+  const std::vector<std::pair<std::string, std::vector<std::string>>> commands = {
+      {"choreo --version (start-up floor)", {o.choreo, "--version"}},
+      {"choreo analyze SONG", {o.choreo, "analyze", song, "-q"}},
+      {"choreo analyze SONG -o OUT.h5", {o.choreo, "analyze", song, "-o", h5, "-q"}},
+      {"  ... --compress", {o.choreo, "analyze", song, "-o", h5, "-q", "--compress"}}};
+  std::printf(
+      "\n== throughput: whole processes, a real 30 s FLAC, ms (median of %d); cpu = user + "
+      "system of the process ==\n%-36s %9s %9s\n",
+      o.runs, "command", "wall", "cpu");
+  json rows = json::array();
+  for (const auto& [name, args] : commands) {
+    std::vector<double> wall, cpu;
+    for (int r = 0; r < o.runs; ++r) {
+      const ProcessTime t = RunProcess(args);
+      wall.push_back(t.wall);
+      cpu.push_back(t.cpu);
+    }
+    std::printf("%-36s %7.1fms %7.1fms\n", name.c_str(), 1e3 * Median(wall), 1e3 * Median(cpu));
+    rows.push_back({{"command", name}, {"wall", Median(wall)}, {"cpu", Median(cpu)}});
+  }
+  std::printf("target: choreo analyze SONG -o OUT.h5 <= 80 ms\n");
+  out["throughput"]["analyze_process"] = rows;
+}
+
+void Throughput(const Options& o, const search::Generator& generator, json& out) {
+  const std::vector<std::string> songs = RealSongs(o);
+  if (songs.empty()) {
+    std::printf("\n== throughput: skipped, no FLAC songs in %s/data/music ==\n",
+                SharedDir().c_str());
+    return;
+  }
+  ThroughputBatch(o, generator, songs, out);
+  ThroughputAnalysis(o, songs.front(), out);
+  ThroughputWriting(o, generator, songs.front(), out);
+  if (fs::exists(o.choreo)) {
+    ThroughputAnalyzeProcess(o, songs.front(), out);
+  } else {
+    std::printf("\n(no choreo executable at %s: give --choreo PATH)\n", o.choreo.c_str());
+  }
+}
+
 void Retrieval(const Options& o, json& out) {
   std::printf(
       "\n== retrieval: synthetic music PDFs (32 bins, 100 styles), 1 thread, 100 "
@@ -300,18 +540,21 @@ int main(int argc, char** argv) {
       o.generate.n_music = std::max(1, std::atoi(next().c_str()));
     else if (a == "--beam")
       o.generate.dp.beam = std::max(0, std::atoi(next().c_str()));
+    else if (a == "--choreo")
+      o.choreo = next();
     else {
       std::fprintf(stderr,
                    "usage: bench_search [--workdir DIR] [--runs N] [--quick] "
-                   "[--only latency|batch|scaling|retrieval] [--json OUT] [--n-music N] "
-                   "[--beam B]\n");
+                   "[--only latency|batch|scaling|retrieval|throughput] [--json OUT] "
+                   "[--n-music N] [--beam B] [--choreo PATH]\n");
       return 2;
     }
   }
+  if (o.choreo.empty()) o.choreo = (fs::path(argv[0]).parent_path() / ".." / "choreo").string();
   try {
     json out = {{"hardware_threads", HardwareThreads()}, {"runs", o.runs}, {"quick", o.quick}};
     const auto wants = [&](const char* part) { return o.only.empty() || o.only == part; };
-    if (wants("latency") || wants("batch") || wants("scaling")) {
+    if (wants("latency") || wants("batch") || wants("scaling") || wants("throughput")) {
       auto index =
           std::make_shared<const storage::DatabaseIndex>(storage::ReadDatabaseIndex(Database(o)));
       std::printf("database: %zu tracks, %zu music pieces, %zu segments\n", index->tracks.size(),
@@ -320,6 +563,7 @@ int main(int argc, char** argv) {
       if (wants("latency")) Latency(o, generator, out);
       if (wants("batch")) Batch(o, generator, out);
       if (wants("scaling")) Scaling(o, generator, out);
+      if (wants("throughput")) Throughput(o, generator, out);
     }
     if (wants("retrieval")) Retrieval(o, out);
     if (!o.json.empty()) std::ofstream(o.json) << out.dump(2) << "\n";

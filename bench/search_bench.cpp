@@ -416,8 +416,8 @@ void ThroughputWriting(const Options& o, const search::Generator& generator,
   ThreadLimit one(1);
   const search::Generation g = generator.GenerateForFile(song, o.generate);
   std::printf(
-      "\n== throughput: writing a %d-frame dance, 1 thread, wall ms (median of %d); raw = "
-      "the same bytes written atomically, the floor ==\n",
+      "\n== throughput: writing a %d-frame dance, 1 thread, thread CPU ms (median of %d); raw "
+      "= the same bytes written atomically, the floor ==\n",
       g.synthesis.motion.FrameCount(), o.runs);
   std::printf("%-14s %9s %9s %9s %10s\n", "format", "write", "raw", "ratio", "bytes");
   json rows = json::array();
@@ -429,13 +429,13 @@ void ThroughputWriting(const Options& o, const search::Generator& generator,
     std::vector<double> write, raw;
     std::string bytes;
     for (int r = 0; r < o.runs; ++r) {
-      auto start = Clock::now();
+      double start = ThreadCpu();  // CPU, not wall: the machine may be shared
       storage::WriteMotion(path, g.synthesis.motion, options);
-      write.push_back(Since(start));
+      write.push_back(ThreadCpu() - start);
       bytes = storage::ReadFile(path);
-      start = Clock::now();
+      start = ThreadCpu();
       storage::WriteFileAtomically(path, bytes);
-      raw.push_back(Since(start));
+      raw.push_back(ThreadCpu() - start);
     }
     std::printf("%-14s %7.2fms %7.2fms %8.1fx %10zu\n", format, 1e3 * Median(write),
                 1e3 * Median(raw), Median(write) / Median(raw), bytes.size());

@@ -85,5 +85,25 @@ TEST(AnalysisFile, SameNamesRanksAndTypesAsTheReferences) {
   EXPECT_EQ(ours.AttributeInt("/", "n_frames"), theirs.AttributeInt("/", "n_frames"));
 }
 
+// Uncompressed by default (choreo analyze spent more time in gzip than in the analysis); the
+// same datasets with --compress's deflate, in a smaller file.
+TEST(AnalysisFile, CompressesOnlyWhenAsked) {
+  const std::string dir = testing::ScratchDir();
+  const std::vector<float> y = Clicks(30720, 6.0);
+  audio::AnalysisSettings settings;
+  const audio::AnalysisResult a = audio::Analyze(y.data(), y.size(), settings, true);
+  const AnalysisSource source{"song.wav", 44100, 2, 264600};
+  WriteAnalysisFile(dir + "/fast.h5", a, y, source, settings);
+  WriteAnalysisFile(dir + "/small.h5", a, y, source, settings, /*compress=*/true);
+  const H5File fast = H5File::OpenReadOnly(dir + "/fast.h5");
+  const H5File small = H5File::OpenReadOnly(dir + "/small.h5");
+  for (const char* name : {"melspec_db", "mfcc", "onset_env", "chroma_cens", "audio_resampled"}) {
+    EXPECT_EQ(fast.Read<float>(name), small.Read<float>(name)) << name;
+  }
+  EXPECT_EQ(fast.Read<std::int64_t>("beats"), small.Read<std::int64_t>("beats"));
+  EXPECT_LT(std::filesystem::file_size(dir + "/small.h5"),
+            std::filesystem::file_size(dir + "/fast.h5"));
+}
+
 }  // namespace
 }  // namespace choreo::storage

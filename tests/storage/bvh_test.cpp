@@ -254,5 +254,28 @@ TEST(Bvh, MissingFileIsNotFound) {
   }
 }
 
+// Motion values print exactly as printf's "%.6f" would: exact ties go to even, tiny negatives
+// keep their sign, large values keep every digit.
+TEST(Bvh, ValuesPrintAsPrintfFixedSix) {
+  const double values[] = {0.0,       -0.0,       0.0078125,   -0.0078125, 2.5e-7,       -2.5e-7,
+                           1.0000005, 123.456789, -98.7654321, 0.1,        1e-300,       4.0e12,
+                           9.5e12,    -3.0e15,    1.25e20,     0.0000015,  -179.99999951};
+  const int n = static_cast<int>(std::size(values));
+  motion::Motion m = testing::RandomMotion(n, 5);
+  for (int f = 0; f < n; ++f) m.root_positions[f] = Eigen::Vector3d(values[f], -values[f], 1.5);
+  const auto lines = Lines(SerializeBvh(m));
+  ASSERT_GE(lines.size(), std::size_t(n));
+  for (int f = 0; f < n; ++f) {
+    const std::vector<std::string>& frame = lines[lines.size() - n + f];
+    ASSERT_EQ(frame.size(), std::size_t(3 + 3 * kJointCount));
+    for (int k = 0; k < 2; ++k) {
+      char expected[400];
+      std::snprintf(expected, sizeof expected, "%.6f", k == 0 ? values[f] : -values[f]);
+      EXPECT_EQ(frame[k], expected) << f;
+    }
+    EXPECT_EQ(frame[2], "1.500000");
+  }
+}
+
 }  // namespace
 }  // namespace choreo::storage

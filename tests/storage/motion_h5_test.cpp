@@ -96,5 +96,30 @@ TEST(MotionH5, RefusesOtherFiles) {
   EXPECT_THROW(ReadMotionH5(dir + "/text.h5"), Error);
 }
 
+// Uncompressed by default (fast), gzip when asked: the same datasets either way, and the
+// compressed file is the smaller one.
+TEST(MotionH5, CompressesOnlyWhenAsked) {
+  const std::string dir = testing::ScratchDir();
+  const motion::Motion m = testing::RandomMotion(300, 12);
+  WriteMotionH5(dir + "/fast.h5", m, {{"k", "v"}});
+  WriteMotionH5(dir + "/small.h5", m, {{"k", "v"}}, /*compress=*/true);
+  const MotionH5 fast = ReadMotionH5(dir + "/fast.h5");
+  const MotionH5 small = ReadMotionH5(dir + "/small.h5");
+  EXPECT_EQ(fast.motion.root_positions, small.motion.root_positions);
+  for (std::size_t i = 0; i < m.local_rotations.size(); ++i) {
+    ASSERT_EQ(fast.motion.local_rotations[i].coeffs(), small.motion.local_rotations[i].coeffs());
+  }
+  EXPECT_EQ(fast.joints, small.joints);
+  EXPECT_LT(std::filesystem::file_size(dir + "/small.h5"),
+            std::filesystem::file_size(dir + "/fast.h5"));
+  const auto filters = testing::RunShell(
+      "/usr/bin/python3 -c \"import h5py, sys; print(*(h5py.File(p, "
+      "'r')['quaternions'].compression "
+      "for p in sys.argv[1:]))\" " +
+      dir + "/fast.h5 " + dir + "/small.h5");
+  EXPECT_EQ(filters.exit_code, 0) << filters.err;
+  EXPECT_EQ(filters.out, "None gzip\n");
+}
+
 }  // namespace
 }  // namespace choreo::storage

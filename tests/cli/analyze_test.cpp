@@ -50,6 +50,21 @@ TEST(CliAnalyze, WritesTheHdf5AndPrintsASummary) {
   EXPECT_GE(file.Shape("beats_default").at(0), 14u);
 }
 
+// Fast output by default; --compress gives the same datasets in a smaller, gzipped file.
+TEST(CliAnalyze, CompressIsAnOption) {
+  const std::string dir = testing::ScratchDir();
+  const std::string wav = WriteClicks(dir);
+  ASSERT_EQ(RunChoreo({"analyze", wav, "-o", dir + "/fast.h5"}).exit_code, 0);
+  ASSERT_EQ(RunChoreo({"analyze", wav, "-o", dir + "/small.h5", "--compress"}).exit_code, 0);
+  const auto fast = storage::H5File::OpenReadOnly(dir + "/fast.h5");
+  const auto small = storage::H5File::OpenReadOnly(dir + "/small.h5");
+  EXPECT_EQ(fast.Read<float>("audio_resampled"), small.Read<float>("audio_resampled"));
+  EXPECT_EQ(fast.Read<float>("melspec_db"), small.Read<float>("melspec_db"));
+  EXPECT_EQ(fast.Read<std::int64_t>("beats"), small.Read<std::int64_t>("beats"));
+  EXPECT_LT(std::filesystem::file_size(dir + "/small.h5"),
+            std::filesystem::file_size(dir + "/fast.h5"));
+}
+
 TEST(CliAnalyze, EitherCqtGivesTheSameBeatsAndCloseChroma) {
   const std::string dir = testing::ScratchDir();
   const std::string wav = WriteClicks(dir);

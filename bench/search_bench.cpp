@@ -346,7 +346,7 @@ void ThroughputBatch(const Options& o, const search::Generator& generator,
               "synthesis", "writing");
   ThreadLimit two(2);
   json rows = json::array();
-  for (const char* format : {"bvh", "pkl", "npz", "h5"}) {
+  for (const char* format : {"bvh", "pkl", "npz", "h5", "gltf", "glb"}) {
     const std::vector<search::BatchJob> jobs =
         search::PlanBatch(songs, (fs::path(o.workdir) / "real-out").string(), format);
     search::BatchSettings batch;
@@ -421,7 +421,7 @@ void ThroughputWriting(const Options& o, const search::Generator& generator,
       g.synthesis.motion.FrameCount(), o.runs);
   std::printf("%-14s %9s %9s %9s %10s\n", "format", "write", "raw", "ratio", "bytes");
   json rows = json::array();
-  for (const char* format : {"bvh", "pkl", "npz", "h5", "h5 compress"}) {
+  for (const char* format : {"bvh", "pkl", "npz", "h5", "h5 compress", "gltf", "glb"}) {
     const std::string extension = std::string(format).substr(0, std::string(format).find(' '));
     const std::string path = (fs::path(o.workdir) / "write-test.").string() + extension;
     storage::MotionWriteOptions options;

@@ -20,6 +20,8 @@ struct MotionWriteOptions {
   // Provenance attributes stored where the format has room for them (HDF5 attributes, glTF
   // asset extras).
   std::map<std::string, std::string> attributes;
+  // Compress where the format can (.h5: gzip); off, files are written in a few ms.
+  bool compress = false;
   // The provenance JSON text of the output, embedded where the format has room for a document
   // (glTF animation extras); empty: none.
   std::string provenance_json;

@@ -63,7 +63,7 @@ std::string FindProvenance(const std::string& motion_file) {
   const fs::path stem = file.parent_path() / file.stem();
   for (const fs::path& candidate :
        {fs::path(stem.string() + ".json"), fs::path(motion_file + ".json"),
-        fs::path(stem.string() + ".provenance.json")}) {
+        fs::path(storage::ProvenancePathFor(motion_file))}) {
     if (IsFile(candidate)) return candidate.string();
   }
   return {};

@@ -29,7 +29,8 @@ struct MotionEntry {
 };
 
 // The provenance JSON `choreo generate` writes beside `motion_file` (docs/search.md): the first
-// of STEM.json, FILE.json, STEM.provenance.json that exists; "" when none does.
+// of STEM.json, FILE.json, FILE.provenance.json (storage::ProvenancePathFor) that exists; ""
+// when none does.
 std::string FindProvenance(const std::string& motion_file);
 
 // AIST++'s ignore_list.txt (sequences with bad motion) of a corpus folder: in `dir` itself, or

@@ -1,14 +1,12 @@
 #include "indexer/build_cache.h"
 
 #include <sys/stat.h>
-#include <unistd.h>
 
-#include <atomic>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "storage/checksum.h"
 #include "storage/file_util.h"
 #include "storage/hdf5_file.h"
@@ -28,32 +26,33 @@ bool Stat(const std::string& path, std::int64_t* size, std::int64_t* mtime_ns) {
   return true;
 }
 
-// A temporary name no other thread or process uses at the same time (two tracks may share a
-// motion file, so two threads may store the same entry at once; the last rename wins).
-std::string UniqueTemporary(const std::string& entry) {
-  static std::atomic<std::uint64_t> counter{0};
-  return entry + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+// JSON entries carry the checksum of the rest of their text, so a damaged one is recognised.
+std::string JsonChecksum(nlohmann::json j) {
+  j.erase("checksum");
+  return storage::BytesChecksum(j.dump());
 }
 
-void Publish(const std::string& temporary, const std::string& entry) {
+// The entry if it exists, parses and its checksum holds; nothing otherwise (recompute it).
+std::optional<nlohmann::json> ReadJsonEntry(const std::string& entry) {
   std::error_code ec;
-  fs::rename(temporary, entry, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    throw Error(ErrorKind::kIo, entry + ": cannot write cache entry");
+  if (!fs::is_regular_file(entry, ec)) return std::nullopt;
+  try {
+    nlohmann::json j = nlohmann::json::parse(storage::ReadFile(entry, 1 << 20));
+    if (j.is_object() && j.value("checksum", "") == JsonChecksum(j)) return j;
+  } catch (const std::exception&) {
   }
+  log::Info(entry + ": damaged cache entry, recomputed");
+  return std::nullopt;
 }
 
-void WriteEntry(const std::string& entry, const std::string& bytes) {
-  storage::EnsureParentFolder(entry);
-  const std::string temporary = UniqueTemporary(entry);
-  {
-    std::ofstream out(temporary, std::ios::binary);
-    out << bytes;
-    out.close();
-    Require(out.good(), ErrorKind::kIo, entry + ": cannot write cache entry (disk full?)");
-  }
-  Publish(temporary, entry);
+// Music entries: the checksum of everything LoadMusic returns, kept as an attribute.
+std::string MusicChecksum(const std::string& key, const audio::MusicFeatures& f) {
+  storage::Xxh64 hash;
+  hash.Update(key.data(), key.size());
+  for (double value : {f.fps, f.duration_seconds, f.tempo_bpm}) hash.Update(&value, sizeof value);
+  hash.Update(f.frames.data(), f.frames.size() * sizeof(float));
+  hash.Update(f.beat_frames.data(), f.beat_frames.size() * sizeof(f.beat_frames[0]));
+  return storage::ChecksumText(hash.Digest());
 }
 
 // Cache entry names: a digest, so any key (a path, a checksum) makes a safe file name.
@@ -77,27 +76,24 @@ std::string BuildCache::FileChecksum(const std::string& path) const {
   if (!enabled_ || !have_stat) return storage::FileChecksum(path);
   const std::string absolute = fs::absolute(path).lexically_normal().string();
   const std::string entry = Entry("files", absolute, ".json");
-  try {
-    if (fs::is_regular_file(entry)) {
-      const nlohmann::json j = nlohmann::json::parse(storage::ReadFile(entry));
-      if (j.at("path") == absolute && j.at("size") == size && j.at("mtime_ns") == mtime) {
-        return j.at("checksum").get<std::string>();
-      }
+  if (const auto j = ReadJsonEntry(entry)) {
+    if (j->value("path", "") == absolute && j->value("size", -1) == size &&
+        j->value("mtime_ns", -1) == mtime && j->contains("file_checksum")) {
+      return j->at("file_checksum").get<std::string>();
     }
-  } catch (const std::exception&) {
-    // A damaged entry: recompute below.
   }
   const std::string checksum = storage::FileChecksum(path);
-  const nlohmann::json j = {
-      {"path", absolute}, {"size", size}, {"mtime_ns", mtime}, {"checksum", checksum}};
-  WriteEntry(entry, j.dump() + "\n");
+  WriteJsonEntry(
+      entry,
+      {{"path", absolute}, {"size", size}, {"mtime_ns", mtime}, {"file_checksum", checksum}});
   return checksum;
 }
 
 std::optional<audio::MusicFeatures> BuildCache::LoadMusic(const std::string& key) const {
   if (!enabled_) return std::nullopt;
   const std::string entry = Entry("music", key, ".h5");
-  if (!fs::is_regular_file(entry)) return std::nullopt;
+  std::error_code ec;
+  if (!fs::is_regular_file(entry, ec)) return std::nullopt;
   try {
     const storage::H5File file = storage::H5File::OpenReadOnly(entry);
     if (file.AttributeString("/", "key") != key) return std::nullopt;
@@ -110,20 +106,22 @@ std::optional<audio::MusicFeatures> BuildCache::LoadMusic(const std::string& key
     if (dims.size() != 2 || dims[1] != audio::kMusicFeatureDim) return std::nullopt;
     f.frame_count = static_cast<int>(dims[0]);
     for (std::int32_t b : file.Read<std::int32_t>("/beats")) f.beat_frames.push_back(b);
-    return f;
+    if (file.AttributeString("/", "checksum") == MusicChecksum(key, f)) return f;
   } catch (const Error&) {
-    return std::nullopt;
   }
+  log::Info(entry + ": damaged cache entry, recomputed");
+  return std::nullopt;
 }
 
 void BuildCache::StoreMusic(const std::string& key, const audio::MusicFeatures& f) const {
-  if (!enabled_) return;
+  if (!enabled_ || !writable_) return;
   const std::string entry = Entry("music", key, ".h5");
-  storage::EnsureParentFolder(entry);
-  const std::string temporary = UniqueTemporary(entry);
-  {
-    storage::H5File file = storage::H5File::Create(temporary);
+  try {
+    storage::EnsureParentFolder(entry);
+    storage::TemporaryFile temporary(entry, storage::TemporaryFile::Open::kNameOnly);
+    storage::H5File file = storage::H5File::Create(temporary.path(), entry);
     file.SetAttribute("/", "key", key);
+    file.SetAttribute("/", "checksum", MusicChecksum(key, f));
     file.SetAttribute("/", "fps", f.fps);
     file.SetAttribute("/", "duration_seconds", f.duration_seconds);
     file.SetAttribute("/", "tempo_bpm", f.tempo_bpm);
@@ -132,18 +130,18 @@ void BuildCache::StoreMusic(const std::string& key, const audio::MusicFeatures& 
     const std::vector<std::int32_t> beats(f.beat_frames.begin(), f.beat_frames.end());
     file.Write("/beats", beats);
     file.Close();
+    temporary.Commit();
+  } catch (const Error& e) {
+    StopWriting(e);
   }
-  Publish(temporary, entry);
 }
 
 std::optional<MotionSummary> BuildCache::LoadMotion(const std::string& key) const {
   if (!enabled_) return std::nullopt;
-  const std::string entry = Entry("motion", key, ".json");
-  if (!fs::is_regular_file(entry)) return std::nullopt;
+  const auto j = ReadJsonEntry(Entry("motion", key, ".json"));
+  if (!j || j->value("key", "") != key) return std::nullopt;
   try {
-    const nlohmann::json j = nlohmann::json::parse(storage::ReadFile(entry));
-    if (j.at("key") != key) return std::nullopt;
-    return MotionSummary{j.at("frames").get<int>(), j.at("fps").get<double>()};
+    return MotionSummary{j->at("frames").get<int>(), j->at("fps").get<double>()};
   } catch (const std::exception&) {
     return std::nullopt;
   }
@@ -151,8 +149,24 @@ std::optional<MotionSummary> BuildCache::LoadMotion(const std::string& key) cons
 
 void BuildCache::StoreMotion(const std::string& key, const MotionSummary& summary) const {
   if (!enabled_) return;
-  const nlohmann::json j = {{"key", key}, {"frames", summary.frames}, {"fps", summary.fps}};
-  WriteEntry(Entry("motion", key, ".json"), j.dump() + "\n");
+  WriteJsonEntry(Entry("motion", key, ".json"),
+                 {{"key", key}, {"frames", summary.frames}, {"fps", summary.fps}});
+}
+
+void BuildCache::WriteJsonEntry(const std::string& entry, nlohmann::json j) const {
+  if (!writable_) return;
+  j["checksum"] = JsonChecksum(j);
+  try {
+    storage::WriteFileAtomically(entry, j.dump() + "\n");
+  } catch (const Error& e) {
+    StopWriting(e);
+  }
+}
+
+void BuildCache::StopWriting(const Error& e) const {
+  if (writable_.exchange(false)) {
+    log::Warn(folder_ + ": cannot write the build cache, building without it (" + e.what() + ")");
+  }
 }
 
 }  // namespace choreo::indexer

@@ -3,13 +3,20 @@
 // - files/:  each source file's content checksum, trusted while its size and mtime are unchanged;
 // - music/:  each music file's analysis (features, beats, tempo), by content and settings;
 // - motion/: each motion file's frame count and rate, by content.
-// Every entry is written atomically; an unreadable entry is simply recomputed.
+// Every entry is written atomically and carries a checksum of its content; a damaged or
+// unreadable entry is recomputed (with a note), never trusted. The cache is an optimisation:
+// when it cannot be written (DB/.cache is a file, the disk is full) the build goes on without it,
+// after one warning.
 #pragma once
 
+#include <atomic>
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "core/audio/music_features.h"
+#include "core/error.h"
 
 namespace choreo::indexer {
 
@@ -38,8 +45,13 @@ class BuildCache {
  private:
   std::string Entry(const std::string& kind, const std::string& key, const char* extension) const;
 
+  void WriteJsonEntry(const std::string& entry, nlohmann::json j) const;
+  // The first failed write warns and turns writing off for the rest of the build.
+  void StopWriting(const Error& e) const;
+
   std::string folder_;
   bool enabled_;
+  mutable std::atomic<bool> writable_{true};
 };
 
 }  // namespace choreo::indexer

@@ -39,7 +39,7 @@ bool LooksLikeDatabase(const fs::path& folder) {
     empty = false;
     const std::string name = entry.path().filename().string();
     if (name == storage::schema::kManifestFile || name == kCacheFolder || name == kLockFile ||
-        IsShardName(name)) {
+        name == storage::schema::kBuildRecordsFolder || IsShardName(name)) {
       return true;
     }
   }
@@ -98,6 +98,7 @@ void OutputFolder::RemoveShardsFrom(int count) const {
     if (IsShardName(name) && std::stoi(name.substr(6)) >= count) {
       std::error_code ec;
       fs::remove(entry.path(), ec);
+      fs::remove(storage::schema::BuildRecordPath(path_, std::stoi(name.substr(6))), ec);
     }
   }
 }

@@ -23,7 +23,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // A finished song: its provenance exists (written after the motion) for the same song and
-// settings, and so does its preview (written last) when one is asked for.
+// settings, the motion still has the size and checksum the provenance recorded, and its preview
+// (written last) exists when one is asked for.
 bool Finished(const BatchJob& job, const json& settings, bool preview) {
   std::error_code ec;
   const std::string provenance = ProvenancePath(job.output);
@@ -31,7 +32,8 @@ bool Finished(const BatchJob& job, const json& settings, bool preview) {
   if (preview && !fs::is_regular_file(PreviewPathFor(job.output), ec)) return false;
   try {
     const json p = json::parse(storage::ReadFile(provenance, std::uint64_t{1} << 28));
-    return p.value("song", "") == job.song && p.contains("settings") && p["settings"] == settings;
+    return p.value("song", "") == job.song && p.contains("settings") && p["settings"] == settings &&
+           OutputFileMatches(p, job.output);
   } catch (const std::exception&) {
     return false;  // unreadable: make it again
   }

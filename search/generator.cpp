@@ -307,7 +307,7 @@ void WriteGeneration(const std::string& output, const std::string& song_path,
   options.attributes["database"] = generator.index().folder;
   storage::WriteMotion(output, generation->synthesis.motion, options);
   WriteProvenance(ProvenancePath(output),
-                  ProvenanceJson(*generation, generator, settings, song_path, output));
+                  ProvenanceJson(*generation, generator, settings, song_path, output), output);
   clock.Stop(&generation->timings.writing, &generation->cpu_timings.writing);
 }
 

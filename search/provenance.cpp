@@ -2,8 +2,10 @@
 
 #include <filesystem>
 
+#include "storage/checksum.h"
 #include "storage/dance_database.h"
 #include "storage/file_util.h"
+#include "storage/motion_io.h"
 
 namespace choreo::search {
 namespace {
@@ -30,8 +32,25 @@ json PlacedJson(const PlacedSegment& p, const storage::DatabaseIndex& index) {
 }  // namespace
 
 std::string ProvenancePath(const std::string& output) {
-  const std::filesystem::path path(output);
-  return (path.parent_path() / (path.stem().string() + ".provenance.json")).string();
+  return storage::ProvenancePathFor(output);
+}
+
+namespace {
+
+json OutputFileRecord(const std::string& output) {
+  return {{"bytes", std::filesystem::file_size(output)},
+          {"checksum", storage::FileChecksum(output)}};
+}
+
+}  // namespace
+
+bool OutputFileMatches(const json& provenance, const std::string& output) {
+  std::error_code ec;
+  const auto it = provenance.find("output_file");
+  if (it == provenance.end() || !it->is_object()) return false;
+  const std::uintmax_t bytes = std::filesystem::file_size(output, ec);
+  return !ec && it->value("bytes", std::uintmax_t{0}) == bytes &&
+         it->value("checksum", "") == storage::FileChecksum(output);
 }
 
 json SettingsJson(const Generator& generator, const GenerateSettings& settings) {
@@ -107,7 +126,8 @@ json ProvenanceJson(const Generation& g, const Generator& generator,
   };
 }
 
-void WriteProvenance(const std::string& path, const json& provenance) {
+void WriteProvenance(const std::string& path, json provenance, const std::string& output) {
+  provenance["output_file"] = OutputFileRecord(output);
   storage::WriteFileAtomically(path, provenance.dump(2) + "\n");
 }
 

@@ -33,14 +33,14 @@ void WriteAnalysisFile(const std::string& path, const audio::AnalysisResult& a,
   Require(!a.melspec_db.empty(), ErrorKind::kInternal,
           "WriteAnalysisFile needs the mel spectrogram (Analyze with keep_melspec)");
   EnsureParentFolder(path);
-  const std::string temporary = TemporaryPathFor(path);
+  TemporaryFile temporary(path, TemporaryFile::Open::kNameOnly);
   const auto t = static_cast<std::uint64_t>(a.frame_count);
   const DatasetOptions gzip{4, 0};
   const std::string sr = Json(a.sample_rate);
   const std::string hop = std::to_string(audio::kHopLength);
   const std::string start_bpm = Json(settings.start_bpm);
-  try {
-    H5File file = H5File::Create(temporary);
+  {
+    H5File file = H5File::Create(temporary.path(), path);
     file.Write("melspec_db", a.melspec_db, {audio::kMelBands, t}, gzip);
     Describe(file, "melspec_db", "power_to_db(melspectrogram(y, sr, hop_length=512))",
              "{\"sr\": " + sr + ", \"hop_length\": " + hop +
@@ -130,12 +130,8 @@ void WriteAnalysisFile(const std::string& path, const audio::AnalysisResult& a,
         "/", "source_duration_s",
         source.sample_rate > 0 ? static_cast<double>(source.frames) / source.sample_rate : 0.0);
     file.Close();
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(temporary, ec);
-    throw;
   }
-  CommitFile(path);
+  temporary.Commit();
 }
 
 }  // namespace choreo::storage

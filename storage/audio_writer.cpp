@@ -2,8 +2,6 @@
 
 #include <sndfile.h>
 
-#include <cstdio>
-
 #include "core/error.h"
 #include "storage/file_util.h"
 
@@ -18,12 +16,12 @@ void WriteWav(const std::string& path, const float* samples, std::size_t frames,
   Require(options.bits == 16 || options.bits == 24, ErrorKind::kInvalidInput,
           path + ": only 16 and 24-bit WAV files are written");
   EnsureParentFolder(path);
-  const std::string temporary = TemporaryPathFor(path);
+  TemporaryFile temporary(path);
   SF_INFO info{};
   info.samplerate = sample_rate;
   info.channels = channels;
   info.format = SF_FORMAT_WAV | (options.bits == 16 ? SF_FORMAT_PCM_16 : SF_FORMAT_PCM_24);
-  SNDFILE* file = sf_open(temporary.c_str(), SFM_WRITE, &info);
+  SNDFILE* file = sf_open_fd(temporary.fd(), SFM_WRITE, &info, SF_FALSE);
   Require(file != nullptr, ErrorKind::kIo,
           path + ": cannot write: " + std::string(sf_strerror(nullptr)));
   // Clip rather than wrap samples outside [-1, 1].
@@ -31,11 +29,9 @@ void WriteWav(const std::string& path, const float* samples, std::size_t frames,
   const sf_count_t written = sf_writef_float(file, samples, static_cast<sf_count_t>(frames));
   const std::string write_error = sf_strerror(file);
   const int closed = sf_close(file);
-  if (written != static_cast<sf_count_t>(frames) || closed != 0) {
-    std::remove(temporary.c_str());
-    throw Error(ErrorKind::kIo, path + ": cannot write (disk full?): " + write_error);
-  }
-  CommitFile(path);
+  Require(written == static_cast<sf_count_t>(frames) && closed == 0, ErrorKind::kIo,
+          path + ": cannot write (disk full?): " + write_error);
+  temporary.Commit();
 }
 
 }  // namespace choreo::storage

@@ -1,5 +1,5 @@
 // Writing audio files through libsndfile. Atomic like every writer in choreo: the samples go to
-// "<path>.tmp-<pid>", which is renamed over `path` only when complete.
+// a TemporaryFile beside `path` (file_util.h), renamed over `path` only when complete.
 #pragma once
 
 #include <cstddef>

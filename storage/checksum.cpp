@@ -12,15 +12,11 @@
 #include "core/error.h"
 
 namespace choreo::storage {
-namespace {
-
-std::string Hex(std::uint64_t value) {
+std::string ChecksumText(std::uint64_t digest) {
   char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(value));
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(digest));
   return std::string("xxh64:") + text;
 }
-
-}  // namespace
 
 void Xxh64::FreeState::operator()(XXH64_state_s* state) const {
   XXH64_freeState(state);
@@ -54,11 +50,11 @@ std::string FileChecksum(const std::string& path) {
   const bool failed = std::ferror(in) != 0;
   std::fclose(in);
   Require(!failed, ErrorKind::kIo, path + ": read error");
-  return Hex(state.Digest());
+  return ChecksumText(state.Digest());
 }
 
 std::string BytesChecksum(const std::string& bytes) {
-  return Hex(Xxh64Digest(bytes.data(), bytes.size()));
+  return ChecksumText(Xxh64Digest(bytes.data(), bytes.size()));
 }
 
 }  // namespace choreo::storage

@@ -31,5 +31,7 @@ std::uint64_t Xxh64Digest(const void* data, std::size_t size, std::uint64_t seed
 std::string FileChecksum(const std::string& path);
 // The same form for bytes in memory.
 std::string BytesChecksum(const std::string& bytes);
+// The same form for a digest computed with Xxh64.
+std::string ChecksumText(std::uint64_t digest);
 
 }  // namespace choreo::storage

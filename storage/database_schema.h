@@ -13,6 +13,10 @@ inline constexpr const char* kShardFormat = "choreo-dance-database-shard";
 
 // shard-00000.h5, shard-00001.h5, ...
 std::string ShardFileName(int index);
+// What each shard's build recorded when it wrote the shard (its size, checksum and build key):
+// .build/shard-00000.json, ... A rerun keeps a shard only when it still matches its record.
+inline constexpr const char* kBuildRecordsFolder = ".build";
+std::string BuildRecordPath(const std::string& folder, int index);
 // The group holding one track's frames: /frames/000042 (global track index, six digits or more).
 std::string TrackFramesGroup(int track);
 

@@ -19,10 +19,62 @@ std::recursive_mutex& Hdf5Mutex() {
   return mutex;
 }
 
-// HDF5 prints its error stack to stderr by default; choreo reports its own messages instead.
-void SilenceHdf5Errors() {
+// Once per process, before any other HDF5 call: no exit handler. After a write fails (a full
+// disk), HDF5 cannot close the file, and its exit handler would crash closing it again; every
+// file choreo opens is closed by H5File, so the handler has nothing else to do.
+void DisableHdf5ExitHandler() {
   static std::once_flag once;
-  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+  std::call_once(once, [] { H5dont_atexit(); });
+}
+
+// HDF5 prints its error stack to stderr by default; choreo folds the library's reason into its
+// own error instead (RequireHdf5). Debian's HDF5 keeps the setting per thread.
+void SilenceHdf5Errors() {
+  thread_local bool silenced = false;
+  if (!silenced) H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  silenced = true;
+}
+
+// Every call into HDF5 holds this: the process-wide lock, with the calling thread's error
+// printing off.
+class Hdf5Lock {
+ public:
+  Hdf5Lock() : lock_(Hdf5Mutex()) {
+    DisableHdf5ExitHandler();
+    SilenceHdf5Errors();
+  }
+
+ private:
+  std::lock_guard<std::recursive_mutex> lock_;
+};
+
+herr_t KeepDeepestError(unsigned, const H5E_error2_t* error, void* deepest) {
+  if (error->desc != nullptr && error->desc[0] != '\0') {
+    *static_cast<std::string*>(deepest) = error->desc;
+  }
+  return 0;
+}
+
+// The reason HDF5 gives for the failure just seen (the innermost error of the thread's stack:
+// "No space left on device", say), then clears the stack. Empty when HDF5 gave none.
+std::string Hdf5Reason() {
+  std::string deepest;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, KeepDeepestError, &deepest);
+  H5Eclear2(H5E_DEFAULT);
+  const std::string marker = "error message = '";
+  const std::size_t at = deepest.find(marker);
+  if (at != std::string::npos) {  // the system's words from a failed read or write
+    const std::size_t begin = at + marker.size();
+    return deepest.substr(begin, deepest.find('\'', begin) - begin);
+  }
+  return deepest.substr(0, 200);
+}
+
+// Throws Error(kIo) with `what` and HDF5's reason when `ok` is false.
+void RequireHdf5(bool ok, const std::string& what) {
+  if (ok) return;
+  const std::string reason = Hdf5Reason();
+  throw Error(ErrorKind::kIo, what + (reason.empty() ? std::string() : ": " + reason));
 }
 
 // Closes an HDF5 identifier when it leaves scope.
@@ -126,21 +178,20 @@ H5File::H5File(std::string path, std::int64_t id, bool writable)
     : path_(std::move(path)), id_(id), writable_(writable) {}
 
 H5File H5File::OpenReadOnly(const std::string& path) {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
-  SilenceHdf5Errors();
+  const Hdf5Lock lock;
   Require(std::filesystem::exists(path), ErrorKind::kNotFound, path + ": no such file");
   Require(H5Fis_hdf5(path.c_str()) > 0, ErrorKind::kFormat, path + ": not an HDF5 file");
   const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  Require(id >= 0, ErrorKind::kIo, path + ": cannot open HDF5 file");
+  RequireHdf5(id >= 0, path + ": cannot open HDF5 file");
   return H5File(path, id, false);
 }
 
-H5File H5File::Create(const std::string& path) {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
-  SilenceHdf5Errors();
-  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  Require(id >= 0, ErrorKind::kIo, path + ": cannot create HDF5 file");
-  return H5File(path, id, true);
+H5File H5File::Create(const std::string& path, const std::string& reported_as) {
+  const Hdf5Lock lock;
+  // H5F_ACC_EXCL: an existing name, a symlink included, is refused rather than opened.
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
+  RequireHdf5(id >= 0, (reported_as.empty() ? path : reported_as) + ": cannot create HDF5 file");
+  return H5File(reported_as.empty() ? path : reported_as, id, true);
 }
 
 H5File::H5File(H5File&& other) noexcept
@@ -151,7 +202,7 @@ H5File::H5File(H5File&& other) noexcept
 H5File& H5File::operator=(H5File&& other) noexcept {
   if (this != &other) {
     if (id_ >= 0) {
-      std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+      const Hdf5Lock lock;
       H5Fclose(id_);
     }
     path_ = std::move(other.path_);
@@ -164,18 +215,18 @@ H5File& H5File::operator=(H5File&& other) noexcept {
 
 H5File::~H5File() {
   if (id_ >= 0) {
-    std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+    const Hdf5Lock lock;
     H5Fclose(id_);
   }
 }
 
 void H5File::Close() {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   if (id_ < 0) return;
   const herr_t flushed = writable_ ? H5Fflush(id_, H5F_SCOPE_GLOBAL) : 0;
   const herr_t closed = H5Fclose(id_);
   id_ = -1;
-  Require(flushed >= 0 && closed >= 0, ErrorKind::kIo, path_ + ": cannot write HDF5 file");
+  RequireHdf5(flushed >= 0 && closed >= 0, path_ + ": cannot write HDF5 file");
 }
 
 std::string H5File::Where(const std::string& object) const {
@@ -183,7 +234,7 @@ std::string H5File::Where(const std::string& object) const {
 }
 
 bool H5File::Exists(const std::string& object) const {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(id_ >= 0, ErrorKind::kInternal, path_ + ": file is closed");
   if (object == "/" || object.empty()) return true;
   // Check each path component, as H5Lexists requires the parents to exist.
@@ -198,7 +249,7 @@ bool H5File::Exists(const std::string& object) const {
 }
 
 std::vector<std::string> H5File::Children(const std::string& group) const {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Handle g(H5Gopen2(id_, group.c_str(), H5P_DEFAULT), H5Gclose);
   Require(g.valid(), ErrorKind::kFormat, Where(group) + ": no such group");
   H5G_info_t info;
@@ -217,19 +268,19 @@ std::vector<std::string> H5File::Children(const std::string& group) const {
 }
 
 void H5File::CreateGroup(const std::string& group) {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(writable_, ErrorKind::kInternal, Where(group) + ": file opened read-only");
   Handle gcpl = DeterministicObjectProperties(H5P_GROUP_CREATE);
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.get(), 1);
   Handle g(H5Gcreate2(id_, group.c_str(), lcpl.get(), gcpl.get(), H5P_DEFAULT), H5Gclose);
-  Require(g.valid(), ErrorKind::kIo, Where(group) + ": cannot create group");
+  RequireHdf5(g.valid(), Where(group) + ": cannot create group");
 }
 
 template <typename T>
 void H5File::Write(const std::string& name, const T* data, const Dims& dims,
                    const DatasetOptions& options) {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(writable_, ErrorKind::kInternal, Where(name) + ": file opened read-only");
   std::vector<hsize_t> h5dims(dims.begin(), dims.end());
   Handle space(H5Screate_simple(static_cast<int>(h5dims.size()), h5dims.data(), nullptr), H5Sclose);
@@ -252,15 +303,15 @@ void H5File::Write(const std::string& name, const T* data, const Dims& dims,
   Handle dataset(H5Dcreate2(id_, name.c_str(), NativeType<T>(), space.get(), lcpl.get(), dcpl.get(),
                             H5P_DEFAULT),
                  H5Dclose);
-  Require(dataset.valid(), ErrorKind::kIo, Where(name) + ": cannot create dataset");
+  RequireHdf5(dataset.valid(), Where(name) + ": cannot create dataset");
   if (count > 0) {
-    Require(H5Dwrite(dataset.get(), NativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0,
-            ErrorKind::kIo, Where(name) + ": cannot write dataset");
+    RequireHdf5(H5Dwrite(dataset.get(), NativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0,
+                Where(name) + ": cannot write dataset");
   }
 }
 
 void H5File::WriteStrings(const std::string& name, const std::vector<std::string>& values) {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(writable_, ErrorKind::kInternal, Where(name) + ": file opened read-only");
   hsize_t dims[1] = {values.size()};
   Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose);
@@ -271,19 +322,19 @@ void H5File::WriteStrings(const std::string& name, const std::vector<std::string
   Handle dataset(
       H5Dcreate2(id_, name.c_str(), type.get(), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
       H5Dclose);
-  Require(dataset.valid(), ErrorKind::kIo, Where(name) + ": cannot create dataset");
+  RequireHdf5(dataset.valid(), Where(name) + ": cannot create dataset");
   std::vector<const char*> raw;
   raw.reserve(values.size());
   for (const auto& v : values) raw.push_back(v.c_str());
   if (!raw.empty()) {
-    Require(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()) >= 0,
-            ErrorKind::kIo, Where(name) + ": cannot write dataset");
+    RequireHdf5(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()) >= 0,
+                Where(name) + ": cannot write dataset");
   }
 }
 
 template <typename T>
 std::vector<T> H5File::Read(const std::string& name, Dims* dims) const {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(Exists(name), ErrorKind::kFormat, Where(name) + ": no such dataset");
   Handle dataset(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
   Require(dataset.valid(), ErrorKind::kFormat, Where(name) + ": not a dataset");
@@ -307,7 +358,7 @@ std::vector<T> H5File::Read(const std::string& name, Dims* dims) const {
 }
 
 std::vector<std::string> H5File::ReadStrings(const std::string& name) const {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(Exists(name), ErrorKind::kFormat, Where(name) + ": no such dataset");
   Handle dataset(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
   Require(dataset.valid(), ErrorKind::kFormat, Where(name) + ": not a dataset");
@@ -317,7 +368,7 @@ std::vector<std::string> H5File::ReadStrings(const std::string& name) const {
 }
 
 Dims H5File::Shape(const std::string& name) const {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(Exists(name), ErrorKind::kFormat, Where(name) + ": no such dataset");
   Handle dataset(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
   Require(dataset.valid(), ErrorKind::kFormat, Where(name) + ": not a dataset");
@@ -329,7 +380,7 @@ Dims H5File::Shape(const std::string& name) const {
 }
 
 bool H5File::HasAttribute(const std::string& object, const std::string& name) const {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   if (!Exists(object)) return false;
   return H5Aexists_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
 }
@@ -344,7 +395,7 @@ herr_t CollectAttributeName(hid_t, const char* name, const H5A_info_t*, void* na
 }  // namespace
 
 std::vector<std::string> H5File::AttributeNames(const std::string& object) const {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(Exists(object), ErrorKind::kFormat, Where(object) + ": no such object");
   std::vector<std::string> names;
   hsize_t index = 0;
@@ -367,28 +418,28 @@ void WriteScalarAttribute(hid_t file, const std::string& object, const std::stri
   Handle attribute(H5Acreate_by_name(file, object.c_str(), name.c_str(), file_type, space.get(),
                                      H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                    H5Aclose);
-  Require(attribute.valid(), ErrorKind::kIo, where + ": cannot create attribute " + name);
-  Require(H5Awrite(attribute.get(), mem_type, value) >= 0, ErrorKind::kIo,
-          where + ": cannot write attribute " + name);
+  RequireHdf5(attribute.valid(), where + ": cannot create attribute " + name);
+  RequireHdf5(H5Awrite(attribute.get(), mem_type, value) >= 0,
+              where + ": cannot write attribute " + name);
 }
 
 }  // namespace
 
 void H5File::SetAttribute(const std::string& object, const std::string& name, double value) {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(writable_, ErrorKind::kInternal, Where(object) + ": file opened read-only");
   WriteScalarAttribute(id_, object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, Where(object));
 }
 
 void H5File::SetAttribute(const std::string& object, const std::string& name, std::int64_t value) {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(writable_, ErrorKind::kInternal, Where(object) + ": file opened read-only");
   WriteScalarAttribute(id_, object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value, Where(object));
 }
 
 void H5File::SetAttribute(const std::string& object, const std::string& name,
                           const std::string& value) {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(writable_, ErrorKind::kInternal, Where(object) + ": file opened read-only");
   Handle type = VariableLengthStringType();
   const char* raw = value.c_str();
@@ -397,7 +448,7 @@ void H5File::SetAttribute(const std::string& object, const std::string& name,
 
 std::vector<double> H5File::AttributeDoubles(const std::string& object,
                                              const std::string& name) const {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(HasAttribute(object, name), ErrorKind::kFormat, Where(object) + ": no attribute " + name);
   Handle attribute(H5Aopen_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
                    H5Aclose);
@@ -423,7 +474,7 @@ double H5File::AttributeDouble(const std::string& object, const std::string& nam
 }
 
 std::int64_t H5File::AttributeInt(const std::string& object, const std::string& name) const {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(HasAttribute(object, name), ErrorKind::kFormat, Where(object) + ": no attribute " + name);
   Handle attribute(H5Aopen_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
                    H5Aclose);
@@ -445,7 +496,7 @@ std::string H5File::AttributeString(const std::string& object, const std::string
 
 std::vector<std::string> H5File::AttributeStrings(const std::string& object,
                                                   const std::string& name) const {
-  std::lock_guard<std::recursive_mutex> lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   Require(HasAttribute(object, name), ErrorKind::kFormat, Where(object) + ": no attribute " + name);
   Handle attribute(H5Aopen_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
                    H5Aclose);

@@ -3,7 +3,8 @@
 // - Every call takes one process-wide lock: Debian's serial HDF5 is not thread-safe
 //   (docs/architecture.md, "Threads"), so concurrent users are serialised rather than corrupted.
 // - Files it writes are byte-for-byte deterministic: object modification times are not recorded.
-// - Failures throw choreo::Error naming the file and the object.
+// - Failures throw choreo::Error naming the file and the object, with HDF5's own reason ("No
+//   space left on device"); HDF5 prints nothing itself.
 #pragma once
 
 #include <cstdint>
@@ -23,8 +24,10 @@ class H5File {
  public:
   // Opens an existing file read-only.
   static H5File OpenReadOnly(const std::string& path);
-  // Creates (or truncates) a file for writing.
-  static H5File Create(const std::string& path);
+  // Creates a new file for writing; an existing name (a symlink included) is refused. Writers
+  // create it under a TemporaryFile name (file_util.h), then commit it; messages name
+  // `reported_as` (the final name) when given.
+  static H5File Create(const std::string& path, const std::string& reported_as = {});
 
   H5File(H5File&& other) noexcept;
   H5File& operator=(H5File&& other) noexcept;

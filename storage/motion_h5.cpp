@@ -88,7 +88,7 @@ MotionH5 ReadMotionH5(const std::string& path) {
 void WriteMotionH5(const std::string& path, const motion::Motion& m,
                    const std::map<std::string, std::string>& attributes) {
   EnsureParentFolder(path);
-  const std::string temporary = TemporaryPathFor(path);
+  TemporaryFile temporary(path, TemporaryFile::Open::kNameOnly);
   const std::uint64_t n = static_cast<std::uint64_t>(m.FrameCount());
   std::vector<double> root(n * 3), quaternions(n * kJointCount * 4);
   for (std::uint64_t f = 0; f < n; ++f) {
@@ -108,8 +108,8 @@ void WriteMotionH5(const std::string& path, const motion::Motion& m,
     parents.push_back(motion::JointParents()[j]);
     names.emplace_back(motion::JointNames()[j]);
   }
-  try {
-    H5File file = H5File::Create(temporary);
+  {
+    H5File file = H5File::Create(temporary.path(), path);
     DatasetOptions compressed;
     compressed.gzip_level = 4;
     file.Write("/root_positions", root, {n, 3}, compressed);
@@ -133,12 +133,8 @@ void WriteMotionH5(const std::string& path, const motion::Motion& m,
       file.SetAttribute("/", name, value);
     }
     file.Close();
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(temporary, ec);
-    throw;
   }
-  CommitFile(path);
+  temporary.Commit();
 }
 
 }  // namespace choreo::storage

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "core/motion/skeleton.h"
 #include "storage/checksum.h"
 #include "storage/database_schema.h"
@@ -17,6 +18,12 @@ std::string ShardFileName(int index) {
   char name[32];
   std::snprintf(name, sizeof name, "shard-%05d.h5", index);
   return name;
+}
+
+std::string BuildRecordPath(const std::string& folder, int index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "shard-%05d.json", index);
+  return (fs::path(folder) / kBuildRecordsFolder / name).string();
 }
 
 std::string TrackFramesGroup(int track) {
@@ -86,9 +93,9 @@ ShardRecord WriteShard(const std::string& folder, const ShardContent& content,
   const std::uint64_t n = names.size(), m = seg_track.size();
 
   EnsureParentFolder(path);
-  const std::string temporary = TemporaryPathFor(path);
-  try {
-    H5File file = H5File::Create(temporary);
+  TemporaryFile temporary(path, TemporaryFile::Open::kNameOnly);
+  {
+    H5File file = H5File::Create(temporary.path(), path);
     file.SetAttribute("/", schema::kAttrFormat, schema::kShardFormat);
     file.SetAttribute("/", schema::kAttrSchemaVersion, std::int64_t{kDatabaseSchemaVersion});
     file.SetAttribute("/", schema::kAttrShardIndex, std::int64_t{content.index});
@@ -129,31 +136,65 @@ ShardRecord WriteShard(const std::string& folder, const ShardContent& content,
       file.Write(group + schema::kFramesLabels, t.labels, Dims{f}, frame_options);
     }
     file.Close();
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(temporary, ec);
-    throw;
   }
 
   ShardRecord record;
   record.file = schema::ShardFileName(content.index);
-  record.bytes = fs::file_size(temporary);
-  record.checksum = FileChecksum(temporary);
+  record.bytes = fs::file_size(temporary.path());
+  record.checksum = FileChecksum(temporary.path());
   record.first_track = content.first_track;
   record.track_count = static_cast<int>(n);
   record.first_segment = content.first_segment;
   record.segment_count = static_cast<int>(m);
   record.frames = frames;
-  CommitFile(path);
+  temporary.Commit();
+  WriteFileAtomically(schema::BuildRecordPath(folder, content.index),
+                      nlohmann::json({{"file", record.file},
+                                      {"bytes", record.bytes},
+                                      {"checksum", record.checksum},
+                                      {"build_key", content.build_key}})
+                              .dump(1) +
+                          "\n");
   return record;
 }
+
+namespace {
+
+// The size and checksum the shard's build recorded, if the record exists and is for `build_key`.
+std::optional<std::pair<std::uint64_t, std::string>> RecordedChecksum(
+    const std::string& folder, int index, const std::string& build_key) {
+  const std::string path = schema::BuildRecordPath(folder, index);
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(ReadFile(path, 1 << 16));
+    if (j.at("file") != schema::ShardFileName(index) || j.at("build_key") != build_key) {
+      return std::nullopt;
+    }
+    return std::make_pair(j.at("bytes").get<std::uint64_t>(), j.at("checksum").get<std::string>());
+  } catch (const std::exception&) {
+    return std::nullopt;  // a damaged record: the shard is rebuilt
+  }
+}
+
+}  // namespace
 
 std::optional<ShardRecord> FinishedShard(const std::string& folder, int index,
                                          const std::string& build_key) {
   const std::string path = (fs::path(folder) / schema::ShardFileName(index)).string();
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return std::nullopt;
+  const auto recorded = RecordedChecksum(folder, index, build_key);
+  if (!recorded) return std::nullopt;  // not written by this build (or its record is lost)
   try {
+    const std::uint64_t bytes = fs::file_size(path);
+    const std::string checksum = FileChecksum(path);
+    if (bytes != recorded->first || checksum != recorded->second) {
+      log::Warn(path + ": damaged (" + std::to_string(bytes) + " bytes, " + checksum +
+                "; its build recorded " + std::to_string(recorded->first) + " bytes, " +
+                recorded->second + "): rebuilding it");
+      return std::nullopt;
+    }
     const H5File file = H5File::OpenReadOnly(path);
     if (file.AttributeString("/", schema::kAttrFormat) != schema::kShardFormat ||
         file.AttributeInt("/", schema::kAttrSchemaVersion) != kDatabaseSchemaVersion ||
@@ -168,8 +209,8 @@ std::optional<ShardRecord> FinishedShard(const std::string& folder, int index,
     record.track_count = static_cast<int>(file.Shape(schema::kTrackName).at(0));
     record.segment_count = static_cast<int>(file.Shape(schema::kSegmentTrack).at(0));
     for (std::int32_t f : file.Read<std::int32_t>(schema::kTrackFrameCount)) record.frames += f;
-    record.bytes = fs::file_size(path);
-    record.checksum = FileChecksum(path);
+    record.bytes = bytes;
+    record.checksum = checksum;
     return record;
   } catch (const Error&) {
     return std::nullopt;  // unreadable: rebuild it

@@ -44,12 +44,14 @@ struct ShardWriteOptions {
   int gzip_level = 0;  // 0 = uncompressed; 1..9 = deflate + shuffle on the per-frame datasets
 };
 
-// Writes folder/shard-NNNNN.h5 atomically and returns its manifest entry (size, checksum).
+// Writes folder/shard-NNNNN.h5 atomically, then its build record (schema::BuildRecordPath), and
+// returns its manifest entry (size, checksum).
 ShardRecord WriteShard(const std::string& folder, const ShardContent& content,
                        const ShardWriteOptions& options = {});
 
-// The manifest entry of folder/shard-NNNNN.h5 if it exists, opens, and carries `build_key` and
-// this schema version; nothing otherwise (it must be rebuilt).
+// The manifest entry of folder/shard-NNNNN.h5 if it exists, still has the size and checksum its
+// build recorded for `build_key`, opens, and carries `build_key` and this schema version; nothing
+// otherwise (it must be rebuilt; a shard that differs from its record is reported as damaged).
 std::optional<ShardRecord> FinishedShard(const std::string& folder, int index,
                                          const std::string& build_key);
 

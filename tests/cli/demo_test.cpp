@@ -21,7 +21,7 @@ TEST(CliDemo, RunsThePipelineToADanceAndItsPreview) {
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("[3/3] generate"), std::string::npos) << r.out;
-  for (const char* name : {"dance.bvh", "dance.provenance.json", "dance.png", "preview.html"}) {
+  for (const char* name : {"dance.bvh", "dance.bvh.provenance.json", "dance.png", "preview.html"}) {
     EXPECT_TRUE(fs::is_regular_file(work / name)) << name;
     EXPECT_NE(r.out.find((work / name).string()), std::string::npos) << name << "\n" << r.out;
   }

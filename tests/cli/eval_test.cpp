@@ -128,7 +128,7 @@ TEST(Eval, ScoresTheSeamsOfAStitchedDanceFromItsProvenance) {
   fs::create_directories(gen);
   storage::WriteMotion(gen + "/song_dance.pkl", a);
   WriteDance(gen + "/other.pkl", 400, 3);
-  // The layout `choreo generate` writes (OUT.provenance.json): beat intervals sharing their
+  // The layout `choreo generate` writes (OUT.<ext>.provenance.json): beat intervals sharing their
   // boundary frames, a fill before the first beat, "transition" where one was blended. The piece
   // at 300 states no "transition" but does not continue its predecessor: it needed one.
   const json provenance = {
@@ -161,7 +161,7 @@ TEST(Eval, ScoresTheSeamsOfAStitchedDanceFromItsProvenance) {
          {"source_last_frame", 99}}}},
       {"fills",
        {{{"start_frame", 0}, {"end_frame", 20}, {"track", nullptr}, {"transition", false}}}}};
-  std::ofstream(gen + "/song_dance.provenance.json") << provenance.dump();
+  std::ofstream(gen + "/song_dance.pkl.provenance.json") << provenance.dump();
   const auto r =
       RunChoreo({"eval", "--pred", gen, "--gt", c.gt, "--json", dir + "/out.json", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;

@@ -67,7 +67,7 @@ TEST(GenerateCommand, WritesTheDanceAndItsProvenance) {
   EXPECT_NE(r.out.find("beat intervals"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("dp"), std::string::npos);
   ASSERT_TRUE(fs::is_regular_file(dir + "/dance.pkl"));
-  const json p = json::parse(storage::ReadFile(dir + "/dance.provenance.json"));
+  const json p = json::parse(storage::ReadFile(dir + "/dance.pkl.provenance.json"));
   EXPECT_EQ(p["song"], d.test_songs[0]);
   EXPECT_FALSE(p["segments"].empty());
   // The pickle loads in Python with the AIST++ keys and as many frames as the provenance says.
@@ -91,7 +91,7 @@ TEST(GenerateCommand, PreviewPageHoldsTheSongAndTheSegments) {
   EXPECT_NE(page.find("<html"), std::string::npos);
   EXPECT_NE(page.find(fs::path(d.test_songs[0]).filename().string()), std::string::npos);
   EXPECT_NE(page.find("audio/ogg"), std::string::npos);  // the WAV, transcoded and embedded
-  const json p = json::parse(storage::ReadFile(dir + "/dance.provenance.json"));
+  const json p = json::parse(storage::ReadFile(dir + "/dance.bvh.provenance.json"));
   EXPECT_NE(page.find(p["segments"][0]["track"].get<std::string>()), std::string::npos);
   EXPECT_EQ(page.find("http://"), std::string::npos);  // nothing fetched at view time
   EXPECT_EQ(page.find("https://"), std::string::npos);
@@ -284,7 +284,7 @@ TEST(GenerateCommand, PaperFlagSelectsThePapersMethod) {
   auto r = RunChoreo({"generate", d.db, d.test_songs[0], "-o", dir + "/paper.pkl", "--paper",
                       "--beam", "0", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const json p = json::parse(storage::ReadFile(dir + "/paper.provenance.json"));
+  const json p = json::parse(storage::ReadFile(dir + "/paper.pkl.provenance.json"));
   EXPECT_EQ(p["settings"]["beat_multiples"], false);
   EXPECT_EQ(p["settings"]["stretch_weight"], 0.0);
   EXPECT_EQ(p["settings"]["tempo_weight"], 0.0);
@@ -298,7 +298,7 @@ TEST(GenerateCommand, PaperFlagSelectsThePapersMethod) {
   }
   r = RunChoreo({"generate", d.db, d.test_songs[0], "-o", dir + "/new.pkl", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const json n = json::parse(storage::ReadFile(dir + "/new.provenance.json"));
+  const json n = json::parse(storage::ReadFile(dir + "/new.pkl.provenance.json"));
   EXPECT_EQ(n["settings"]["beat_multiples"], true);
   EXPECT_EQ(n["settings"]["seam"], "inertialize");
   r = RunChoreo({"batch", d.db, d.test_songs[0], "-o", dir + "/batch", "--paper", "-q"});

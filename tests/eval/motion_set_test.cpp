@@ -25,8 +25,10 @@ TEST(MotionSet, FindsTheProvenanceBesideAMotionInItsOrderOfNames) {
   const std::string dir = testing::ScratchDir();
   WriteDance(dir + "/a.pkl", 1);
   EXPECT_EQ(FindProvenance(dir + "/a.pkl"), "");
-  std::ofstream(dir + "/a.provenance.json") << "{}";
-  EXPECT_EQ(FindProvenance(dir + "/a.pkl"), dir + "/a.provenance.json");
+  std::ofstream(dir + "/a.provenance.json") << "{}";  // another format's name: not a.pkl's
+  EXPECT_EQ(FindProvenance(dir + "/a.pkl"), "");
+  std::ofstream(dir + "/a.pkl.provenance.json") << "{}";
+  EXPECT_EQ(FindProvenance(dir + "/a.pkl"), dir + "/a.pkl.provenance.json");
   std::ofstream(dir + "/a.pkl.json") << "{}";
   EXPECT_EQ(FindProvenance(dir + "/a.pkl"), dir + "/a.pkl.json");
   std::ofstream(dir + "/a.json") << "{}";

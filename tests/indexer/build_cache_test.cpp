@@ -68,5 +68,63 @@ TEST(BuildCache, StoresMusicAndMotionAndCanBeOff) {
   EXPECT_EQ(CountFiles(dir + "/off"), 0);
 }
 
+std::vector<std::string> EntriesIn(const std::string& dir) {
+  std::vector<std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) files.push_back(e.path().string());
+  }
+  return files;
+}
+
+// Issue 17: every entry carries a checksum; a damaged one (one byte changed, still well-formed)
+// is recomputed, never trusted.
+TEST(BuildCache, ADamagedEntryIsNotTrusted) {
+  const std::string dir = testing::ScratchDir();
+  const BuildCache cache(dir + "/cache", true);
+  audio::MusicFeatures f;
+  f.fps = 60;
+  f.tempo_bpm = 120;
+  f.frame_count = 50;
+  for (int i = 0; i < 50 * audio::kMusicFeatureDim; ++i) f.frames.push_back(1.0f + 0.5f * i);
+  f.beat_frames = {0, 30};
+  cache.StoreMusic("music", f);
+  ASSERT_TRUE(cache.LoadMusic("music").has_value());
+  // Change one frame value in the file (found by its bytes: the float 1.0 + 0.5 * 1000).
+  const std::string music = EntriesIn(dir + "/cache/music").at(0);
+  std::string bytes = storage::ReadFile(music);
+  const float value = 1.0f + 0.5f * 1000;
+  const std::size_t at = bytes.find(std::string(reinterpret_cast<const char*>(&value), 4));
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 3] ^= 0x01;
+  storage::WriteFileAtomically(music, bytes);
+  EXPECT_FALSE(cache.LoadMusic("music").has_value());
+
+  cache.StoreMotion("motion", {240, 60.0});
+  const std::string motion = EntriesIn(dir + "/cache/motion").at(0);
+  std::string text = storage::ReadFile(motion);
+  const std::size_t frames = text.find("240");
+  ASSERT_NE(frames, std::string::npos);
+  text[frames] = '9';  // still valid JSON, and the same key
+  storage::WriteFileAtomically(motion, text);
+  EXPECT_FALSE(cache.LoadMotion("motion").has_value());
+}
+
+// Issue 17: a cache that cannot be written is not an error: nothing is stored, nothing thrown.
+TEST(BuildCache, AnUnwritableCacheIsNotAnError) {
+  const std::string dir = testing::ScratchDir();
+  storage::WriteFileAtomically(dir + "/cache", "a file where the folder should be");
+  const BuildCache cache(dir + "/cache", true);
+  storage::WriteFileAtomically(dir + "/a.bin", "content");
+  EXPECT_EQ(cache.FileChecksum(dir + "/a.bin"), storage::BytesChecksum("content"));
+  audio::MusicFeatures f;
+  f.fps = 60;
+  f.frame_count = 1;
+  f.frames.assign(audio::kMusicFeatureDim, 0.5f);
+  EXPECT_NO_THROW(cache.StoreMusic("k", f));
+  EXPECT_NO_THROW(cache.StoreMotion("m", {1, 60.0}));
+  EXPECT_FALSE(cache.LoadMusic("k").has_value());
+  EXPECT_EQ(storage::ReadFile(dir + "/cache"), "a file where the folder should be");
+}
+
 }  // namespace
 }  // namespace choreo::indexer

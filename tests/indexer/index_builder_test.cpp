@@ -10,6 +10,7 @@
 #include "core/stats/codebook.h"
 #include "storage/audio_file.h"
 #include "storage/dance_database.h"
+#include "storage/database_schema.h"
 #include "storage/file_util.h"
 #include "storage/motion_io.h"
 #include "tests/core/stats_test_data.h"
@@ -288,6 +289,45 @@ TEST(IndexBuilder, TrimsToTheShorterAndRefusesAForeignFolder) {
     EXPECT_NE(std::string(e.what()).find("not a choreo database"), std::string::npos) << e.what();
   }
   EXPECT_EQ(DatabaseFiles(dir + "/mine"), (std::vector<std::string>{"notes.txt"}));
+}
+
+// Issue 17: a rerun verifies every kept shard against the checksum its build recorded; a
+// damaged one is rebuilt, not re-recorded as it is.
+TEST(IndexBuilder, RerunRebuildsAKeptShardThatNoLongerMatchesItsBuildRecord) {
+  const std::string dir = testing::ScratchDir();
+  testdata::WriteAistCorpus(dir + "/corpus");
+  const IndexSettings settings = SmallSettings(dir + "/corpus", dir + "/db");
+  Build(settings);
+  const std::string shard = dir + "/db/shard-00001.h5";
+  const std::string original = storage::ReadFile(shard);
+  std::string damaged = original;
+  damaged[damaged.size() / 2] ^= 0x5a;
+  storage::WriteFileAtomically(shard, damaged);
+  EXPECT_THROW(storage::ReadDatabaseIndex(dir + "/db"), Error);
+  const IndexSummary rerun = Build(settings);
+  EXPECT_EQ(rerun.shards_reused, 2);  // shards 0 and 2
+  EXPECT_EQ(storage::ReadFile(shard), original);
+  EXPECT_NO_THROW(storage::ReadDatabaseIndex(dir + "/db"));
+  // A shard without the record of its build (or with another build's) is not trusted either.
+  fs::remove(storage::schema::BuildRecordPath(dir + "/db", 2));
+  EXPECT_EQ(Build(settings).shards_reused, 2);
+  EXPECT_EQ(Build(settings).shards_reused, 3);
+}
+
+// Issue 17: the cache is an optimisation; an unwritable one (DB/.cache a file) warns and the
+// build goes on without it, to the same database.
+TEST(IndexBuilder, BuildsWithoutTheCacheWhenItCannotBeWritten) {
+  const std::string dir = testing::ScratchDir();
+  testdata::WriteAistCorpus(dir + "/corpus");
+  Build(SmallSettings(dir + "/corpus", dir + "/db"));
+  fs::create_directories(dir + "/other");
+  storage::WriteFileAtomically(dir + "/other/.cache", "a file, not a folder");
+  const IndexSummary summary = Build(SmallSettings(dir + "/corpus", dir + "/other"));
+  EXPECT_EQ(summary.music_cached, 0);
+  for (const std::string name : {"shard-00000.h5", "shard-00001.h5", "shard-00002.h5"}) {
+    EXPECT_EQ(storage::ReadFile(dir + "/other/" + name), storage::ReadFile(dir + "/db/" + name))
+        << name;
+  }
 }
 
 }  // namespace

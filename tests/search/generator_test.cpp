@@ -184,8 +184,8 @@ TEST(Generator, ByteIdenticalAcrossThreadCountsAndRuns) {
   EXPECT_EQ(run(2, "b"), one);
   EXPECT_EQ(run(2, "c"), one);
   // The provenance differs only in the output name it records.
-  nlohmann::json pa = nlohmann::json::parse(storage::ReadFile(dir + "/a.provenance.json"));
-  nlohmann::json pb = nlohmann::json::parse(storage::ReadFile(dir + "/b.provenance.json"));
+  nlohmann::json pa = nlohmann::json::parse(storage::ReadFile(dir + "/a.pkl.provenance.json"));
+  nlohmann::json pb = nlohmann::json::parse(storage::ReadFile(dir + "/b.pkl.provenance.json"));
   pa.erase("output");
   pb.erase("output");
   EXPECT_EQ(pa, pb);
@@ -197,7 +197,8 @@ TEST(Generator, ProvenanceHasTheKeysThePreviewReads) {
   const std::string dir = testing::ScratchDir();
   Generation g = generator.GenerateForFile(song, GenerateSettings{});
   WriteGeneration(dir + "/dance.pkl", song, GenerateSettings{}, &g, generator);
-  const nlohmann::json p = nlohmann::json::parse(storage::ReadFile(dir + "/dance.provenance.json"));
+  const nlohmann::json p =
+      nlohmann::json::parse(storage::ReadFile(dir + "/dance.pkl.provenance.json"));
   EXPECT_EQ(p["song"], song);
   EXPECT_EQ(p["fps"], 60.0);
   EXPECT_EQ(p["frames"], g.synthesis.motion.FrameCount());

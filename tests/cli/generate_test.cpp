@@ -5,7 +5,9 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -303,6 +305,92 @@ TEST(GenerateCommand, PaperFlagSelectsThePapersMethod) {
   EXPECT_EQ(n["settings"]["seam"], "inertialize");
   r = RunChoreo({"batch", d.db, d.test_songs[0], "-o", dir + "/batch", "--paper", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+}
+
+// Issue 17: a rerun redoes a song whose output no longer has the size and checksum its
+// provenance recorded (truncated, emptied, changed), and skips the intact ones.
+TEST(BatchCommand, ARerunRedoesADamagedOutput) {
+  const CliDatabase& d = Shared();
+  ASSERT_GE(d.test_songs.size(), 1u);
+  const std::string dir = testing::ScratchDir();
+  const std::string out = dir + "/out/" + fs::path(d.test_songs[0]).stem().string() + ".bvh";
+  auto r = RunChoreo({"batch", d.db, d.test_songs[0], "-o", dir + "/out", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string original = storage::ReadFile(out);
+  std::string changed = original;
+  changed[changed.size() / 2] = changed[changed.size() / 2] == '1' ? '2' : '1';
+  for (const std::string& damaged : {original.substr(0, 1000), std::string(), changed}) {
+    storage::WriteFileAtomically(out, damaged);
+    r = RunChoreo({"batch", d.db, d.test_songs[0], "-o", dir + "/out", "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json summary = json::parse(storage::ReadFile(dir + "/out/batch-summary.json"));
+    EXPECT_EQ(summary["generated"], 1) << damaged.size() << " bytes";
+    EXPECT_EQ(storage::ReadFile(out), original);
+  }
+  r = RunChoreo({"batch", d.db, d.test_songs[0], "-o", dir + "/out", "-q"});
+  EXPECT_EQ(json::parse(storage::ReadFile(dir + "/out/batch-summary.json"))["skipped"], 1);
+}
+
+// Issue 17: -o x.bvh and -o x.pkl each keep their own provenance.
+TEST(GenerateCommand, EachOutputNameHasItsOwnProvenance) {
+  const CliDatabase& d = Shared();
+  const std::string dir = testing::ScratchDir();
+  for (const char* name : {"/x.bvh", "/x.pkl"}) {
+    const auto r = RunChoreo({"generate", d.db, d.test_songs[0], "-o", dir + name, "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  for (const char* name : {"/x.bvh", "/x.pkl"}) {
+    const json p = json::parse(storage::ReadFile(dir + name + ".provenance.json"));
+    EXPECT_EQ(p["output"], dir + name);
+  }
+  EXPECT_FALSE(fs::exists(dir + "/x.provenance.json"));
+}
+
+// Mounts a small tmpfs at `dir` (root only); false when that is not possible.
+bool MountSmallDisk(const std::string& dir, const char* size) {
+  fs::create_directories(dir);
+  return ::geteuid() == 0 &&
+         testing::RunShell("mount -t tmpfs -o size=" + std::string(size) + " tmpfs '" + dir + "'")
+                 .exit_code == 0;
+}
+
+// Issue 17: a full disk is an error naming the file (exit 1), no crash, no HDF5 error stack,
+// nothing half-written left, in each command that writes HDF5.
+TEST(GenerateCommand, AFullDiskIsAClearErrorInEveryHdf5Writer) {
+  const CliDatabase& d = Shared();
+  const std::string dir = testing::ScratchDir();
+  const std::string disk = dir + "/disk";
+  if (!MountSmallDisk(disk, "2m")) {
+    if (std::getenv("CI") != nullptr && std::string(std::getenv("CI")) == "true") {
+      FAIL() << "cannot mount a tmpfs (needs root), and CI=true";
+    }
+    GTEST_SKIP() << "cannot mount a tmpfs (needs root): the full-disk CLI test is skipped";
+  }
+  // Fill the disk to within about 100 KB, so each output runs out of space part way.
+  testing::RunShell("dd if=/dev/zero of='" + disk + "/fill' bs=1k count=1900 2>/dev/null");
+  const std::vector<std::vector<std::string>> commands = {
+      {"index", d.corpus, "-o", disk + "/db", "--split", "train", "--clusters", "12", "--pca", "8",
+       "-q"},
+      {"analyze", d.test_songs[0], "-o", disk + "/song.h5", "-q"},
+      {"generate", d.db, d.test_songs[0], "-o", disk + "/dance.h5", "-q"}};
+  for (const auto& command : commands) {
+    const auto r = RunChoreo(command);
+    EXPECT_EQ(r.exit_code, 1) << command[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(disk), std::string::npos) << command[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("HDF5-DIAG"), std::string::npos) << command[0] << ": " << r.err;
+    EXPECT_LT(std::count(r.err.begin(), r.err.end(), '\n'), 5) << command[0] << ": " << r.err;
+  }
+  std::vector<std::string> left;
+  for (const auto& e : fs::recursive_directory_iterator(disk)) {
+    const std::string name = e.path().filename().string();
+    if (name.find(".tmp-") != std::string::npos || name == "song.h5" || name == "dance.h5" ||
+        name.rfind("shard-", 0) == 0) {
+      left.push_back(e.path().string());
+    }
+  }
+  testing::RunShell("umount '" + disk + "'");
+  EXPECT_TRUE(left.empty()) << left.front() << " left behind";
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <string>
 
+#include "storage/checksum.h"
+#include "storage/file_util.h"
 #include "tests/search/test_database.h"
 #include "tests/support/test_support.h"
 
@@ -75,19 +77,47 @@ TEST(Provenance, SettingsSayWhichMethodMadeTheDance) {
 TEST(Provenance, EqualRunsWriteEqualBytes) {
   const std::string dir = testing::ScratchDir();
   const std::string a = dir + "/a.provenance.json", b = dir + "/b.provenance.json";
-  WriteProvenance(a, Generate(GenerateSettings{}).provenance);
-  WriteProvenance(b, Generate(GenerateSettings{}).provenance);
+  const std::string motion = dir + "/dance.bvh";
+  storage::WriteFileAtomically(motion, "the motion file, as written");
+  WriteProvenance(a, Generate(GenerateSettings{}).provenance, motion);
+  WriteProvenance(b, Generate(GenerateSettings{}).provenance, motion);
   const auto read = [](const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
   ASSERT_FALSE(read(a).empty());
   EXPECT_EQ(read(a), read(b));
-  EXPECT_EQ(json::parse(read(a)), Generate(GenerateSettings{}).provenance);
+  json written = json::parse(read(a));
+  EXPECT_EQ(written["output_file"]["bytes"], 27);
+  EXPECT_EQ(written["output_file"]["checksum"],
+            storage::BytesChecksum("the motion file, as written"));
+  EXPECT_TRUE(OutputFileMatches(written, motion));
+  written.erase("output_file");
+  EXPECT_EQ(written, Generate(GenerateSettings{}).provenance);
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
-    EXPECT_TRUE(name == "a.provenance.json" || name == "b.provenance.json") << name << " left";
+    EXPECT_TRUE(name == "a.provenance.json" || name == "b.provenance.json" || name == "dance.bvh")
+        << name << " left";
   }
+}
+
+// Issue 17: the recorded size and checksum tell a damaged output (truncated, emptied, changed).
+TEST(Provenance, OutputFileMatchesOnlyTheOutputAsWritten) {
+  const std::string dir = testing::ScratchDir();
+  const std::string motion = dir + "/dance.pkl";
+  storage::WriteFileAtomically(motion, "0123456789");
+  WriteProvenance(ProvenancePath(motion), Generate(GenerateSettings{}).provenance, motion);
+  const json p = json::parse(storage::ReadFile(ProvenancePath(motion)));
+  EXPECT_TRUE(OutputFileMatches(p, motion));
+  for (const std::string damaged : {"01234", "", "0123456788"}) {
+    storage::WriteFileAtomically(motion, damaged);
+    EXPECT_FALSE(OutputFileMatches(p, motion)) << "'" << damaged << "'";
+  }
+  std::filesystem::remove(motion);
+  EXPECT_FALSE(OutputFileMatches(p, motion));
+  // Named after the whole output name: two formats of one stem keep their own.
+  EXPECT_EQ(ProvenancePath(dir + "/x.bvh"), dir + "/x.bvh.provenance.json");
+  EXPECT_NE(ProvenancePath(dir + "/x.bvh"), ProvenancePath(dir + "/x.pkl"));
 }
 
 }  // namespace

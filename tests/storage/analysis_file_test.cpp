@@ -31,7 +31,9 @@ TEST(AnalysisFile, WritesTheLibrosaDatasetsAndAttributes) {
   AnalysisSource source{"song.wav", 44100, 2, 264600};
   const std::string path = dir + "/out/song.h5";
   WriteAnalysisFile(path, a, y, source, settings);
-  EXPECT_FALSE(std::filesystem::exists(TemporaryPathFor(path)));
+  for (const auto& e : std::filesystem::directory_iterator(dir + "/out")) {
+    EXPECT_EQ(e.path().filename(), "song.h5") << "left behind";
+  }
   const H5File file = H5File::OpenReadOnly(path);
   const auto t = static_cast<std::uint64_t>(a.frame_count);
   EXPECT_EQ(file.Shape("melspec_db"), (Dims{128, t}));

@@ -42,7 +42,9 @@ TEST(AudioWriter, WritesA16BitWavThatReadsBack) {
   ASSERT_EQ(back.size(), samples.size());
   for (std::size_t i = 0; i < samples.size(); ++i)
     ASSERT_NEAR(back[i], samples[i], 1.0 / 32768 + 1e-6);
-  EXPECT_FALSE(fs::exists(path + ".tmp-" + std::to_string(::getpid())));
+  for (const auto& e : fs::directory_iterator(fs::path(path).parent_path())) {
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path() << " left behind";
+  }
 }
 
 TEST(AudioWriter, StereoAnd24BitAndClipping) {

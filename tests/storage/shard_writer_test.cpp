@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "storage/checksum.h"
+#include "storage/database_schema.h"
 #include "storage/file_util.h"
 #include "tests/storage/database_test_data.h"
 #include "tests/support/test_support.h"
@@ -38,8 +39,10 @@ TEST(ShardWriter, WritesDeterministicBytesAndReportsTheChecksum) {
   EXPECT_EQ(ra.first_segment, 11);
   EXPECT_EQ(ra.segment_count, 4);  // beats 5, 25, 45, 65, 85
   EXPECT_EQ(ra.frames, 90);
-  for (const auto& entry : fs::directory_iterator(a)) {
-    EXPECT_EQ(entry.path().filename(), "shard-00003.h5") << "left behind: " << entry.path();
+  for (const auto& entry : fs::recursive_directory_iterator(a)) {
+    const std::string name = fs::relative(entry.path(), a).string();
+    EXPECT_TRUE(name == "shard-00003.h5" || name == ".build" || name == ".build/shard-00003.json")
+        << "left behind: " << entry.path();
   }
   // Compression changes the bytes, not the content.
   ShardWriteOptions gzip;
@@ -62,6 +65,24 @@ TEST(ShardWriter, FinishedShardNeedsTheSameBuildKey) {
   EXPECT_FALSE(FinishedShard(dir, 3, "another key").has_value());
   WriteFileAtomically(dir + "/shard-00004.h5", "truncated junk");
   EXPECT_FALSE(FinishedShard(dir, 4, "abc0").has_value());
+}
+
+// Issue 17: a shard is finished only while it has the size and checksum its build recorded.
+TEST(ShardWriter, FinishedShardMustMatchItsBuildRecord) {
+  const std::string dir = testing::ScratchDir();
+  WriteShard(dir, OneTrackShard());
+  const std::string shard = dir + "/shard-00003.h5";
+  const nlohmann::json record = nlohmann::json::parse(ReadFile(schema::BuildRecordPath(dir, 3)));
+  EXPECT_EQ(record["checksum"], FileChecksum(shard));
+  EXPECT_EQ(record["build_key"], "abc0");
+  std::string bytes = ReadFile(shard);
+  bytes[bytes.size() / 2] ^= 0x10;  // a flipped byte that HDF5 may well read without a word
+  WriteFileAtomically(shard, bytes);
+  EXPECT_FALSE(FinishedShard(dir, 3, "abc0").has_value());
+  WriteShard(dir, OneTrackShard());
+  ASSERT_TRUE(FinishedShard(dir, 3, "abc0").has_value());
+  fs::remove(schema::BuildRecordPath(dir, 3));  // no record: not this build's
+  EXPECT_FALSE(FinishedShard(dir, 3, "abc0").has_value());
 }
 
 TEST(ShardWriter, H5dumpOpensTheShard) {

@@ -38,6 +38,7 @@ std::optional<nlohmann::json> ReadJsonEntry(const std::string& entry) {
   if (!fs::is_regular_file(entry, ec)) return std::nullopt;
   try {
     nlohmann::json j = nlohmann::json::parse(storage::ReadFile(entry, 1 << 20));
+    if (j.is_object() && !j.contains("checksum")) return std::nullopt;  // an older choreo's
     if (j.is_object() && j.value("checksum", "") == JsonChecksum(j)) return j;
   } catch (const std::exception&) {
   }
@@ -97,6 +98,7 @@ std::optional<audio::MusicFeatures> BuildCache::LoadMusic(const std::string& key
   try {
     const storage::H5File file = storage::H5File::OpenReadOnly(entry);
     if (file.AttributeString("/", "key") != key) return std::nullopt;
+    if (!file.HasAttribute("/", "checksum")) return std::nullopt;  // an older choreo's entry
     audio::MusicFeatures f;
     f.fps = file.AttributeDouble("/", "fps");
     f.duration_seconds = file.AttributeDouble("/", "duration_seconds");

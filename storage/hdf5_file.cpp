@@ -48,26 +48,28 @@ class Hdf5Lock {
   std::lock_guard<std::recursive_mutex> lock_;
 };
 
-herr_t KeepDeepestError(unsigned, const H5E_error2_t* error, void* deepest) {
+herr_t CollectError(unsigned, const H5E_error2_t* error, void* errors) {
   if (error->desc != nullptr && error->desc[0] != '\0') {
-    *static_cast<std::string*>(deepest) = error->desc;
+    static_cast<std::vector<std::string>*>(errors)->push_back(error->desc);
   }
   return 0;
 }
 
-// The reason HDF5 gives for the failure just seen (the innermost error of the thread's stack:
-// "No space left on device", say), then clears the stack. Empty when HDF5 gave none.
+// The reason HDF5 gives for the failure just seen, then clears the thread's error stack: the
+// system's words where a read or write failed ("No space left on device"), else the innermost
+// error. Empty when HDF5 gave none.
 std::string Hdf5Reason() {
-  std::string deepest;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, KeepDeepestError, &deepest);
+  std::vector<std::string> errors;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, CollectError, &errors);
   H5Eclear2(H5E_DEFAULT);
   const std::string marker = "error message = '";
-  const std::size_t at = deepest.find(marker);
-  if (at != std::string::npos) {  // the system's words from a failed read or write
+  for (const std::string& error : errors) {
+    const std::size_t at = error.find(marker);
+    if (at == std::string::npos) continue;
     const std::size_t begin = at + marker.size();
-    return deepest.substr(begin, deepest.find('\'', begin) - begin);
+    return error.substr(begin, error.find('\'', begin) - begin);
   }
-  return deepest.substr(0, 200);
+  return errors.empty() ? std::string() : errors.back().substr(0, 200);
 }
 
 // Throws Error(kIo) with `what` and HDF5's reason when `ok` is false.

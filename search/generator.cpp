@@ -314,7 +314,7 @@ void WriteGeneration(const std::string& output, const std::string& song_path,
       ProvenanceJson(*generation, generator, settings, song_path, output);
   options.provenance_json = provenance.dump();
   storage::WriteMotion(output, generation->synthesis.motion, options);
-  WriteProvenance(ProvenancePath(output), provenance);
+  WriteProvenance(ProvenancePath(output), provenance, output);
   clock.Stop(&generation->timings.writing, &generation->cpu_timings.writing);
 }
 

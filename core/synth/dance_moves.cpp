@@ -368,8 +368,10 @@ MoveContext::MoveContext(DanceTracks& tracks, const MoveFrame& frame, const Danc
       beats_(beats),
       random_(random) {
   energy_ = style.energy * dancer.amplitude * random.Uniform(0.9, 1.1);
-  // Dancers change level from phrase to phrase (lower for a few beats, then up again).
-  level_ = style.level_range * dancer.amplitude * random.Uniform();
+  // Dancers change level from phrase to phrase: down into a low stance for a few beats (a
+  // squat, a plie, a get-down), then back up to their standing level.
+  const double level = random.Uniform();
+  level_ = style.level_range * dancer.amplitude * level;
 }
 
 double MoveContext::StanceWidth() const {
@@ -464,7 +466,8 @@ void MoveContext::Step(Side side, double from, double to, const Eigen::Vector2d&
   key.toe = World(toe, 0.0);
   key.yaw = FootYaw(actual, yaw_deg);
   key.pitch = pitch_deg * kDegrees;
-  key.lift = lift;
+  // Moves give the lift of a relaxed dancer; energetic styles and dancers lift their feet higher.
+  key.lift = lift * std::clamp(energy_, 1.0, 2.0);
   key.sharpness = Sharp(sharpness);
   tracks_.feet[static_cast<int>(actual)].Add(key);
 }
@@ -478,27 +481,41 @@ void MoveContext::InsertStep(Side side, double from, double to, const Eigen::Vec
   key.yaw = FootYaw(actual, 0.0);
   key.lift = lift;
   key.sharpness = Sharp(1.0);
-  tracks_.feet[static_cast<int>(actual)].InsertStep(Beat(from), key);
+  tracks_.feet[static_cast<int>(actual)].InsertSwing(Beat(from), {key});
 }
 
-void MoveContext::Kick(Side side, double from, double at, double to, const Eigen::Vector3d& peak,
-                       double pitch_deg, const Eigen::Vector2d& land) {
-  const Side actual = Actual(side);
-  HoldFoot(actual, Beat(from));
+std::vector<FootKey> MoveContext::KickKeys(Side actual, double at, double to,
+                                           const Eigen::Vector3d& peak, double pitch_deg,
+                                           const Eigen::Vector2d& land) const {
   FootKey up;
   up.beat = Beat(at);
   up.toe = World(Eigen::Vector2d(peak.x(), peak.z()), peak.y());
   up.yaw = FootYaw(actual, 0.0);
   up.pitch = pitch_deg * kDegrees;
   up.sharpness = Sharp(1.0);
-  tracks_.feet[static_cast<int>(actual)].Add(up);
   FootKey down = up;
   down.beat = Beat(to);
   down.toe = World(land, 0.0);
   down.pitch = 0.0;
   down.lift = 0.02;
   down.sharpness = 1.0;
-  tracks_.feet[static_cast<int>(actual)].Add(down);
+  return {up, down};
+}
+
+void MoveContext::Kick(Side side, double from, double at, double to, const Eigen::Vector3d& peak,
+                       double pitch_deg, const Eigen::Vector2d& land) {
+  const Side actual = Actual(side);
+  HoldFoot(actual, Beat(from));
+  for (const FootKey& key : KickKeys(actual, at, to, peak, pitch_deg, land))
+    tracks_.feet[static_cast<int>(actual)].Add(key);
+}
+
+void MoveContext::InsertKick(Side side, double from, double at, double to,
+                             const Eigen::Vector3d& peak, double pitch_deg,
+                             const Eigen::Vector2d& land) {
+  const Side actual = Actual(side);
+  tracks_.feet[static_cast<int>(actual)].InsertSwing(
+      Beat(from), KickKeys(actual, at, to, peak, pitch_deg, land));
 }
 
 void MoveContext::Pivot(Side side, double from, double to, double yaw_deg, double pitch_deg) {

@@ -57,13 +57,16 @@ class MoveContext {
   // dancer's left, z = forward) at beat `to`, facing `yaw_deg` (move-local), lifted `lift` m.
   void Step(Side side, double from, double to, const Eigen::Vector2d& toe, double lift = 0.06,
             double yaw_deg = 0.0, double pitch_deg = 0.0, double sharpness = 1.0);
-  // As Step, but into a move that is already keyed (FootTrack::InsertStep): the foot must stand
+  // As Step, but into a move that is already keyed (FootTrack::InsertSwing): the foot must stand
   // still from `from` to `to`.
   void InsertStep(Side side, double from, double to, const Eigen::Vector2d& toe, double lift);
   // Foot `side` swings up to `peak` (move-local x, height, z) at beat `at`, toes pointed by
   // `pitch_deg`, and comes down on `land` at `to`.
   void Kick(Side side, double from, double at, double to, const Eigen::Vector3d& peak,
             double pitch_deg, const Eigen::Vector2d& land);
+  // As Kick, but into a move that is already keyed, as InsertStep.
+  void InsertKick(Side side, double from, double at, double to, const Eigen::Vector3d& peak,
+                  double pitch_deg, const Eigen::Vector2d& land);
   // The planted foot `side` turns about its toe to face `yaw_deg` and rises by `pitch_deg`.
   void Pivot(Side side, double from, double to, double yaw_deg, double pitch_deg = 0.0);
   // The whole body leaves the floor at `from`, is `height` m up at `peak`, lands at `to`.
@@ -77,6 +80,9 @@ class MoveContext {
   Eigen::Vector3d World(const Eigen::Vector2d& local, double height) const;
   double FootYaw(Side actual, double local_yaw_deg) const;
   void HoldFoot(Side actual, double beat);
+  // The peak and the landing of a kick of the foot `actual`.
+  std::vector<FootKey> KickKeys(Side actual, double at, double to, const Eigen::Vector3d& peak,
+                                double pitch_deg, const Eigen::Vector2d& land) const;
   double Beat(double move_beat) const { return frame_.start_beat + move_beat; }
   double Sharp(double factor) const;
 

@@ -24,7 +24,7 @@ struct DanceStyle {
   double turnout_deg = 0.0;   // feet turned out (ballet: a lot)
   double drop = 0.04;         // resting knee bend: metres the pelvis sits below standing
   double groove = 0.02;       // extra sink on every beat (negative: rise on the beat)
-  double level_range = 0.12;  // each move sits up to this much lower (metres)
+  double level_range = 0.18;  // each move sits up to this much lower (metres)
   double lean_deg = 0.0;      // resting forward lean of the torso
   Arm arm;                    // resting arm carriage (mirrored for the right arm)
   ArmBias arm_bias;           // added to both arms of every pose: the style's way of holding them
@@ -38,6 +38,10 @@ struct DanceStyle {
   double step_lift = 0.09;
   double stride = 0.2;
   double step_reach = 0.15;  // metres a step may land away from home (out, forward or back)
+  // Of those steps, the share in which the free foot first kicks up and out in front, about
+  // kick_height metres high (flicks, kick-ball-changes, battements).
+  double kick_share = 0.0;
+  double kick_height = 0.3;
   std::vector<std::pair<std::string_view, double>> moves;  // vocabulary (name, weight)
   std::vector<std::string_view> basic_moves;               // what a basic (sBM) dance repeats
 

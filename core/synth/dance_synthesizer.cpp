@@ -19,6 +19,13 @@ constexpr double kToeForward = 0.075;
 constexpr double kSitBack = 0.9;
 // Deepest knee bend of a bounce: deeper, the ankle would have to bend beyond its limit.
 constexpr double kDeepestKneeDeg = 70.0;
+constexpr double kLiftedKneeHeight = 0.2;  // metres
+constexpr double kReachSlack = 3.0;        // metres of pelvis rise allowed per metre of foot lift
+// A sink deeper than kSquatFrom (metres) raises the heels, fully kSquatHeelRaise at
+// kSquatFrom + kSquatRange, and lets the knees bend kSquatExtraKneeDeg further.
+constexpr double kSquatFrom = 0.12, kSquatRange = 0.12;
+constexpr double kSquatHeelRaise = 18.0 * kDegrees;
+constexpr double kSquatExtraKneeDeg = 20.0;
 
 Eigen::Vector2d RotateHeading(const Eigen::Vector2d& v, double heading_rad) {
   const double c = std::cos(heading_rad), s = std::sin(heading_rad);
@@ -58,8 +65,9 @@ struct Choreography {
 constexpr double kFloorRadius = 1.0;
 // Farthest a footwork step lands from home: farther, the ankle could not keep the foot flat.
 constexpr double kLongestStep = 0.25;
+constexpr double kWidestStance = 0.5;  // metres between the toes after a footwork step
 // Beats both feet stay down after a footwork beat before the next step leaves: the accent.
-constexpr double kStepDelay = 0.3;  // the dancer wanders within this far of the middle
+constexpr double kStepDelay = 0.1;  // the dancer wanders within this far of the middle
 
 // Where the dancer is heading on the floor; a new spot when the old one is reached, always
 // inside the floor, so travel drifts back towards the middle.
@@ -113,8 +121,23 @@ void AddFootwork(DanceTracks& tracks, const DanceStyle& style, const Dancer& dan
     const Eigen::Vector2d reach(outward * random.Uniform(0.0, 1.0), random.Uniform(-1.0, 1.0));
     Eigen::Vector2d offset = local + style.step_reach * reach;
     if (offset.norm() > kLongestStep) offset *= kLongestStep / offset.norm();
-    step.InsertStep(side, kStepDelay, 1.0, step.Home(side) + offset,
-                    style.step_lift * random.Uniform(0.7, 1.3));
+    Eigen::Vector2d land = step.Home(side) + offset;
+    // No wider than the legs can straddle with both feet flat.
+    const Eigen::Vector3d other = tracks.feet[1 - static_cast<int>(side)].At(from).toe;
+    const Eigen::Vector2d other_local = RotateHeading(
+        Eigen::Vector2d(other.x(), other.z()) - frame.center, -frame.heading_deg * kDegrees);
+    const Eigen::Vector2d apart = land - other_local;
+    if (apart.norm() > kWidestStance) land = other_local + apart * (kWidestStance / apart.norm());
+    if (random.Chance(style.kick_share)) {
+      // On the way the free foot flicks up and out in front, toes pointed, then lands.
+      const double height = style.kick_height * dancer.amplitude * random.Uniform(0.6, 1.0);
+      const Eigen::Vector2d home = step.Home(side);
+      const Eigen::Vector3d peak(home.x() + outward * random.Uniform(0.0, 0.5) * height, height,
+                                 home.y() + random.Uniform(0.5, 1.0) * height);
+      step.InsertKick(side, kStepDelay, 0.55, 1.0, peak, 35.0, land);
+    } else {
+      step.InsertStep(side, kStepDelay, 1.0, land, style.step_lift * random.Uniform(0.7, 1.3));
+    }
     const double landed = side == Side::kLeft ? 0.2 : 0.8;
     const double move_weight = tracks.pose[1].At(to);
     if (std::abs(move_weight - 0.5) < 0.2) tracks.pose[1].SetValue(to, landed);
@@ -266,18 +289,34 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
     const FootState feet[2] = {tracks.feet[0].At(beat), tracks.feet[1].At(beat)};
 
     const Eigen::Quaterniond pelvis = PelvisRotation(pose);
+    // In a deep squat the heels come up (about the balls of the feet, which stay where they
+    // are), so the knees can bend further than a flat foot's ankle would let them; a lifted
+    // foot points its toes as much.
+    // (Not while kicking: the squat and the kick together would fold the hip too far.)
+    const double kicking =
+        std::clamp(std::max(feet[0].toe.y(), feet[1].toe.y()) / kLiftedKneeHeight, 0.0, 1.0);
+    const double squat = (1.0 - kicking) * std::clamp((drop - kSquatFrom) / kSquatRange, 0.0, 1.0);
+    const double deepest_knee_deg = kDeepestKneeDeg + squat * kSquatExtraKneeDeg;
     Eigen::Quaterniond foot_rotation[2];
     Eigen::Vector3d ankle[2];
     for (int s = 0; s < 2; ++s) {
+      const double pitch = feet[s].pitch + squat * kSquatHeelRaise;
       foot_rotation[s] = Eigen::AngleAxisd(feet[s].yaw, Eigen::Vector3d::UnitY()) *
-                         Eigen::AngleAxisd(feet[s].pitch, Eigen::Vector3d::UnitX());
+                         Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX());
       Eigen::Vector3d toe = feet[s].toe;
       toe.y() += floor;
       ankle[s] = toe - ToeFromAnkle(static_cast<Side>(s), foot_rotation[s]);
     }
     // Pelvis over the feet, towards the one carrying the weight.
+    // A foot high in the air (a kick, a knee lift) pulls the pelvis less: the other leg is
+    // holding it up.
+    Eigen::Vector3d support[2] = {feet[0].toe, feet[1].toe};
+    for (int s = 0; s < 2; ++s) {
+      const double lifted = std::clamp(feet[s].toe.y() / kLiftedKneeHeight, 0.0, 1.0);
+      support[s] += 0.5 * lifted * (feet[1 - s].toe - feet[s].toe);
+    }
     const double blend = 0.2 + 0.6 * pose.weight;
-    const Eigen::Vector3d toes = feet[0].toe + blend * (feet[1].toe - feet[0].toe);
+    const Eigen::Vector3d toes = support[0] + blend * (support[1] - support[0]);
     const Eigen::Vector2d offset =
         RotateHeading(Eigen::Vector2d(pose.shift_x, pose.shift_z - kToeForward - kSitBack * drop),
                       heading * kDegrees);
@@ -289,20 +328,26 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
       const Side side = static_cast<Side>(s);
       const Eigen::Vector3d hip = HipPosition(side, root, pelvis);
       const double dh = std::hypot(hip.x() - ankle[s].x(), hip.z() - ankle[s].z());
-      const double folded = 1.001 * LegLength(side, kDeepestKneeDeg);
+      // A lifted foot bends its knee freely (a knee lift, a kick's chamber): the limit eases
+      // off over the first kLiftedKneeHeight of the lift, so the pelvis does not rise with it.
+      const double lifted = std::clamp(feet[s].toe.y() / kLiftedKneeHeight, 0.0, 1.0);
+      const double knee = deepest_knee_deg + lifted * (settings.ik.max_knee_deg - deepest_knee_deg);
+      const double folded = 1.001 * LegLength(side, knee);
       if (dh < folded) {
         const double min_hip_y = ankle[s].y() + std::sqrt(folded * folded - dh * dh);
         root.y() = std::max(root.y(), min_hip_y - (hip.y() - root.y()));
       }
     }
     for (int s = 0; s < 2; ++s) {
-      if (feet[s].toe.y() > 0.03) continue;
       const Side side = static_cast<Side>(s);
       const double reach = 0.999 * LegLength(side, settings.ik.min_knee_deg);
       const Eigen::Vector3d hip = HipPosition(side, root, pelvis);
       const double dh = std::hypot(hip.x() - ankle[s].x(), hip.z() - ankle[s].z());
       if (dh < reach) {
-        const double max_hip_y = ankle[s].y() + std::sqrt(reach * reach - dh * dh);
+        // A foot in the air need not be reached exactly: the bound eases off as it rises
+        // (continuously, so the pelvis does not jump when a foot leaves or lands).
+        const double slack = kReachSlack * std::max(0.0, feet[s].toe.y() - 0.03);
+        const double max_hip_y = ankle[s].y() + std::sqrt(reach * reach - dh * dh) + slack;
         root.y() = std::min(root.y(), max_hip_y - (hip.y() - root.y()));
       }
     }
@@ -315,8 +360,17 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
       in.pelvis_position = root;
       in.pelvis_rotation = pelvis;
       in.ankle_target = ankle[s];
+      // A planted knee points over its toes; a lifted one turns halfway back towards where the
+      // pelvis faces and up (a kick's chamber), so that neither a turned-out leg nor a foot
+      // kicked out in front twists the hip beyond its range.
+      const double lifted = std::clamp(feet[s].toe.y() / kLiftedKneeHeight, 0.0, 1.0);
+      const double facing = (heading + pose.pelvis_yaw) * kDegrees;
+      const double knee_yaw =
+          feet[s].yaw + 0.5 * lifted * std::remainder(facing - feet[s].yaw, 2.0 * M_PI);
       in.knee_direction =
-          Eigen::AngleAxisd(feet[s].yaw, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitZ();
+          (Eigen::AngleAxisd(knee_yaw, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitZ() +
+           lifted * Eigen::Vector3d::UnitY())
+              .normalized();
       in.foot_rotation = foot_rotation[s];
       const LegIkResult leg = SolveLegIk(in, settings.ik);
       r[s == 0 ? kLeftHip : kRightHip] = leg.hip;

@@ -80,7 +80,8 @@ bool FootTrack::StillBetween(double from, double to) const {
   return b.beat >= to && b.toe == a.toe && b.lift == 0.0 && b.yaw == a.yaw && b.pitch == a.pitch;
 }
 
-void FootTrack::InsertStep(double from, const FootKey& landing) {
+void FootTrack::InsertSwing(double from, const std::vector<FootKey>& path) {
+  const FootKey& landing = path.back();
   const std::size_t end = SegmentEnd(keys_, from);
   FootKey hold = keys_[end - 1];
   const Eigen::Vector3d stood = hold.toe;
@@ -89,7 +90,7 @@ void FootTrack::InsertStep(double from, const FootKey& landing) {
     hold.beat = from, hold.lift = 0.0, hold.sharpness = 1.0;
     InsertKey(keys_, hold);
   }
-  InsertKey(keys_, landing);
+  for (const FootKey& key : path) InsertKey(keys_, key);
   for (std::size_t i = SegmentEnd(keys_, landing.beat); i < keys_.size(); ++i) {
     FootKey& k = keys_[i];
     if (k.toe != stood || k.lift != 0.0) break;  // the next swing starts from the landing spot

@@ -64,11 +64,12 @@ class FootTrack {
   // True if the foot stands planted and unturned from `from` to `to`: no key in between and the
   // segment around them is a hold on the floor.
   bool StillBetween(double from, double to) const;
-  // A step added to a track that has keys after it: the foot swings from where it stands at
-  // `from` to `landing`, and every later key that kept it where it stood (holds and pivots in
-  // place, up to its next swing) keeps it on the landing spot instead, so that nothing slides
-  // it back. Requires StillBetween(from, landing.beat).
-  void InsertStep(double from, const FootKey& landing);
+  // A swing added to a track that has keys after it: the foot leaves where it stands at `from`,
+  // passes through `path` (a kick's peak, ...) and lands on its last key, and every later key
+  // that kept it where it stood (holds and pivots in place, up to its next swing) keeps it on
+  // the landing spot instead, so that nothing slides it back. Requires a non-empty path,
+  // ascending beats and StillBetween(from, path.back().beat).
+  void InsertSwing(double from, const std::vector<FootKey>& path);
   const FootKey& Last() const { return keys_.back(); }
   bool empty() const { return keys_.empty(); }
   const std::vector<FootKey>& keys() const { return keys_; }

@@ -29,7 +29,7 @@ std::vector<DanceStyle> MakeStyles() {
   s[1].energy = 1.81, s[1].sharpness = 2.6;
   s[1].moves = {{"pop", 3}, {"arm_wave", 3}, {"freeze", 1}, {"groove", 0.5}};
   s[1].basic_moves = {"pop", "arm_wave"};
-  s[1].step_share = 0.5, s[1].step_lift = 0.1, s[1].arm_flow = 25;  // robot arms hold angles
+  s[1].step_share = 0.7, s[1].step_lift = 0.1, s[1].arm_flow = 25;  // robot arms hold angles
   s[1].kick_share = 0.1, s[1].kick_height = 0.2;
   // lock: points, punches, knee lifts, freezes; sharp.
   s[2].genre = "gLO", s[2].stance_width = 0.32, s[2].drop = 0.05, s[2].groove = 0.07;
@@ -69,7 +69,7 @@ std::vector<DanceStyle> MakeStyles() {
   s[6].energy = 2.19, s[6].sharpness = 2.0;
   s[6].moves = {{"waack", 4}, {"point", 1.5}, {"sway", 1}, {"freeze", 0.5}};
   s[6].basic_moves = {"waack", "point"};
-  s[6].arm_flow = 55, s[6].step_share = 0.6, s[6].step_lift = 0.1;  // whips on light feet
+  s[6].arm_flow = 55, s[6].step_share = 0.8, s[6].step_lift = 0.1;  // whips on light feet
   s[6].kick_share = 0.15, s[6].kick_height = 0.25;
   // krump: stomps, chest pops, jabs; low, wide, forward, arms bent high, hard.
   s[7].genre = "gKR", s[7].stance_width = 0.44, s[7].turnout_deg = 10, s[7].drop = 0.09;

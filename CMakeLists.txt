@@ -18,6 +18,7 @@ option(CHOREO_BUILD_BENCH "Build the benchmarks" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(ChoreoDependencies)
+include(ChoreoPython)
 include(ChoreoTargets)
 include(ChoreoVersion)
 
@@ -30,6 +31,9 @@ add_subdirectory(search)
 # The quality suite is a library `choreo bench --quality` links, so it builds without the benchmarks.
 add_subdirectory(bench/quality)
 add_subdirectory(cli)
+if(CHOREO_PYTHON)
+  add_subdirectory(python)
+endif()
 if(CHOREO_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -36,5 +36,9 @@ function(choreo_library name)
   target_include_directories(${name} ${scope} ${PROJECT_SOURCE_DIR}
                                               ${PROJECT_BINARY_DIR}/generated)
   target_link_libraries(${name} ${scope} choreo_options)
+  if(CHOREO_PYTHON AND scope STREQUAL "PUBLIC")
+    # The Python module is a shared object that links these static libraries.
+    set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endif()
   set(CHOREO_LIBRARY_SCOPE ${scope} PARENT_SCOPE)
 endfunction()

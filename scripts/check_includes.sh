@@ -16,6 +16,7 @@ declare -A allowed=(
   [search]="core storage search"
   [eval]="core storage eval"
   [cli]="*"
+  [python]="*"
   [bench]="*"
   [tests]="*"
 )

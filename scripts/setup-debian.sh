@@ -10,6 +10,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libcairo2-dev
   clang-format
   python3 python3-numpy python3-h5py  # tests load what choreo writes with pickle, numpy, h5py
+  pybind11-dev python3-dev python3-pytest  # `import choreo` (docs/python.md) and its tests
+  python3-setuptools python3-wheel python3-pip  # its `pip install --no-build-isolation .`
   chromium                # tests open the HTML preview in headless Chromium
 )
 

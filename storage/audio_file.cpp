@@ -165,6 +165,36 @@ DecodedAudio LoadAudio(const std::string& path, double target_rate) {
   return decoded;
 }
 
+std::vector<float> ResampleAudio(const float* samples, std::size_t count, double source_rate,
+                                 double target_rate, const std::string& what) {
+  for (const double rate : {source_rate, target_rate}) {
+    Require(rate >= 1000 && rate <= 768000, ErrorKind::kInvalidInput,
+            what + ": sample rate " + std::to_string(rate) + " Hz is out of range (1000..768000)");
+  }
+  if (source_rate == target_rate) return std::vector<float>(samples, samples + count);
+  std::vector<float> out;
+  out.reserve(ResampledLength(count, source_rate, target_rate) + 512);
+  Resampler resampler(what, source_rate, target_rate);
+  resampler.Process(samples, count, out);
+  resampler.Process(nullptr, 0, out);
+  out.resize(ResampledLength(count, source_rate, target_rate), 0.0f);
+  return out;
+}
+
+AudioFileAnalysis AnalyzeAudioFileFully(const std::string& path,
+                                        const audio::AnalysisSettings& settings,
+                                        bool keep_melspec) {
+  AudioFileAnalysis out;
+  out.decoded = LoadAudio(path, audio::AnalysisSampleRate(settings.fps));
+  const std::vector<float>& y = out.decoded.samples;
+  try {
+    out.analysis = audio::Analyze(y.data(), y.size(), settings, keep_melspec);
+  } catch (const Error& e) {
+    throw Error(e.kind(), path + ": " + e.what());
+  }
+  return out;
+}
+
 audio::MusicFeatures AnalyzeAudioFile(const std::string& path,
                                       const audio::AnalysisSettings& settings) {
   const DecodedAudio decoded = LoadAudio(path, audio::AnalysisSampleRate(settings.fps));

@@ -23,6 +23,12 @@ struct DecodedAudio {
 // plus ~1 MB. Rates from 1 kHz to 768 kHz are accepted.
 DecodedAudio LoadAudio(const std::string& path, double target_rate);
 
+// Mono `samples` at `source_rate` resampled to `target_rate` the way LoadAudio resamples a file
+// (soxr high quality, ceil(count * target / source) samples); a copy when the rates are equal.
+// `what` names the input in errors: kInvalidInput for a rate outside 1 kHz..768 kHz.
+std::vector<float> ResampleAudio(const float* samples, std::size_t count, double source_rate,
+                                 double target_rate, const std::string& what);
+
 // The file extensions (lower case, no dot) choreo takes for songs when it lists a folder or looks
 // for `<name>.<ext>`, in the order it tries them: the formats of libsndfile music comes in.
 const std::vector<std::string>& AudioFileExtensions();
@@ -32,6 +38,17 @@ bool HasAudioFileExtension(const std::string& path);
 
 // `folder/<stem>.<ext>` for the first of AudioFileExtensions that exists as a file; "" if none.
 std::string FindAudioFile(const std::string& folder, const std::string& stem);
+
+// A file's decoded samples at the analysis rate and their whole analysis (`choreo analyze`).
+struct AudioFileAnalysis {
+  DecodedAudio decoded;
+  audio::AnalysisResult analysis;
+};
+
+// LoadAudio at the analysis rate, then audio::Analyze (keeping the mel spectrogram if asked);
+// errors of the analysis name the file.
+AudioFileAnalysis AnalyzeAudioFileFully(const std::string& path,
+                                        const audio::AnalysisSettings& settings, bool keep_melspec);
 
 // LoadAudio at the analysis rate, then audio::AnalyzeSamples.
 audio::MusicFeatures AnalyzeAudioFile(const std::string& path,

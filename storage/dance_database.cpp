@@ -3,6 +3,7 @@
 #include "storage/dance_database.h"
 
 #include <filesystem>
+#include <map>
 
 #include "core/error.h"
 #include "storage/checksum.h"
@@ -254,6 +255,45 @@ TrackFrames ReadTrackFrames(const DatabaseIndex& index, int track) {
     }
   }
   return frames;
+}
+
+nlohmann::ordered_json DescribeDatabaseJson(const std::string& path, const DatabaseIndex& index) {
+  const double fps = index.typed_settings.fps;
+  long long frames = 0;
+  for (const TrackRecord& t : index.tracks) frames += t.frame_count;
+  std::uint64_t bytes = 0;
+  for (const ShardRecord& s : index.shards) bytes += s.bytes;
+  std::map<std::string, int> genres;  // genre -> tracks
+  for (const MusicRecord& m : index.music)
+    genres[m.genre.empty() ? "-" : m.genre] += int(m.tracks.size());
+  double segment_frames = 0;
+  for (const SegmentRecord& s : index.segments) segment_frames += s.last_frame - s.first_frame;
+  nlohmann::ordered_json out;
+  out["database"] = path;
+  out["schema_version"] = kDatabaseSchemaVersion;
+  out["tracks"] = index.tracks.size();
+  out["music"] = index.music.size();
+  out["frames"] = frames;
+  out["motion_hours"] = frames / fps / 3600.0;
+  out["segments"] = index.segments.size();
+  out["mean_segment_s"] =
+      index.segments.empty() ? 0.0 : segment_frames / index.segments.size() / fps;
+  out["clusters"] = index.codebook.clusters;
+  out["pca_dim"] = index.codebook.pca_dim;
+  out["bytes"] = bytes;
+  nlohmann::ordered_json shards = nlohmann::ordered_json::array();
+  for (const ShardRecord& s : index.shards) {
+    shards.push_back({{"file", s.file},
+                      {"bytes", s.bytes},
+                      {"tracks", s.track_count},
+                      {"segments", s.segment_count},
+                      {"frames", s.frames},
+                      {"checksum", s.checksum}});
+  }
+  out["shards"] = shards;
+  out["genres"] = genres;
+  out["settings"] = index.settings;
+  return out;
 }
 
 }  // namespace choreo::storage

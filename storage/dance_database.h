@@ -115,4 +115,9 @@ DatabaseIndex ReadDatabaseIndex(const std::string& folder, const DatabaseOpenOpt
 // Loads one track's frames from its shard.
 TrackFrames ReadTrackFrames(const DatabaseIndex& index, int track);
 
+// What `choreo info DB --json` prints (and its text form shows): counts, hours of motion, mean
+// segment length, codebook size, shards, tracks per genre and the build settings of the database
+// read from `path`.
+nlohmann::ordered_json DescribeDatabaseJson(const std::string& path, const DatabaseIndex& index);
+
 }  // namespace choreo::storage

@@ -41,3 +41,19 @@ file(GLOB browser_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_brow
 if(browser_sources)
   choreo_test_executable(choreo_browser_tests "${browser_sources}" RUN_SERIAL TRUE)
 endif()
+
+# `import choreo` (tests/python/, pytest): one ctest per test file, on the module of this build
+# tree and the `choreo` binary its outputs are compared with. Label `tools`: the ASan pass, which
+# does not build the module, skips them.
+if(CHOREO_PYTHON)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${python_tests})
+    get_filename_component(stem ${test_file} NAME_WE)
+    string(REGEX REPLACE "^test_" "python_" name ${stem})
+    add_test(NAME ${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(${name} PROPERTIES LABELS tools TIMEOUT 300
+                         ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CHOREO_BINARY=$<TARGET_FILE:choreo>")
+  endforeach()
+endif()

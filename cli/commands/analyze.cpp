@@ -35,15 +35,10 @@ void RunAnalyze(const AnalyzeOptions& options) {
   settings.fixed_bpm = options.bpm;
   settings.cqt = audio::ParseCqtAlgorithm(options.cqt);
   settings.source_name = options.input;
-  const storage::DecodedAudio decoded =
-      storage::LoadAudio(options.input, audio::AnalysisSampleRate(options.fps));
-  audio::AnalysisResult analysis;
-  try {
-    analysis = audio::Analyze(decoded.samples.data(), decoded.samples.size(), settings,
-                              !options.output.empty());
-  } catch (const Error& e) {
-    throw Error(e.kind(), options.input + ": " + e.what());
-  }
+  const storage::AudioFileAnalysis file =
+      storage::AnalyzeAudioFileFully(options.input, settings, !options.output.empty());
+  const storage::DecodedAudio& decoded = file.decoded;
+  const audio::AnalysisResult& analysis = file.analysis;
   if (!options.output.empty()) {
     storage::AnalysisSource source;
     source.file = options.input;

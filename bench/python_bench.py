@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""python_bench: the cost of calling choreo from Python (docs/python.md, "Speed").
+
+    cmake --build build --target choreo_python bench_audio
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--runs N] [--build DIR]
+
+1. For every clip of >= 20 s in ../shared/data/music: choreo.analyze(path) (decode, resample,
+   the whole analysis, the numpy dict), median thread CPU time of N runs, against the C++
+   in-process time of the same work, `bench_audio`'s `total` column (decode + resample +
+   analysis, median thread CPU time of N runs), measured in the same run. Target: within 5%.
+2. The folder (every clip, 4 copies) through choreo.music_features from one Python thread and
+   from two (the GIL is released while choreo works). Target: two threads >= 1.8x one, which
+   needs two idle cores; the load average is printed with it.
+"""
+import argparse
+import os
+import pathlib
+import queue
+import statistics
+import subprocess
+import sys
+import threading
+import time
+
+import choreo
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+
+
+def cpp_totals(build, music, runs):
+    """bench_audio's `total` (ms) per clip name (the table truncates names to 26 characters)."""
+    binary = build / "bench" / "bench_audio"
+    out = subprocess.run([str(binary), "--runs", str(runs), "--music", str(music)], check=True,
+                         capture_output=True, text=True).stdout
+    header = None
+    totals = {}
+    for line in out.splitlines():
+        fields = line.split()
+        if fields[:2] == ["clip", "decode"]:
+            header = fields
+        elif header and len(fields) == len(header):
+            totals[fields[0]] = float(fields[header.index("total")])
+        elif header and not fields:
+            if totals:
+                break
+    return totals
+
+
+def python_total(path, runs):
+    times = []
+    for _ in range(runs):
+        start = time.thread_time()
+        result = choreo.analyze(path)
+        times.append(1e3 * (time.thread_time() - start))
+        assert result["mfcc"].shape[1] > 0
+    return statistics.median(times)
+
+
+def folder_seconds(jobs, threads):
+    work = queue.Queue()
+    for job in jobs:
+        work.put(job)
+
+    def worker():
+        while True:
+            try:
+                path = work.get_nowait()
+            except queue.Empty:
+                return
+            choreo.music_features(path)
+
+    start = time.perf_counter()
+    workers = [threading.Thread(target=worker) for _ in range(threads)]
+    for w in workers:
+        w.start()
+    for w in workers:
+        w.join()
+    return time.perf_counter() - start
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--runs", type=int, default=7)
+    parser.add_argument("--build", type=pathlib.Path, default=REPO / "build")
+    parser.add_argument("--music", type=pathlib.Path,
+                        default=pathlib.Path(os.environ.get("CHOREO_SHARED", REPO.parent / "shared"))
+                        / "data" / "music")
+    args = parser.parse_args()
+    if not args.music.is_dir():
+        sys.exit(f"python_bench: {args.music} not found (set CHOREO_SHARED or --music)")
+    cpp = cpp_totals(args.build, args.music, args.runs)  # the clips of >= 20 s
+    songs = [p for p in sorted(args.music.iterdir()) if p.name[:26] in cpp]
+    print(f"choreo.analyze(path) vs the C++ in-process analysis (bench_audio), 60 fps, one "
+          f"thread,\nmedian of {args.runs} runs, ms of thread CPU time (decode + resample + "
+          f"analysis)\n")
+    print(f"{'clip':<26} {'C++':>8} {'Python':>8} {'ratio':>7}")
+    ratios = []
+    for song in songs:
+        name = song.name[:26]
+        mine = python_total(song, args.runs)
+        ratio = mine / cpp[name]
+        ratios.append(ratio)
+        print(f"{name:<26} {cpp[name]:8.2f} {mine:8.2f} {ratio:7.3f}")
+    print(f"\nmedian ratio Python / C++: {statistics.median(ratios):.3f} (target <= 1.05)")
+
+    jobs = songs * 4
+    one, two = [], []
+    for _ in range(max(3, args.runs // 2)):
+        one.append(folder_seconds(jobs, 1))
+        two.append(folder_seconds(jobs, 2))
+    t1, t2 = statistics.median(one), statistics.median(two)
+    print(f"\nfolder of {len(jobs)} files through choreo.music_features, median of {len(one)} runs "
+          f"(load average now {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores):")
+    print(f"  1 Python thread : {t1:6.2f} s, {len(jobs) / t1:6.1f} files/s")
+    print(f"  2 Python threads: {t2:6.2f} s, {len(jobs) / t2:6.1f} files/s, speed-up {t1 / t2:.2f} "
+          f"(target >= 1.8)")
+
+
+if __name__ == "__main__":
+    main()

@@ -17,17 +17,18 @@ namespace {
 
 using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-// The array `name` as `rows` x `columns` doubles (any leading shape that multiplies out).
+// The array `name` as rows of `columns` doubles: shape (N, columns), or (N, 24, 3) for the 72
+// pose values of a frame.
 std::vector<double> Matrix(const py::object& value, const std::string& name, py::ssize_t columns,
                            py::ssize_t* rows) {
   const Doubles array = Doubles::ensure(value);
   Require(static_cast<bool>(array), ErrorKind::kUsage, name + " must be a numeric array");
-  Require(
-      array.ndim() >= 1 && array.size() % columns == 0 &&
-          array.shape(array.ndim() - 1) == (columns == 72 ? 3 : columns),
-      ErrorKind::kUsage,
-      name + " must have shape (N, " + (columns == 72 ? "24, 3" : std::to_string(columns)) + ")");
-  *rows = array.size() / columns;
+  const bool rows_of_columns = array.ndim() == 2 && array.shape(1) == columns;
+  const bool joints = columns == 72 && array.ndim() == 3 && array.shape(1) == motion::kJointCount &&
+                      array.shape(2) == 3;
+  Require(rows_of_columns || joints, ErrorKind::kUsage,
+          name + " must have shape (N, " + (columns == 72 ? "24, 3) or (N, 72" : "3") + ")");
+  *rows = array.shape(0);
   return std::vector<double>(array.data(), array.data() + array.size());
 }
 

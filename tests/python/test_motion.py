@@ -34,6 +34,12 @@ def test_poses_trans_and_joints_match_the_references(shared):
             np.testing.assert_allclose(joints, ref["joints"][()], atol=1e-4)
 
 
+def _names(group):
+    names = []
+    group.visit(names.append)
+    return names
+
+
 @pytest.mark.parametrize("extension", FORMATS)
 def test_saved_files_equal_the_cli_conversion(shared, run_cli, tmp_path, extension):
     source = aist_pickles(shared)[0]
@@ -49,9 +55,13 @@ def test_saved_files_equal_the_cli_conversion(shared, run_cli, tmp_path, extensi
     choreo.save_motion(choreo.load_motion(source), mine, attributes=attributes)
     if extension == "h5":
         with h5py.File(cli, "r") as a, h5py.File(mine, "r") as b:
-            assert set(a.keys()) == set(b.keys())
-            for name in a.keys():
-                np.testing.assert_array_equal(a[name][()], b[name][()], err_msg=name)
+            names = []
+            a.visit(names.append)
+            assert names and sorted(names) == sorted(_names(b))
+            for name in names:
+                assert dict(a[name].attrs) == dict(b[name].attrs), name
+                if isinstance(a[name], h5py.Dataset):
+                    np.testing.assert_array_equal(a[name][()], b[name][()], err_msg=name)
             assert dict(a.attrs) == dict(b.attrs)
     else:
         assert mine.read_bytes() == cli.read_bytes()
@@ -113,7 +123,7 @@ def test_bad_input_raises_the_right_exception(tmp_path):
     bad[2, 5, 1] = np.nan
     with pytest.raises(choreo.InvalidInputError, match="Motion"):
         choreo.Motion(bad, np.zeros((4, 3)))
-    with pytest.raises(ValueError, match="fps"):
+    with pytest.raises(ValueError, match="frame rate must be positive"):
         choreo.Motion(np.zeros((4, 24, 3)), np.zeros((4, 3)), fps=0)
     with pytest.raises(ValueError, match="fps must be positive"):
         m.resample(-1)

@@ -57,25 +57,40 @@ def python_total(path, runs):
 
 
 def folder_seconds(jobs, threads):
+    """Wall seconds for the folder from `threads` Python threads, and each thread's (start, end)
+    intervals inside choreo."""
     work = queue.Queue()
     for job in jobs:
         work.put(job)
+    intervals = [[] for _ in range(threads)]
 
-    def worker():
+    def worker(index):
         while True:
             try:
                 path = work.get_nowait()
             except queue.Empty:
                 return
+            start = time.perf_counter()
             choreo.music_features(path)
+            intervals[index].append((start, time.perf_counter()))
 
     start = time.perf_counter()
-    workers = [threading.Thread(target=worker) for _ in range(threads)]
+    workers = [threading.Thread(target=worker, args=(i,)) for i in range(threads)]
     for w in workers:
         w.start()
     for w in workers:
         w.join()
-    return time.perf_counter() - start
+    return time.perf_counter() - start, intervals
+
+
+def overlap_share(intervals, wall):
+    """Share of the wall time during which both threads were inside a choreo call at once: near
+    0 if a call held the GIL, near 1 when both run whatever the cores are doing."""
+    both = 0.0
+    for a0, a1 in intervals[0]:
+        for b0, b1 in intervals[1]:
+            both += max(0.0, min(a1, b1) - max(a0, b0))
+    return both / wall
 
 
 def main():
@@ -104,16 +119,20 @@ def main():
     print(f"\nmedian ratio Python / C++: {statistics.median(ratios):.3f} (target <= 1.05)")
 
     jobs = songs * 4
-    one, two = [], []
+    one, two, overlaps = [], [], []
     for _ in range(max(3, args.runs // 2)):
-        one.append(folder_seconds(jobs, 1))
-        two.append(folder_seconds(jobs, 2))
+        one.append(folder_seconds(jobs, 1)[0])
+        wall, intervals = folder_seconds(jobs, 2)
+        two.append(wall)
+        overlaps.append(overlap_share(intervals, wall))
     t1, t2 = statistics.median(one), statistics.median(two)
     print(f"\nfolder of {len(jobs)} files through choreo.music_features, median of {len(one)} runs "
           f"(load average now {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores):")
     print(f"  1 Python thread : {t1:6.2f} s, {len(jobs) / t1:6.1f} files/s")
     print(f"  2 Python threads: {t2:6.2f} s, {len(jobs) / t2:6.1f} files/s, speed-up {t1 / t2:.2f} "
           f"(target >= 1.8)")
+    print(f"  both threads inside choreo at once: {100 * statistics.median(overlaps):.0f}% of the "
+          f"two-thread wall time (the GIL is released)")
 
 
 if __name__ == "__main__":

@@ -144,6 +144,29 @@ TEST(AudioFile, NoResamplingAtTheAnalysisRateAndAnyRateFrom8To192kHz) {
   EXPECT_NEAR(mean.samples[1000], 0.2f, 1e-7);
 }
 
+TEST(AudioFile, ResampleAudioResamplesSamplesAsLoadAudioResamplesAFile) {
+  const std::string dir = testing::ScratchDir();
+  std::vector<float> sine(44100 * 2);
+  for (std::size_t i = 0; i < sine.size(); ++i)
+    sine[i] = static_cast<float>(0.5 * std::sin(2 * M_PI * 440.0 * i / 44100));
+  ASSERT_TRUE(WriteAudio(dir + "/resample.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 44100, 1, sine));
+  const DecodedAudio file = LoadAudio(dir + "/resample.wav", 30720);
+  const std::vector<float> y = ResampleAudio(sine.data(), sine.size(), 44100, 30720, "sine");
+  ASSERT_EQ(y.size(), file.samples.size());
+  EXPECT_EQ(y.size(), 2u * 30720);
+  double worst = 0;
+  for (std::size_t i = 0; i < y.size(); ++i)
+    worst = std::max(worst, double(std::abs(y[i] - file.samples[i])));
+  EXPECT_LE(worst, 1e-5);  // the same resampler, fed in one piece instead of in chunks
+  EXPECT_NEAR(Amplitude440(y, 30720), 0.5, 2e-3);
+  EXPECT_EQ(ResampleAudio(sine.data(), 1000, 30720, 30720, "sine"),
+            std::vector<float>(sine.begin(), sine.begin() + 1000));
+  std::string message;
+  EXPECT_EQ(KindOf([&] { ResampleAudio(sine.data(), sine.size(), 10, 30720, "array"); }, &message),
+            ErrorKind::kInvalidInput);
+  EXPECT_NE(message.find("array: sample rate"), std::string::npos) << message;
+}
+
 TEST(AudioFile, BadInputGetsAClearErrorNamingTheFile) {
   const std::string dir = testing::ScratchDir();
   std::string message;

@@ -103,16 +103,23 @@ def main():
     args = parser.parse_args()
     if not args.music.is_dir():
         sys.exit(f"python_bench: {args.music} not found (set CHOREO_SHARED or --music)")
-    cpp = cpp_totals(args.build, args.music, args.runs)  # the clips of >= 20 s
-    songs = [p for p in sorted(args.music.iterdir()) if p.name[:26] in cpp]
+    # Interleaved rounds (C++ then Python, twice), so a change in the machine's load between
+    # the two measurements does not pass for a difference between them.
+    cpp_rounds, python_rounds = [], []
+    for _ in range(2):
+        cpp_rounds.append(cpp_totals(args.build, args.music, args.runs))  # clips of >= 20 s
+        songs = [p for p in sorted(args.music.iterdir()) if p.name[:26] in cpp_rounds[0]]
+        python_rounds.append({p.name[:26]: python_total(p, args.runs) for p in songs})
+    cpp = {n: statistics.median(r[n] for r in cpp_rounds) for n in cpp_rounds[0]}
+    mine_of = {n: statistics.median(r[n] for r in python_rounds) for n in python_rounds[0]}
     print(f"choreo.analyze(path) vs the C++ in-process analysis (bench_audio), 60 fps, one "
-          f"thread,\nmedian of {args.runs} runs, ms of thread CPU time (decode + resample + "
+          f"thread,\nmedian of 2 x {args.runs} runs, ms of thread CPU time (decode + resample + "
           f"analysis)\n")
     print(f"{'clip':<26} {'C++':>8} {'Python':>8} {'ratio':>7}")
     ratios = []
     for song in songs:
         name = song.name[:26]
-        mine = python_total(song, args.runs)
+        mine = mine_of[name]
         ratio = mine / cpp[name]
         ratios.append(ratio)
         print(f"{name:<26} {cpp[name]:8.2f} {mine:8.2f} {ratio:7.3f}")

@@ -24,6 +24,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(ChoreoDependencies)
+include(ChoreoPython)
 include(ChoreoTargets)
 include(ChoreoVersion)
 
@@ -39,6 +40,9 @@ add_subdirectory(search)
 # The quality suite is a library `choreo bench --quality` links, so it builds without the benchmarks.
 add_subdirectory(bench/quality)
 add_subdirectory(cli)
+if(CHOREO_PYTHON)
+  add_subdirectory(python)
+endif()
 if(CHOREO_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

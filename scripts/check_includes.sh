@@ -17,6 +17,7 @@ declare -A allowed=(
   [search]="core storage search"
   [eval]="core storage eval"
   [cli]="*"
+  [python]="*"
   [bench]="*"
   [tests]="*"
   [fuzz]="core storage indexer fuzz"

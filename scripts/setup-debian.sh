@@ -14,6 +14,8 @@ packages=(
   clang libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer (libclang_rt.fuzzer) with ASan + UBSan
   openmpi-bin libopenmpi-dev  # `mpirun -n R choreo index/batch` (CHOREO_MPI, docs/scale.md)
   python3 python3-numpy python3-h5py  # tests load what choreo writes with pickle, numpy, h5py
+  pybind11-dev python3-dev python3-pytest  # `import choreo` (docs/python.md) and its tests
+  python3-setuptools python3-wheel python3-pip  # its `pip install --no-build-isolation .`
   chromium                # tests open the HTML preview in headless Chromium
   blender                 # tests import choreo's BVH, glTF and FBX (scripts/blender_joints.py)
   nodejs                  # tests run the glTF validator (scripts/gltf_validate.js)

@@ -21,7 +21,7 @@ std::vector<DanceStyle> MakeStyles() {
   s[0].arm_bias = Bias(5, 5, 15), s[0].energy = 2, s[0].sharpness = 1.6;
   s[0].moves = {{"toprock", 3}, {"kick", 2}, {"hop", 0.6}, {"turn", 1}, {"bounce", 1}};
   s[0].basic_moves = {"toprock", "kick"};
-  s[0].step_reach = 0.2, s[0].step_lift = 0.16;                           // wide toprock steps
+  s[0].step_reach = 0.2, s[0].step_lift = 0.16;                            // wide toprock steps
   s[0].kick_share = 0.3, s[0].kick_height = 0.3, s[0].level_range = 0.24;  // get-downs
   // pop: hits and isolations, robot arms, waves; upright, stiff, almost no bounce.
   s[1].genre = "gPO", s[1].stance_width = 0.3, s[1].drop = 0.02, s[1].groove = 0.03;
@@ -96,7 +96,7 @@ std::vector<DanceStyle> MakeStyles() {
   s[9].basic_moves = {"balance", "port_de_bras"};
   s[9].step_lift = 0.1, s[9].arm_flow = 30;  // small steps on the ball of the foot, rounded arms
   s[9].kick_share = 0.35, s[9].kick_height = 0.4;  // battements and developpes
-  s[9].level_range = 0.2;                         // plies
+  s[9].level_range = 0.2;                          // plies
   return s;
 }
 

@@ -205,8 +205,8 @@ class Database {
     const std::string song_path = PathString(song);
     const std::string out = output.is_none() ? std::string() : PathString(output);
     if (!out.empty()) {
-      Require(storage::IsMotionFile(out), ErrorKind::kUsage,
-              out + ": the output must be a .bvh, .pkl, .npz or .h5 motion file");
+      Require(storage::IsMotionOutputFile(out), ErrorKind::kUsage,
+              out + ": the output must be a .bvh, .pkl, .npz, .h5, .gltf or .glb motion file");
       storage::EnsureParentFolder(out);
     }
     std::string provenance;
@@ -262,7 +262,7 @@ Returns the build summary as a dict. Raises ValueError for a bad setting or corp
 constexpr const char* kGenerateDoc = R"(Makes a dance for a song (`choreo generate`).
 
 song: an audio file. init_pose: 'FILE[:FRAME]' or 'random'. output: also write the motion
-(.bvh, .pkl, .npz, .h5) and OUT.provenance.json as the CLI does. paper: start from the paper's
+(.bvh, .pkl, .npz, .h5, .gltf, .glb) and OUT.<ext>.provenance.json as the CLI does. paper: start from the paper's
 method (other settings apply on top). threads: as -j.
 Settings, as the CLI's options with '_' for '-' and a --no-X flag as X=False: n_music, lambda_,
 beam, seed, min_stretch, max_stretch, blend, tempo_weight, fitting_candidates, max_music,

@@ -77,8 +77,8 @@ motion::Motion Load(const py::object& path, const std::optional<double>& fps) {
 void Save(const motion::Motion& m, const py::object& path,
           const std::map<std::string, std::string>& attributes) {
   const std::string file = PathString(path);
-  Require(storage::IsMotionFile(file), ErrorKind::kUsage,
-          file + ": unsupported output extension (use .pkl, .npz, .bvh or .h5)");
+  Require(storage::IsMotionOutputFile(file), ErrorKind::kUsage,
+          file + ": unsupported output extension (use .pkl, .npz, .bvh, .h5, .gltf or .glb)");
   storage::MotionWriteOptions options;
   options.attributes = attributes;
   py::gil_scoped_release release;

@@ -79,7 +79,7 @@ TEST(CliConvert, FrameRateChange) {
 TEST(CliConvert, WritesGltfAndGlbWithTheProvenanceBesideTheInput) {
   const std::string dir = testing::ScratchDir();
   storage::WriteMotion(dir + "/dance.bvh", testing::RandomMotion(20, 15));
-  storage::WriteFileAtomically(dir + "/dance.provenance.json",
+  storage::WriteFileAtomically(dir + "/dance.bvh.provenance.json",
                                R"({"format": "choreo-provenance", "frames": 20})");
   for (const char* extension : {"gltf", "glb"}) {
     const std::string out = dir + "/out." + extension;

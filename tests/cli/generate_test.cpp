@@ -31,7 +31,7 @@ struct CliDatabase {
 // A small synthetic corpus and database made with the binary once for every test process.
 const CliDatabase& Shared() {
   static const CliDatabase shared = [] {
-    const fs::path root = fs::path(testing::ScratchDir()).parent_path() / "cli-generate-db-v1";
+    const fs::path root = fs::path(testing::ScratchRoot()) / "cli-generate-db-v1";
     fs::create_directories(root);
     CliDatabase d;
     d.corpus = (root / "corpus").string();
@@ -273,8 +273,8 @@ TEST(BatchCommand, MissingInputsAndBadFormatsAreUsageOrNotFound) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
-// glTF outputs: generate writes a .glb whose animation extras hold the very provenance written
-// beside it, and batch takes --format glb / gltf.
+// glTF outputs: generate writes a .glb whose animation extras hold the provenance written beside
+// it, and batch takes --format glb / gltf.
 TEST(GenerateCommand, GlbCarriesTheProvenanceAndBatchWritesGltf) {
   const CliDatabase& d = Shared();
   const std::string dir = testing::ScratchDir();
@@ -285,7 +285,10 @@ TEST(GenerateCommand, GlbCarriesTheProvenanceAndBatchWritesGltf) {
   std::uint32_t json_length = 0;
   std::memcpy(&json_length, glb.data() + 12, 4);
   const json document = json::parse(glb.substr(20, json_length));
-  const json provenance = json::parse(storage::ReadFile(dir + "/dance.provenance.json"));
+  json provenance = json::parse(storage::ReadFile(dir + "/dance.glb.provenance.json"));
+  // The file beside it adds the size and checksum of the .glb, which cannot hold its own.
+  EXPECT_TRUE(provenance.contains("output_file"));
+  provenance.erase("output_file");
   EXPECT_EQ(document["animations"][0]["extras"]["provenance"], provenance);
   EXPECT_EQ(document["animations"][0]["extras"]["frames"], provenance["frames"]);
   EXPECT_EQ(document["asset"]["extras"]["song"], d.test_songs[0]);

@@ -3,6 +3,7 @@ dance and provenance `choreo generate` writes, on a small corpus `choreo synth` 
 tests never skip), and bad input."""
 import json
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -43,6 +44,11 @@ def test_index_writes_the_cli_database(databases, run_cli):
     assert info["tracks"] == 6 and info["clusters"] == 12 and info["pca_dim"] == 8
 
 
+def beside(path):
+    """The provenance file the CLI writes beside a dance: OUT.<ext>.provenance.json."""
+    return Path(str(path) + ".provenance.json")
+
+
 def test_generate_equals_choreo_generate(corpus, databases, run_cli, tmp_path):
     cli_db, mine, _, _ = databases
     song = sorted((corpus / "music").glob("*.wav"))[0]
@@ -52,11 +58,15 @@ def test_generate_equals_choreo_generate(corpus, databases, run_cli, tmp_path):
     out = tmp_path / "python.bvh"
     dance, provenance = db.generate(song, output=out, seed=4, lambda_=0.5, threads=1)
     assert out.read_bytes() == cli_out.read_bytes()
-    cli_provenance = json.loads(cli_out.with_suffix(".provenance.json").read_text())
+    cli_provenance = json.loads(beside(cli_out).read_text())
     assert cli_provenance.pop("output") == str(cli_out)
+    # The file beside a dance also records the dance file's size and checksum.
+    assert cli_provenance.pop("output_file")["bytes"] == cli_out.stat().st_size
     assert provenance.pop("output") == str(out)
     assert provenance == cli_provenance
-    assert json.loads(out.with_suffix(".provenance.json").read_text())["output"] == str(out)
+    written = json.loads(beside(out).read_text())
+    assert written["output"] == str(out)
+    assert written["output_file"] == json.loads(beside(cli_out).read_text())["output_file"]
     assert isinstance(dance, choreo.Motion) and dance.fps == 60.0
     np.testing.assert_allclose(dance.joints(), choreo.load_motion(out).joints(), atol=1e-4)
     assert dance.frames == provenance["frames"]

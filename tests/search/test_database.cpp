@@ -71,9 +71,9 @@ class FileLock {
 };
 
 TestDatabase Make() {
-  // The scratch area's root: the parent of a per-test scratch folder.
+  // Shared by every test that uses it, beside the per-test scratch folders.
   const std::string name = CacheName();
-  const fs::path root = fs::path(choreo::testing::ScratchDir()).parent_path() / name;
+  const fs::path root = fs::path(choreo::testing::ScratchRoot()) / name;
   fs::create_directories(root);
   TestDatabase t;
   t.corpus = (root / "corpus").string();

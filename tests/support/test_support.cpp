@@ -35,6 +35,11 @@ std::string ScratchDir() {
   return dir.string();
 }
 
+std::string ScratchRoot() {
+  fs::create_directories(CHOREO_TEST_TMP);
+  return CHOREO_TEST_TMP;
+}
+
 std::string ChoreoBinary() {
   return CHOREO_BINARY_PATH;
 }

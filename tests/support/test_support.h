@@ -14,6 +14,9 @@ std::string SharedDir();
 std::string SourceDir();
 // A fresh empty folder for one test, under the build tree: build/test-tmp/<suite>.<test>.
 std::string ScratchDir();
+// The folder that holds every test's scratch folder, for data shared between tests; unlike
+// ScratchDir(), it empties nothing.
+std::string ScratchRoot();
 // Path of the built `choreo` executable.
 std::string ChoreoBinary();
 

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <numeric>
 
 #include "core/error.h"
@@ -61,6 +62,16 @@ std::vector<int> AssignByCost(const std::vector<std::uint64_t>& costs, int ranks
     load[std::size_t(rank)] += std::max<std::uint64_t>(costs[job], 1);
   }
   return owner;
+}
+
+std::vector<int> AssignByFileSize(const std::vector<std::string>& paths, int ranks) {
+  std::vector<std::uint64_t> bytes;
+  for (const std::string& path : paths) {
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    bytes.push_back(ec ? 0 : std::uint64_t(size));
+  }
+  return AssignByCost(bytes, ranks);
 }
 
 void ByteWriter::PutString(const std::string& text) {

@@ -54,6 +54,9 @@ RankRange RangeOfRank(std::size_t count, int rank, int ranks);
 // to the rank with the least cost so far (ties to the lower rank). Depends only on the costs and
 // the number of ranks.
 std::vector<int> AssignByCost(const std::vector<std::uint64_t>& costs, int ranks);
+// AssignByCost with each file's size as its cost (a file that cannot be sized costs 0): how
+// `index` shares out its inputs and `batch` its songs.
+std::vector<int> AssignByFileSize(const std::vector<std::string>& paths, int ranks);
 
 // Plain little-endian-as-in-memory packing of values for the collectives (both ends run the same
 // binary on the same kind of machine).

@@ -1,19 +1,10 @@
 #include "indexer/distributed_build.h"
 
-#include <filesystem>
-
 #include "core/communicator.h"
 
 namespace choreo::indexer {
-namespace fs = std::filesystem;
 
 namespace {
-
-std::uint64_t FileBytes(const std::string& path) {
-  std::error_code ec;
-  const std::uintmax_t bytes = fs::file_size(path, ec);
-  return ec ? 0 : std::uint64_t(bytes);
-}
 
 void PutProblem(ByteWriter& out, const Problem& problem) {
   out.PutString(problem.subject);
@@ -78,10 +69,10 @@ MotionScan GetMotion(ByteReader& in) {
 }  // namespace
 
 std::vector<int> AssignPassOneJobs(const Corpus& corpus, int ranks) {
-  std::vector<std::uint64_t> bytes;
-  for (const MusicSource& m : corpus.music) bytes.push_back(FileBytes(m.path));
-  for (const TrackSource& t : corpus.tracks) bytes.push_back(FileBytes(t.path));
-  return AssignByCost(bytes, ranks);
+  std::vector<std::string> paths;
+  for (const MusicSource& m : corpus.music) paths.push_back(m.path);
+  for (const TrackSource& t : corpus.tracks) paths.push_back(t.path);
+  return AssignByFileSize(paths, ranks);
 }
 
 void ShareScans(const std::vector<int>& owner, std::vector<MusicScan>* music,

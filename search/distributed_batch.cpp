@@ -1,7 +1,6 @@
 #include "search/distributed_batch.h"
 
 #include <algorithm>
-#include <filesystem>
 
 #include "core/communicator.h"
 
@@ -9,13 +8,9 @@ namespace choreo::search {
 namespace {
 
 std::vector<int> OwnerOfJobs(const std::vector<BatchJob>& jobs) {
-  std::vector<std::uint64_t> bytes;
-  for (const BatchJob& job : jobs) {
-    std::error_code ec;
-    const std::uintmax_t size = std::filesystem::file_size(job.song, ec);
-    bytes.push_back(ec ? 0 : std::uint64_t(size));
-  }
-  return AssignByCost(bytes, World().size());
+  std::vector<std::string> songs;
+  for (const BatchJob& job : jobs) songs.push_back(job.song);
+  return AssignByFileSize(songs, World().size());
 }
 
 void PutOutcome(ByteWriter& out, const SongOutcome& s) {

@@ -4,6 +4,7 @@
 import os
 import pathlib
 import subprocess
+import threading
 
 import pytest
 
@@ -25,6 +26,26 @@ def need_shared():
             pytest.fail(message + "; under CI=true a skip is a failure")
         pytest.skip(message)
     return folder
+
+
+@pytest.fixture(scope="session")
+def in_threads():
+    """Runs work(i) for i in range(n), each on its own Python thread, all at once; the results."""
+
+    def run(work, n):
+        results = [None] * n
+
+        def one(i):
+            results[i] = work(i)
+
+        workers = [threading.Thread(target=one, args=(i,)) for i in range(n)]
+        for w in workers:
+            w.start()
+        for w in workers:
+            w.join()
+        return results
+
+    return run
 
 
 @pytest.fixture(scope="session")

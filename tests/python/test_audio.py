@@ -1,6 +1,5 @@
 """choreo.analyze and choreo.music_features: the CLI's analysis file, librosa's references at the
 C++ tests' tolerances (tests/core/audio_analysis_test.cpp), threads, and bad input."""
-import threading
 
 import h5py
 import numpy as np
@@ -155,20 +154,11 @@ def test_settings_change_the_analysis():
     assert thirty["sr"] == 15360 and thirty["mfcc"].shape[1] == 1 + int(6.0 * 15360) // 512
 
 
-def test_threads_analyse_concurrently_with_the_serial_result():
+def test_threads_analyse_concurrently_with_the_serial_result(in_threads):
     sr = 60 * 512
     tracks = [click_track(sr, 6.0, p) for p in (0.5, 0.45, 0.4, 0.6)]
     serial = [choreo.music_features(y, sr=sr)[0] for y in tracks]
-    results = [None] * len(tracks)
-
-    def work(i):
-        results[i] = choreo.music_features(tracks[i], sr=sr)[0]
-
-    workers = [threading.Thread(target=work, args=(i,)) for i in range(len(tracks))]
-    for w in workers:
-        w.start()
-    for w in workers:
-        w.join()
+    results = in_threads(lambda i: choreo.music_features(tracks[i], sr=sr)[0], len(tracks))
     for i, features in enumerate(results):
         np.testing.assert_array_equal(features, serial[i])
 

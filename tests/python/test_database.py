@@ -2,7 +2,6 @@
 dance and provenance `choreo generate` writes, on a small corpus `choreo synth` makes (so these
 tests never skip), and bad input."""
 import json
-import threading
 from pathlib import Path
 
 import numpy as np
@@ -80,20 +79,11 @@ def test_generate_equals_choreo_generate(corpus, databases, run_cli, tmp_path):
     assert paper.frames == dance.frames
 
 
-def test_generate_from_threads_gives_the_serial_dance(corpus, databases):
+def test_generate_from_threads_gives_the_serial_dance(corpus, databases, in_threads):
     db = choreo.Database(databases[1], retriever="exact")
     songs = sorted((corpus / "music").glob("*.wav"))
     serial = [db.generate(s, seed=1)[0].quaternions for s in songs]
-    results = [None] * len(songs)
-
-    def work(i):
-        results[i] = db.generate(songs[i], seed=1)[0].quaternions
-
-    workers = [threading.Thread(target=work, args=(i,)) for i in range(len(songs))]
-    for w in workers:
-        w.start()
-    for w in workers:
-        w.join()
+    results = in_threads(lambda i: db.generate(songs[i], seed=1)[0].quaternions, len(songs))
     for i, q in enumerate(results):
         np.testing.assert_array_equal(q, serial[i])
 

@@ -13,6 +13,7 @@
 #include <map>
 #include <thread>
 
+#include "storage/database_schema.h"
 #include "storage/file_util.h"
 #include "tests/indexer/corpus_test_data.h"
 #include "tests/support/test_support.h"
@@ -40,13 +41,15 @@ pid_t Spawn(const std::vector<std::string>& args) {
   return pid;
 }
 
-// Finished shards (final names only) with their inode and mtime.
+// Finished shards (final names, with the build record written after each, without which a rerun
+// rebuilds the shard) with their inode and mtime.
 std::map<std::string, std::pair<ino_t, std::int64_t>> FinishedShards(const std::string& db) {
   std::map<std::string, std::pair<ino_t, std::int64_t>> shards;
   if (!fs::is_directory(db)) return shards;
   for (const auto& e : fs::directory_iterator(db)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind("shard-", 0) == 0 && name.size() == 14 && e.path().extension() == ".h5") {
+    if (name.rfind("shard-", 0) == 0 && name.size() == 14 && e.path().extension() == ".h5" &&
+        fs::exists(storage::schema::BuildRecordPath(db, std::stoi(name.substr(6, 5))))) {
       struct stat st;
       ::stat(e.path().c_str(), &st);
       shards[name] = {st.st_ino, std::int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};

@@ -11,6 +11,7 @@ namespace choreo::cli {
 std::unique_ptr<CommunicatorScope> JoinJob() {
 #ifdef CHOREO_MPI
   if (mpi::LaunchedByMpi()) {
+    const RankPhase phase("MPI_Init");  // printed once the scope is installed: names the rank
     return std::make_unique<CommunicatorScope>(mpi::MakeMpiCommunicator());
   }
 #endif

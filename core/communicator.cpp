@@ -1,6 +1,9 @@
 #include "core/communicator.h"
 
+#include <time.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -28,6 +31,28 @@ class SingleProcess final : public Communicator {
 
 Communicator* current = nullptr;
 
+double WallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// CPU seconds of every thread of this process: a rank that spins in a collective shows here.
+double CpuSeconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// Wall and CPU seconds spent inside collectives so far.
+double waited_wall = 0.0, waited_cpu = 0.0;
+
+bool RankTimesWanted() {
+  static const bool wanted = [] {
+    const char* value = std::getenv("CHOREO_RANK_TIMES");
+    return value && *value && std::string(value) != "0";
+  }();
+  return wanted;
+}
+
 }  // namespace
 
 Communicator& World() {
@@ -41,7 +66,46 @@ CommunicatorScope::CommunicatorScope(std::unique_ptr<Communicator> communicator)
 }
 
 CommunicatorScope::~CommunicatorScope() {
+  communicator_.reset();  // still World() while it finalises (its RankPhase names the rank)
   current = previous_;
+}
+
+RankPhase::RankPhase(std::string name) : name_(std::move(name)) {
+  Start();
+}
+
+RankPhase::~RankPhase() {
+  Print();
+}
+
+void RankPhase::Next(std::string name) {
+  Print();
+  name_ = std::move(name);
+  Start();
+}
+
+void RankPhase::Start() {
+  if (!RankTimesWanted()) return;
+  wall_ = WallSeconds();
+  cpu_ = CpuSeconds();
+  wait_wall_ = waited_wall;
+  wait_cpu_ = waited_cpu;
+}
+
+void RankPhase::Print() const {
+  if (!RankTimesWanted()) return;
+  std::fprintf(stderr,
+               "choreo: rank %d of %d: %-16s wall %7.3f s  CPU %7.3f s  in collectives: wall "
+               "%7.3f s, CPU %7.3f s\n",
+               World().rank(), World().size(), name_.c_str(), WallSeconds() - wall_,
+               CpuSeconds() - cpu_, waited_wall - wait_wall_, waited_cpu - wait_cpu_);
+}
+
+CollectiveWait::CollectiveWait() : wall_(WallSeconds()), cpu_(CpuSeconds()) {}
+
+CollectiveWait::~CollectiveWait() {
+  waited_wall += WallSeconds() - wall_;
+  waited_cpu += CpuSeconds() - cpu_;
 }
 
 RankRange RangeOfRank(std::size_t count, int rank, int ranks) {

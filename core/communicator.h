@@ -44,6 +44,37 @@ class CommunicatorScope {
   Communicator* previous_;
 };
 
+// Per-rank accounting (docs/scale.md, "Where the time goes"). With CHOREO_RANK_TIMES set in the
+// environment, a RankPhase prints on destruction, for this rank, the phase's wall and process CPU
+// seconds and the part of them spent inside collectives (waiting for the other ranks).
+class RankPhase {
+ public:
+  explicit RankPhase(std::string name);
+  ~RankPhase();
+  RankPhase(const RankPhase&) = delete;
+  RankPhase& operator=(const RankPhase&) = delete;
+  // Ends this phase (printing it) and starts the next one.
+  void Next(std::string name);
+
+ private:
+  void Start();
+  void Print() const;
+  std::string name_;
+  double wall_ = 0.0, cpu_ = 0.0, wait_wall_ = 0.0, wait_cpu_ = 0.0;
+};
+
+// Times one collective call for RankPhase (a Communicator wraps each collective in one).
+class CollectiveWait {
+ public:
+  CollectiveWait();
+  ~CollectiveWait();
+  CollectiveWait(const CollectiveWait&) = delete;
+  CollectiveWait& operator=(const CollectiveWait&) = delete;
+
+ private:
+  double wall_, cpu_;
+};
+
 // Rank r's share of [0, count) in contiguous, balanced ranges: [begin, end).
 struct RankRange {
   std::size_t begin = 0, end = 0;

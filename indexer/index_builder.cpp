@@ -274,6 +274,7 @@ stats::Codebook FitCodebookAndLabel(const IndexSettings& settings, std::vector<I
   const stats::Codebook codebook = stats::FitCodebook(
       all_frames.data(), frame_total, audio::kMusicFeatureDim, settings.codebook, fit);
   all_frames = {};
+  RankPhase phase("cb label");
   tbb::parallel_for(std::size_t{0}, music->size(), [&](std::size_t i) {
     IndexedMusic& m = (*music)[i];
     m.labels.resize(std::size_t(m.features->frame_count));
@@ -436,6 +437,7 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
   const Clock::time_point start = Clock::now();
   const double start_cpu = ProcessCpuSeconds();
   IndexSummary summary;
+  RankPhase phase("discover");
 
   // Discovery, before anything is written.
   const Corpus corpus = Discover(settings);
@@ -450,9 +452,12 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
   const BuildCache cache(OutputFolder::CacheFolderOf(settings.output), settings.use_cache);
 
   const std::vector<int> owner = AssignPassOneJobs(corpus, World().size());
+  phase.Next("pass 1 scan");
   Scans scans = ScanSources(corpus, settings, cache, owner, progress);
+  phase.Next("pass 1 share");
   if (World().size() > 1) EnforceStrict(settings, ProblemsOfScans(scans));  // names this rank
   ShareScans(owner, &scans.music, &scans.motion);
+  phase.Next("align");
   Selection selected = AlignTracks(corpus, scans, &summary, &problems);
   EnforceStrict(settings, problems);
   Require(!selected.tracks.empty(), ErrorKind::kInvalidInput,
@@ -464,6 +469,7 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
 
   const Clock::time_point codebook_start = Clock::now();
   const double codebook_cpu = ProcessCpuSeconds();
+  phase.Next("codebook");
   progress.Begin("fit codebook", 1);
   storage::ManifestContent manifest;
   manifest.settings = DatabaseSettingsOf(settings, corpus);
@@ -473,6 +479,7 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
   summary.codebook_seconds = Since(codebook_start);
   summary.codebook_cpu = ProcessCpuSeconds() - codebook_cpu;
 
+  phase.Next("plan");
   // The music table and the shard plan (segment numbering is known from the beats).
   manifest.music =
       MusicTable(corpus, selected.music, manifest.codebook.clusters, settings.pdf_epsilon);
@@ -487,7 +494,9 @@ IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress
     output->RemoveShardsFrom(int(shards.size()));
   }
   World().Barrier();
+  phase.Next("pass 2 write");
   WriteShards(settings, shards, selected, &manifest, &summary, progress);
+  phase.Next("pass 2 gather");
   GatherShardRecords(&manifest.shards, &summary.shards_reused);
   if (World().rank() == 0) storage::WriteManifest(settings.output, manifest);
   summary.pass2_seconds = Since(pass2_start);

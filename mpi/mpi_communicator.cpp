@@ -26,6 +26,13 @@ int CountOf(std::size_t bytes) {
   return int(bytes);
 }
 
+// Open MPI tells each rank how many ranks share its node.
+bool AllRanksOnThisNode() {
+  const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  const char* world = std::getenv("OMPI_COMM_WORLD_SIZE");
+  return local && world && std::string(local) == world;
+}
+
 class MpiWorld final : public Communicator {
  public:
   MpiWorld() {
@@ -33,18 +40,29 @@ class MpiWorld final : public Communicator {
     // choreo's collectives are few and coarse, and on a shared or oversubscribed machine the
     // spinning would take the core a working rank needs.
     ::setenv("OMPI_MCA_mpi_yield_when_idle", "1", /*overwrite=*/0);
+    // A job whose ranks all run on this node needs no network transport: Open MPI's shared-memory
+    // path (pml ob1) starts in 0.1 s, where probing UCX took 0.3 s of every rank's MPI_Init
+    // (docs/scale.md). Across nodes, or when the user chose a pml, Open MPI chooses as usual.
+    if (AllRanksOnThisNode()) ::setenv("OMPI_MCA_pml", "ob1", /*overwrite=*/0);
     int provided = 0;
     Check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     MPI_Comm_size(MPI_COMM_WORLD, &size_);
   }
-  ~MpiWorld() override { MPI_Finalize(); }
+  ~MpiWorld() override {
+    const RankPhase phase("MPI_Finalize");
+    MPI_Finalize();
+  }
 
   int rank() const override { return rank_; }
   int size() const override { return size_; }
-  void Barrier() override { Check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier"); }
+  void Barrier() override {
+    const CollectiveWait wait;
+    Check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier");
+  }
 
   std::vector<std::string> AllGather(const std::string& bytes) override {
+    const CollectiveWait wait;
     std::vector<int> counts(static_cast<std::size_t>(size_)), offsets;
     const int mine = CountOf(bytes.size());
     Check(MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD),
@@ -57,6 +75,7 @@ class MpiWorld final : public Communicator {
   }
 
   std::vector<std::string> Gather(const std::string& bytes, int root) override {
+    const CollectiveWait wait;
     std::vector<int> counts(static_cast<std::size_t>(size_)), offsets;
     const int mine = CountOf(bytes.size());
     Check(MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, root, MPI_COMM_WORLD),
@@ -69,6 +88,7 @@ class MpiWorld final : public Communicator {
   }
 
   void Broadcast(std::string* bytes, int root) override {
+    const CollectiveWait wait;
     std::uint64_t size = bytes->size();
     Check(MPI_Bcast(&size, 1, MPI_UINT64_T, root, MPI_COMM_WORLD), "MPI_Bcast");
     bytes->resize(size);

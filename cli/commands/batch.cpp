@@ -58,16 +58,21 @@ void SetupBatch(CLI::App* command) {
     const std::vector<search::BatchJob> jobs =
         search::PlanBatch(songs, options->output, options->format);
     storage::EnsureParentFolder(jobs.front().output);
+    RankPhase phase("open database");
     auto index = std::make_shared<const storage::DatabaseIndex>(
         storage::ReadDatabaseIndex(settings->database));
+    phase.Next("generator");
     const search::Generator generator(index, settings->Retriever());
+    phase.Next("songs");
     // Under MPI each rank makes its share of the songs; rank 0 speaks for the job.
     const bool speaks = World().rank() == 0;
     ProgressBar bar(!common->quiet && speaks);
     search::BatchSummary summary =
         search::RunBatch(generator, search::JobsOfThisRank(jobs), batch, bar);
     const bool failed_here = summary.failed > 0;
+    phase.Next("gather");
     search::GatherBatchSummary(jobs, &summary);
+    phase.Next("summary");
     if (!speaks) {
       if (failed_here) SetExitCode(1);
       return;

@@ -90,6 +90,7 @@ Codebook FitCodebook(const float* frames, std::size_t count, int feature_dim,
     });
   }
 
+  RankPhase phase("cb sample");
   // The frames to fit on: all, or a seeded sample.
   std::vector<float> sample;
   const float* fit_frames = frames;
@@ -111,6 +112,7 @@ Codebook FitCodebook(const float* frames, std::size_t count, int feature_dim,
   codebook.feature_dim = feature_dim;
   codebook.pca_dim = settings.pca_dim;
   codebook.clusters = settings.clusters;
+  phase.Next("cb z-score");
   const ZScore z = FitZScore(fit_frames, fit_count, feature_dim);
   codebook.feature_mean.assign(z.mean.begin(), z.mean.end());
   codebook.feature_scale.assign(z.scale.begin(), z.scale.end());
@@ -120,11 +122,14 @@ Codebook FitCodebook(const float* frames, std::size_t count, int feature_dim,
     ApplyZScore(codebook.feature_mean.data(), codebook.feature_scale.data(), feature_dim,
                 fit_frames + begin * fd, end - begin, normalised.data() + begin * fd);
   });
+  phase.Next("cb pca");
   const Pca pca = FitPca(normalised.data(), fit_count, feature_dim, settings.pca_dim);
   normalised = {};
   codebook.components.assign(pca.components.begin(), pca.components.end());
 
+  phase.Next("cb project");
   const std::vector<float> projected = ProjectFrames(codebook, fit_frames, fit_count);
+  phase.Next("cb k-means");
   KMeansSettings kmeans_settings;
   kmeans_settings.clusters = settings.clusters;
   kmeans_settings.seed = settings.seed;

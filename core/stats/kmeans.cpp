@@ -149,7 +149,9 @@ KMeans FitKMeans(const float* rows, std::size_t count, int dim, const KMeansSett
   KMeans result;
   result.dim = dim;
   result.clusters = settings.clusters;
+  RankPhase phase("km seed");
   result.centroids = SeedPlusPlus(rows, count, d, k_count, rng);
+  phase.Next("km lloyd");
 
   const std::size_t blocks = BlockCount(count);
   const LloydLayout layout{k_count, d};

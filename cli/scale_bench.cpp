@@ -79,8 +79,8 @@ struct Config {
 
 std::string Launcher(const Config& c, const std::string& self) {
   if (c.ranks == 0) return "'" + self + "'";
-  // A waiting rank yields its core: on a small machine the other rank needs it.
-  return "OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_mpi_yield_when_idle=1 "
+  // (choreo itself makes a waiting rank yield its core and a one-node job skip UCX.)
+  return "OMPI_MCA_btl_vader_single_copy_mechanism=none "
          "mpirun --allow-run-as-root "
          "--oversubscribe --bind-to none -n " +
          std::to_string(c.ranks) + " '" + self + "'";
@@ -94,7 +94,9 @@ void RunScaleBench(const ScaleBenchOptions& o) {
   const std::string self = fs::read_symlink("/proc/self/exe").string();
   Require(std::system("command -v mpirun >/dev/null 2>&1") == 0, ErrorKind::kNotFound,
           "bench --scale: mpirun not found (install openmpi-bin; scripts/setup-debian.sh)");
-  const int songs = o.quick ? 6 : 12, dances = o.quick ? 3 : 4, seconds = o.quick ? 12 : 20;
+  // Large enough that mpirun's fixed start-up and MPI_Init/MPI_Finalize (about 0.35 s a job
+  // here) are a small part of each run, small enough that the whole bench takes 1-2 minutes.
+  const int songs = o.quick ? 6 : 48, dances = o.quick ? 3 : 8, seconds = o.quick ? 12 : 40;
   const fs::path corpus = work / "scale-corpus";
   fs::remove_all(corpus);
   Run("'" + self + "' synth -q -o '" + corpus.string() + "' --songs " + std::to_string(songs) +
@@ -103,6 +105,13 @@ void RunScaleBench(const ScaleBenchOptions& o) {
       work / "synth.log");
   const std::vector<Config> configs = {
       {"1 process -j 2", 0, 2}, {"mpirun -n 1 -j 1", 1, 1}, {"mpirun -n 2 -j 1", 2, 1}};
+  // mpirun's own cost: start-up, MPI_Init and MPI_Finalize of a job that does nothing.
+  std::vector<double> startup_runs;
+  for (int run = 0; run < o.runs; ++run) {
+    startup_runs.push_back(
+        Run(Launcher(configs[2], self) + " --version", work / "startup.log").wall);
+  }
+  const double startup = Median(startup_runs);
   nlohmann::json figures = nlohmann::json::array();
   std::vector<double> index_wall, batch_wall, batch_rss;
   std::string index_r1_out;
@@ -144,6 +153,7 @@ void RunScaleBench(const ScaleBenchOptions& o) {
   }
   std::printf("batch at 2 ranks: %.2fx one rank; index at 2 ranks: %.2fx the wall of -j 2\n",
               batch_wall[1] / batch_wall[2], index_wall[2] / index_wall[0]);
+  std::printf("mpirun -n 2 choreo --version (start-up, MPI_Init, MPI_Finalize): %.2f s\n", startup);
 
   // The model, from the single-rank parts (docs/scale.md, "Model").
   const int files = songs + songs * dances;
@@ -187,7 +197,9 @@ void RunScaleBench(const ScaleBenchOptions& o) {
       "music features (%.1f GB at 100x AIST++)\n",
       big_frames * 34 * 4 / 1e9);
   if (!o.json.empty()) {
-    storage::WriteFileAtomically(o.json, nlohmann::json{{"scale", figures}}.dump(2) + "\n");
+    storage::WriteFileAtomically(
+        o.json,
+        nlohmann::json{{"scale", figures}, {"mpirun_startup_seconds", startup}}.dump(2) + "\n");
   }
 }
 

@@ -50,9 +50,17 @@ TEST(MpiIndex, DatabaseIsByteIdenticalForOneTwoAndThreeRanks) {
     const std::string db = dir + "/ranks" + std::to_string(ranks);
     // At R = 2 the ranks analyse the music themselves; at 1 and 3 they share out cache loads.
     if (ranks != 2) CopyCache(single, db);
-    const RunResult run = RunShell(MpirunChoreo(ranks) + IndexArgs(corpus, db) + " -j 1");
+    // At R = 2 every rank also reports its phases (docs/scale.md), which changes no byte.
+    const std::string times = ranks == 2 ? "CHOREO_RANK_TIMES=1 " : "";
+    const RunResult run = RunShell(times + MpirunChoreo(ranks) + IndexArgs(corpus, db) + " -j 1");
     ASSERT_EQ(run.exit_code, 0) << run.err;
     ExpectSameFiles(single, db);
+    if (ranks != 2) continue;
+    for (const char* line :
+         {"rank 0 of 2: MPI_Init", "rank 1 of 2: pass 1 scan", "rank 1 of 2: pass 1 share",
+          "rank 0 of 2: codebook", "rank 1 of 2: pass 2 write", "rank 0 of 2: MPI_Finalize"}) {
+      EXPECT_NE(run.err.find(line), std::string::npos) << line << " missing from:\n" << run.err;
+    }
   }
 }
 

@@ -86,7 +86,7 @@ RankRange RangeOfRank(std::size_t count, int rank, int ranks);
 // the number of ranks.
 std::vector<int> AssignByCost(const std::vector<std::uint64_t>& costs, int ranks);
 // AssignByCost with each file's size as its cost (a file that cannot be sized costs 0): how
-// `index` shares out its inputs and `batch` its songs.
+// `index` shares out its inputs (`batch` shares its songs by length, search/distributed_batch).
 std::vector<int> AssignByFileSize(const std::vector<std::string>& paths, int ranks);
 
 // Plain little-endian-as-in-memory packing of values for the collectives (both ends run the same

@@ -1,16 +1,21 @@
 #include "search/distributed_batch.h"
 
 #include <algorithm>
+#include <cstdint>
 
 #include "core/communicator.h"
+#include "storage/audio_file.h"
 
 namespace choreo::search {
 namespace {
 
+// Songs go out by their samples (frames x channels, from the header): decoding, resampling and
+// analysing a song grow with them, and the file size does not tell them (FLAC packs 2-3x more
+// per byte than WAV: by size, two ranks on 55 mixed real songs ended 0.6 s apart, docs/scale.md).
 std::vector<int> OwnerOfJobs(const std::vector<BatchJob>& jobs) {
-  std::vector<std::string> songs;
-  for (const BatchJob& job : jobs) songs.push_back(job.song);
-  return AssignByFileSize(songs, World().size());
+  std::vector<std::uint64_t> samples;
+  for (const BatchJob& job : jobs) samples.push_back(storage::AudioSamples(job.song));
+  return AssignByCost(samples, World().size());
 }
 
 void PutOutcome(ByteWriter& out, const SongOutcome& s) {

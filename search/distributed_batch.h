@@ -1,6 +1,7 @@
-// `mpirun -n R choreo batch` (docs/scale.md): the songs are dealt out across ranks by length (file
-// size, AssignByCost), each rank runs its share with RunBatch, and rank 0 gathers every song's
-// outcome, in job order, for the one batch-summary.json. With one process both are the identity.
+// `mpirun -n R choreo batch` (docs/scale.md): the songs are dealt out across ranks by their samples
+// (frames x channels, AssignByCost), each rank runs its share with RunBatch, and rank 0 gathers
+// every song's outcome, in job order, for the one batch-summary.json. With one process both are the
+// identity.
 #pragma once
 
 #include <vector>

@@ -120,6 +120,16 @@ void CheckDecodedLength(const std::string& path, std::size_t decoded, sf_count_t
 
 }  // namespace
 
+std::uint64_t AudioSamples(const std::string& path) {
+  SF_INFO info{};
+  const std::unique_ptr<SNDFILE, SndfileCloser> file(sf_open(path.c_str(), SFM_READ, &info));
+  if (file == nullptr || info.channels <= 0 || info.frames <= 0 ||
+      info.frames >= (sf_count_t{1} << 40)) {
+    return 0;
+  }
+  return std::uint64_t(info.frames) * std::uint64_t(info.channels);
+}
+
 DecodedAudio LoadAudio(const std::string& path, double target_rate) {
   std::error_code ec;
   Require(std::filesystem::exists(path, ec), ErrorKind::kNotFound, path + ": no such file");

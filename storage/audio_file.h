@@ -2,6 +2,7 @@
 // resampled with soxr (high quality) to the analysis rate (not resampled when already there).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,10 @@ DecodedAudio LoadAudio(const std::string& path, double target_rate);
 // `what` names the input in errors: kInvalidInput for a rate outside 1 kHz..768 kHz.
 std::vector<float> ResampleAudio(const float* samples, std::size_t count, double source_rate,
                                  double target_rate, const std::string& what);
+
+// The samples (frames x channels) `path`'s header declares (libsndfile, no decoding); 0 when the
+// file cannot be opened or declares no length. What decoding a song costs, which grows with it.
+std::uint64_t AudioSamples(const std::string& path);
 
 // The file extensions (lower case, no dot) choreo takes for songs when it lists a folder or looks
 // for `<name>.<ext>`, in the order it tries them: the formats of libsndfile music comes in.

@@ -167,6 +167,21 @@ TEST(AudioFile, ResampleAudioResamplesSamplesAsLoadAudioResamplesAFile) {
   EXPECT_NE(message.find("array: sample rate"), std::string::npos) << message;
 }
 
+TEST(AudioFile, AudioSamplesIsWhatTheHeaderDeclaresAndZeroForWhatIsNotAudio) {
+  const std::string dir = testing::ScratchDir();
+  const std::string wav = dir + "/stereo.wav", flac = dir + "/stereo.flac";
+  ASSERT_TRUE(WriteAudio(wav, SF_FORMAT_WAV | SF_FORMAT_PCM_16, 22050, 2, StereoSine(22050, 1.5)));
+  EXPECT_EQ(AudioSamples(wav), std::uint64_t{33075 * 2});
+  // FLAC packs the same samples into fewer bytes: the samples, not the size, say its length.
+  if (WriteAudio(flac, SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 22050, 2, StereoSine(22050, 1.5))) {
+    EXPECT_EQ(AudioSamples(flac), std::uint64_t{33075 * 2});
+  }
+  const std::string text = dir + "/notes.txt";
+  std::ofstream(text) << "not audio";
+  EXPECT_EQ(AudioSamples(text), 0u);
+  EXPECT_EQ(AudioSamples(dir + "/missing.wav"), 0u);
+}
+
 TEST(AudioFile, BadInputGetsAClearErrorNamingTheFile) {
   const std::string dir = testing::ScratchDir();
   std::string message;

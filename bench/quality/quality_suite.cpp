@@ -116,6 +116,7 @@ struct DanceSet {
   std::vector<EvaluationMotion> motions;
   std::vector<double> stretches;  // every beat interval's (generated sets)
   double seconds = 0.0;
+  std::vector<int> first_music;  // generated sets: each song's first retrieved piece (-1: none)
 };
 
 EvaluationMotion FromGeneration(const search::Generation& g, const storage::DatabaseIndex& db,
@@ -144,6 +145,7 @@ DanceSet GenerateSet(const search::Generator& generator, const std::string& name
   const std::size_t jobs = songs.size() * std::size_t(per_song);
   std::vector<EvaluationMotion> motions(jobs);
   std::vector<std::vector<double>> stretches(jobs);
+  std::vector<int> first_music(songs.size(), -1);
   std::atomic<std::size_t> done{0};
   progress.Begin("generate " + name + " (" + method + ")", jobs);
   tbb::parallel_for(std::size_t(0), jobs, [&](std::size_t job) {
@@ -157,10 +159,11 @@ DanceSet GenerateSet(const search::Generator& generator, const std::string& name
     motions[job] = FromGeneration(g, generator.index(),
                                   fs::path(song).stem().string() + " seed " + std::to_string(seed));
     for (const search::PlacedSegment& p : g.synthesis.segments) stretches[job].push_back(p.stretch);
+    if (seed == 1 && !g.music.empty()) first_music[job / std::size_t(per_song)] = g.music[0].index;
     progress.Advance(++done);
   });
   progress.End();
-  DanceSet set{name, method, int(songs.size()), std::move(motions), {}, Since(start)};
+  DanceSet set{name, method, int(songs.size()), std::move(motions), {}, Since(start), first_music};
   for (const std::vector<double>& s : stretches) {
     set.stretches.insert(set.stretches.end(), s.begin(), s.end());
   }
@@ -179,7 +182,33 @@ DanceSet HeldOutSet(const indexer::Corpus& split, const std::vector<indexer::Tra
   }
   const eval::EntrySource source(std::move(entries), {}, eval::BeatsOfSongs(songs, progress));
   DanceSet set{"held-out", "(floor)", int(std::set<std::string>(songs.begin(), songs.end()).size()),
-               {},         {},        0.0};
+               {},         {},        0.0,
+               {}};
+  for (int i = 0; i < source.size(); ++i) set.motions.push_back(source.Load(i));
+  return set;
+}
+
+// The style-matched reference of a generated set: for each of its songs, `per_song` of the
+// database's own dances to the piece retrieved first for it. A set of songs that all retrieve
+// krump is scored against a database of ten styles, so even real dances of the retrieved pieces
+// are far from the database's mean; this column says how much of a set's FID is its songs' mix
+// of styles and how much is the generation. (They are the database's dances, so the figure is a
+// little lower than held-out dances of those pieces would give.)
+DanceSet MatchedSet(const DanceSet& generated, const std::string& db_folder, int per_song) {
+  const std::vector<eval::MotionEntry> all = eval::DatabaseEntries(db_folder);
+  std::vector<eval::MotionEntry> chosen;
+  for (int music : generated.first_music) {
+    std::vector<eval::MotionEntry> of_piece;
+    for (const eval::MotionEntry& e : all) {
+      if (music >= 0 && e.database->tracks[std::size_t(e.track)].music == music) {
+        of_piece.push_back(e);
+      }
+    }
+    const std::vector<eval::MotionEntry> spread = EvenlySpread(of_piece, per_song);
+    chosen.insert(chosen.end(), spread.begin(), spread.end());
+  }
+  const eval::EntrySource source(std::move(chosen), {}, {});
+  DanceSet set{generated.name, "(matched)", generated.songs, {}, {}, 0.0, {}};
   for (int i = 0; i < source.size(); ++i) set.motions.push_back(source.Load(i));
   return set;
 }
@@ -187,7 +216,7 @@ DanceSet HeldOutSet(const indexer::Corpus& split, const std::vector<indexer::Tra
 // The floor's dances cut into half-second blocks in a seeded random order: every metric must
 // score them worse than the floor, and nearly every seam above the sources' p99.
 DanceSet ShuffledControl(const DanceSet& floor) {
-  DanceSet set{"shuffled", "(control)", floor.songs, {}, {}, 0.0};
+  DanceSet set{"shuffled", "(control)", floor.songs, {}, {}, 0.0, {}};
   for (std::size_t d = 0; d < floor.motions.size(); ++d) {
     const EvaluationMotion& source = floor.motions[d];
     const int blocks = (source.joints.frames + kControlBlockFrames - 1) / kControlBlockFrames;
@@ -415,6 +444,9 @@ QualityResult RunQualitySuite(const QualitySettings& s, ProgressSink& progress) 
                                per_song(songs.size()), progress));
     sets.push_back(GenerateSet(generator, name, "paper", search::PaperSettings(), songs,
                                per_song(songs.size()), progress));
+    if (name == "real songs") {
+      sets.push_back(MatchedSet(sets[sets.size() - 2], db_folder, per_song(songs.size())));
+    }
   }
   sets.push_back(HeldOutSet(split_corpus, EvenlySpread(split_corpus.tracks, per_set), progress));
   sets.push_back(ShuffledControl(sets.back()));

@@ -64,6 +64,7 @@ TEST(BenchQuality, QuickSuiteScoresEverySetAndMethodWithSaneFigures) {
                            "paper",
                            "(floor)",
                            "(control)",
+                           "(matched)",
                            "FID_k, corrected",
                            "FID_k, published",
                            "FID_g",
@@ -83,7 +84,7 @@ TEST(BenchQuality, QuickSuiteScoresEverySetAndMethodWithSaneFigures) {
 
   const json j = json::parse(storage::ReadFile(dir + "/q.json"));
   const json& sets = j["sets"];
-  ASSERT_EQ(sets.size(), 6u);
+  ASSERT_EQ(sets.size(), 7u);
   for (const json& set : sets) {
     EXPECT_GE(set["dances"].get<int>(), 2) << set["set"];
     for (const char* key : kAlways) Number(set, key);
@@ -119,6 +120,15 @@ TEST(BenchQuality, QuickSuiteScoresEverySetAndMethodWithSaneFigures) {
   EXPECT_LT(Number(floor, "fid_k_published"), Number(control, "fid_k_published"));
   EXPECT_GT(Number(control, "jump_outlier_share"), 0.3);
   EXPECT_GT(Number(control, "speed_ratio"), Number(floor, "speed_ratio"));
+
+  // The matched reference: the database's own dances to the pieces the real songs retrieved,
+  // as many per song as were generated (when the piece has that many), without seams.
+  const json& matched = Find(sets, "real songs", "(matched)");
+  EXPECT_EQ(matched["songs"], 2);
+  EXPECT_GE(matched["dances"].get<int>(), 2);
+  EXPECT_LE(matched["dances"].get<int>(), 12);
+  EXPECT_TRUE(matched["junctions"].is_null());
+  EXPECT_LT(Number(matched, "fid_k_corrected"), Number(control, "fid_k_corrected"));
 
   const json& db = j["database"];
   EXPECT_GT(db["dances"].get<int>(), 0);

@@ -19,6 +19,24 @@ pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)  # NPZ (deflated members)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # the database's checksums (XXH64)
 # The serial HDF5 build: Debian's plain "hdf5" pkg-config name may point at the MPI build.
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
+# Debian's shared HDF5 links libcurl for its S3 driver, which choreo never uses; loading libcurl and
+# its TLS, Kerberos and LDAP libraries cost every choreo process about 18 ms of its ~50 ms start-up
+# (docs/search.md, "Throughput"). Executables link HDF5's static archive, which brings only the
+# objects choreo calls; shared objects (the Python module) keep the shared library.
+find_library(CHOREO_HDF5_ARCHIVE NAMES libhdf5.a PATHS ${HDF5_LIBRARY_DIRS} NO_DEFAULT_PATH)
+find_library(CHOREO_SZIP_LIBRARY NAMES sz)  # the archive's SZIP filter
+add_library(choreo_hdf5 INTERFACE)
+if(CHOREO_HDF5_ARCHIVE AND CHOREO_SZIP_LIBRARY)
+  target_include_directories(choreo_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
+  set(is_executable "$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>")
+  target_link_libraries(choreo_hdf5 INTERFACE
+                        "$<${is_executable}:${CHOREO_HDF5_ARCHIVE}>"
+                        "$<${is_executable}:${CHOREO_SZIP_LIBRARY}>"
+                        "$<${is_executable}:PkgConfig::ZLIB>" "$<${is_executable}:${CMAKE_DL_LIBS}>"
+                        "$<$<NOT:${is_executable}>:PkgConfig::HDF5>")
+else()
+  target_link_libraries(choreo_hdf5 INTERFACE PkgConfig::HDF5)
+endif()
 
 # FLANN's own flann.pc "Requires: hdf5", which resolves to Debian's MPI HDF5. choreo uses FLANN's
 # header-only C++ API (no FLANN HDF5 I/O), so take only its paths and link lz4, which FLANN 1.9.2's

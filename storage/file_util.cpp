@@ -27,8 +27,10 @@ namespace {
 constexpr int kCleanupSlots = 256;
 constexpr std::size_t kMaxCleanupPath = 4096;
 enum SlotState : int { kFree = 0, kFilling = 1, kInUse = 2 };
+// No initialiser on `state`: a static array is zeroed (kFree) for free, where `{kFree}` made GCC
+// write all 256 slots at start-up, faulting in a megabyte in every choreo process.
 struct CleanupSlot {
-  std::atomic<int> state{kFree};
+  std::atomic<int> state;
   char path[kMaxCleanupPath];
 };
 CleanupSlot g_cleanup[kCleanupSlots];

@@ -258,7 +258,7 @@ void FullRateCqt::Magnitudes(const float* samples, std::size_t n, const BlockSin
   const bool halve = m_total % 4 == 0 && static_cast<double>(top_bin) <=
                                              kHalfbandPassband * static_cast<double>(m_total);
   const long long fft_size = halve ? m_total / 2 : m_total;
-  const RealFft forward(static_cast<int>(fft_size));
+  const RealFft forward(static_cast<int>(fft_size), FftDirections::kForward);
   const ComplexFft inverse(m);
   work.block.resize(static_cast<std::size_t>(fft_size));
   work.spectrum.resize(static_cast<std::size_t>(fft_size / 2 + 1));

@@ -38,11 +38,13 @@ struct AlignedAllocator {
 template <typename T>
 using AlignedVector = std::vector<T, AlignedAllocator<T>>;
 
-// A forward real-to-complex FFT of size n (bins 0..n/2) and its inverse. Cheap to copy: the
-// plans are shared and live for the whole process.
+enum class FftDirections { kForward, kBoth };
+
+// A forward real-to-complex FFT of size n (bins 0..n/2) and, unless made kForward, its inverse.
+// Cheap to copy: the plans are shared and live for the whole process.
 class RealFft {
  public:
-  explicit RealFft(int n);
+  explicit RealFft(int n, FftDirections directions = FftDirections::kBoth);
   int size() const { return n_; }
   int bins() const { return n_ / 2 + 1; }
   // in: n floats; out: n/2+1 complex. Both must come from AlignedVector (64-byte aligned).

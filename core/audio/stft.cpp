@@ -39,7 +39,7 @@ void StftSettings::Validate() const {
 
 Stft::Stft(const StftSettings& settings)
     : settings_((settings.Validate(), settings)),
-      fft_(settings.n_fft),
+      fft_(settings.n_fft, FftDirections::kForward),
       window_(static_cast<std::size_t>(settings.n_fft)) {
   const int n = settings_.n_fft;
   const std::vector<double> hann = PeriodicHann(n);

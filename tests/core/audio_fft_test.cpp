@@ -29,6 +29,24 @@ TEST(AudioFft, ForwardMatchesTheDftAndInverseRoundTrips) {
   EXPECT_THROW(RealFft(7), std::exception);
 }
 
+TEST(AudioFft, ForwardOnlyGivesTheSameSpectrumAndRefusesTheInverse) {
+  // A size planned forward-only first, then with both directions: the forward plans agree.
+  const int n = 4410;
+  AlignedVector<float> x(n);
+  for (int i = 0; i < n; ++i) x[i] = static_cast<float>(std::sin(0.003 * i * i) + 0.25 * (i % 7));
+  const RealFft forward_only(n, FftDirections::kForward);
+  AlignedVector<std::complex<float>> a(n / 2 + 1);
+  forward_only.Forward(x.data(), a.data());
+  const RealFft both(n);
+  AlignedVector<std::complex<float>> b(n / 2 + 1);
+  both.Forward(x.data(), b.data());
+  for (int k = 0; k < n / 2 + 1; ++k) ASSERT_EQ(a[k], b[k]) << k;
+  AlignedVector<float> back(n);
+  both.Inverse(b.data(), back.data());
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(back[i] / n, x[i], 1e-5) << i;
+  EXPECT_THROW(forward_only.Inverse(a.data(), back.data()), std::exception);
+}
+
 TEST(AudioFft, PlansAreSharedAndSafeFromManyThreads) {
   // Planning under the mutex and executing on new arrays from several threads gives the same
   // spectrum everywhere.

@@ -89,14 +89,21 @@ void HalfbandDecimate(const float* x, long long n, long long start, long long co
   const int reach = half / 2 + 1;  // odd samples needed either side, in odd-sample units
   float odd_taps[kHalfbandHalfLength / 2 + 1];
   for (int j = 0; j < reach; ++j) odd_taps[j] = static_cast<float>(taps[half + 2 * j + 1]);
-  // even[m] = x[start + 2m], odd[i] = x[start + 2(i - reach) + 1], zero outside the signal.
-  const std::size_t odd_count = static_cast<std::size_t>(count + 2 * reach);
-  scratch->resize(static_cast<std::size_t>(count) + odd_count);
+  // Segment by segment, so the split copies stay in cache (and a process does not fault in
+  // megabytes of fresh scratch for one block): each output reads the same inputs either way.
+  // even[m] = x[s + 2m], odd[i] = x[s + 2(i - reach) + 1], zero outside the signal.
+  constexpr long long kSegment = 8192;
+  const long long longest = std::min(count, kSegment);
+  scratch->resize(static_cast<std::size_t>(2 * longest + 2 * reach));
   float* even = scratch->data();
-  float* odd = even + count;
-  StrideTwoCopy(x, n, start, count, even);
-  StrideTwoCopy(x, n, start - 2 * reach + 1, static_cast<long long>(odd_count), odd);
-  HalfbandKernel(even, odd + reach, odd_taps, static_cast<float>(taps[half]), count, out);
+  float* odd = even + longest;
+  for (long long m0 = 0; m0 < count; m0 += kSegment) {
+    const long long segment = std::min(kSegment, count - m0);
+    const long long s = start + 2 * m0;
+    StrideTwoCopy(x, n, s, segment, even);
+    StrideTwoCopy(x, n, s - 2 * reach + 1, segment + 2 * reach, odd);
+    HalfbandKernel(even, odd + reach, odd_taps, static_cast<float>(taps[half]), segment, out + m0);
+  }
 }
 
 }  // namespace choreo::audio

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 #include "core/error.h"
 #include "core/motion/quaternion.h"
@@ -360,11 +361,14 @@ char* AppendFixed6(char* at, double value, bool space) {
     return at + std::snprintf(at, kMaxFixed6Chars - 1, "%.6f", value);
   }
   if (std::signbit(value)) *at++ = '-';
-  int exponent = 0;
-  const double mantissa = std::frexp(std::abs(value), &exponent);
-  const auto m = static_cast<std::uint64_t>(std::ldexp(mantissa, 53));  // value = m 2^-shift
-  const int shift = 53 - exponent;                                      // >= 10
-  std::uint64_t micro = 0;                                              // round(value 10^6)
+  // |value| = m 2^-shift from its bits (frexp and ldexp were library calls per value).
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &value, sizeof bits);
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+  const std::uint64_t fraction_bits = bits & ((std::uint64_t{1} << 52) - 1);
+  const std::uint64_t m = biased == 0 ? fraction_bits : fraction_bits | (std::uint64_t{1} << 52);
+  const int shift = biased == 0 ? 1074 : 1075 - biased;  // >= 10
+  std::uint64_t micro = 0;                               // round(value 10^6)
   if (shift < 128) {
     const Uint128 scaled = static_cast<Uint128>(m) * 1000000u;
     Uint128 q = scaled >> shift;
@@ -373,20 +377,33 @@ char* AppendFixed6(char* at, double value, bool space) {
     if (rest > half || (rest == half && (q & 1))) ++q;
     micro = static_cast<std::uint64_t>(q);
   }
+  // Digits two at a time from a table (a division per digit was the formatter's largest cost).
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
   char digits[24];
-  int n = 0;
+  char* first = digits + sizeof digits;
   std::uint64_t whole = micro / 1000000;
-  do {
-    digits[n++] = static_cast<char>('0' + whole % 10);
-    whole /= 10;
-  } while (whole != 0);
-  while (n > 0) *at++ = digits[--n];
-  *at++ = '.';
-  std::uint64_t fraction = micro % 1000000;
-  for (int k = 5; k >= 0; --k) {
-    at[k] = static_cast<char>('0' + fraction % 10);
-    fraction /= 10;
+  while (whole >= 100) {
+    first -= 2;
+    std::memcpy(first, kPairs + 2 * (whole % 100), 2);
+    whole /= 100;
   }
+  if (whole >= 10) {
+    first -= 2;
+    std::memcpy(first, kPairs + 2 * whole, 2);
+  } else {
+    *--first = static_cast<char>('0' + whole);
+  }
+  const std::size_t whole_digits = static_cast<std::size_t>(digits + sizeof digits - first);
+  std::memcpy(at, first, whole_digits);
+  at += whole_digits;
+  *at++ = '.';
+  const auto fraction = static_cast<std::uint32_t>(micro % 1000000);
+  std::memcpy(at, kPairs + 2 * (fraction / 10000), 2);
+  std::memcpy(at + 2, kPairs + 2 * (fraction / 100 % 100), 2);
+  std::memcpy(at + 4, kPairs + 2 * (fraction % 100), 2);
   return at + 6;
 }
 

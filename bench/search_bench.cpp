@@ -11,7 +11,7 @@
 //              `choreo --version` (the process start-up floor)
 // Every figure is the median of --runs runs; ratios are against baselines of the same run.
 //   bench_search [--workdir DIR] [--runs N] [--quick] [--only PART] [--json OUT] [--n-music N]
-//                [--beam B] [--choreo PATH]
+//                [--beam B] [--choreo PATH] [--baseline-choreo PATH]
 // Targets: <= 100 ms for a 60 s song after analysis on one thread; >= 15 songs/s in batch on
 // 2 cores (synthetic WAV songs), >= 25 songs/s over real FLAC songs in any format; writing any
 // format <= 5 ms for a 30 s dance; synthesis <= 5 ms; `choreo analyze` <= 80 ms as a process;
@@ -74,6 +74,7 @@ struct Options {
   std::string json;
   search::GenerateSettings generate;  // --n-music, --beam
   std::string choreo;                 // the choreo executable (default: beside bench/)
+  std::string baseline_choreo;        // another build's, timed alternately (--baseline-choreo)
 };
 
 // The synthetic corpus and its database, made once per work folder and size.
@@ -449,27 +450,43 @@ void ThroughputWriting(const Options& o, const search::Generator& generator,
 }
 
 // `choreo analyze` as a user runs it, against a process that starts and does nothing.
+// With --baseline-choreo, each command also runs on that binary, alternately with this one (so
+// both see the same load), and the CPU ratio baseline / this is printed.
 void ThroughputAnalyzeProcess(const Options& o, const std::string& song, json& out) {
   const std::string h5 = (fs::path(o.workdir) / "analyze-test.h5").string();
   const std::vector<std::pair<std::string, std::vector<std::string>>> commands = {
-      {"choreo --version (start-up floor)", {o.choreo, "--version"}},
-      {"choreo analyze SONG", {o.choreo, "analyze", song, "-q"}},
-      {"choreo analyze SONG -o OUT.h5", {o.choreo, "analyze", song, "-o", h5, "-q"}},
-      {"  ... --compress", {o.choreo, "analyze", song, "-o", h5, "-q", "--compress"}}};
+      {"choreo --version (start-up floor)", {"--version"}},
+      {"choreo analyze SONG", {"analyze", song, "-q"}},
+      {"choreo analyze SONG -o OUT.h5", {"analyze", song, "-o", h5, "-q"}},
+      {"  ... --compress", {"analyze", song, "-o", h5, "-q", "--compress"}}};
+  const bool ab = !o.baseline_choreo.empty();
   std::printf(
       "\n== throughput: whole processes, a real 30 s FLAC, ms (median of %d); cpu = user + "
-      "system of the process ==\n%-36s %9s %9s\n",
-      o.runs, "command", "wall", "cpu");
+      "system of the process%s ==\n%-36s %9s %9s",
+      o.runs, ab ? "; base = --baseline-choreo, run alternately" : "", "command", "wall", "cpu");
+  std::printf(ab ? " %9s %9s\n" : "\n", "base cpu", "ratio");
   json rows = json::array();
   for (const auto& [name, args] : commands) {
-    std::vector<double> wall, cpu;
+    std::vector<double> wall, cpu, base_cpu;
     for (int r = 0; r < o.runs; ++r) {
-      const ProcessTime t = RunProcess(args);
+      std::vector<std::string> argv = {o.choreo};
+      argv.insert(argv.end(), args.begin(), args.end());
+      const ProcessTime t = RunProcess(argv);
       wall.push_back(t.wall);
       cpu.push_back(t.cpu);
+      if (ab) {
+        argv.front() = o.baseline_choreo;
+        base_cpu.push_back(RunProcess(argv).cpu);
+      }
     }
-    std::printf("%-36s %7.1fms %7.1fms\n", name.c_str(), 1e3 * Median(wall), 1e3 * Median(cpu));
-    rows.push_back({{"command", name}, {"wall", Median(wall)}, {"cpu", Median(cpu)}});
+    std::printf("%-36s %7.1fms %7.1fms", name.c_str(), 1e3 * Median(wall), 1e3 * Median(cpu));
+    json row = {{"command", name}, {"wall", Median(wall)}, {"cpu", Median(cpu)}};
+    if (ab) {
+      std::printf(" %7.1fms %8.2fx", 1e3 * Median(base_cpu), Median(base_cpu) / Median(cpu));
+      row["baseline_cpu"] = Median(base_cpu);
+    }
+    std::printf("\n");
+    rows.push_back(row);
   }
   std::printf("target: choreo analyze SONG -o OUT.h5 <= 80 ms\n");
   out["throughput"]["analyze_process"] = rows;
@@ -542,11 +559,13 @@ int main(int argc, char** argv) {
       o.generate.dp.beam = std::max(0, std::atoi(next().c_str()));
     else if (a == "--choreo")
       o.choreo = next();
+    else if (a == "--baseline-choreo")
+      o.baseline_choreo = next();
     else {
       std::fprintf(stderr,
                    "usage: bench_search [--workdir DIR] [--runs N] [--quick] "
                    "[--only latency|batch|scaling|retrieval|throughput] [--json OUT] "
-                   "[--n-music N] [--beam B] [--choreo PATH]\n");
+                   "[--n-music N] [--beam B] [--choreo PATH] [--baseline-choreo PATH]\n");
       return 2;
     }
   }

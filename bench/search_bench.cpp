@@ -88,6 +88,7 @@ std::string Database(const Options& o) {
   corpus.plan.songs = songs;
   corpus.plan.dances_per_song = dances;
   corpus.plan.seconds = 13.0;
+  corpus.replace_other_settings = true;  // the work folder is the benchmark's own
   std::printf("making the synthetic corpus (%d songs x %d dances of 13 s) ...\n", songs, dances);
   std::fflush(stdout);
   auto start = Clock::now();

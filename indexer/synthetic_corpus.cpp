@@ -62,12 +62,73 @@ bool MatchesShape(const std::string& name, const std::string& shape) {
   return true;
 }
 
-// Refuses a folder that holds anything but an earlier synth corpus (its synth.json, or the mark
-// of an interrupted run): synth would replace a user's files that have the names it writes.
-void RequireEmptyOrSynthFolder(const fs::path& folder) {
+// The settings a corpus is made with, as synth.json records them: an earlier corpus in the
+// folder is replaced only when they match (or when asked to).
+json SettingsJson(const SyntheticCorpusSettings& settings) {
+  return {{"seed", settings.plan.seed},
+          {"songs", settings.plan.songs},
+          {"dances_per_song", settings.plan.dances_per_song},
+          {"seconds", settings.plan.seconds},
+          {"sample_rate", settings.music.sample_rate},
+          {"fps", settings.dance.fps},
+          {"floor_height_m", settings.dance.floor_height}};
+}
+
+// The manifest of the corpus in `folder`: the partial one of a run under way (it names the
+// settings of that run), else synth.json; null when there is none.
+fs::path ManifestOf(const fs::path& folder) {
+  std::error_code ec;
+  for (const char* name : {kPartialManifest, kManifest}) {
+    if (fs::exists(folder / name, ec)) return folder / name;
+  }
+  return {};
+}
+
+// How the settings recorded in `manifest` differ from `wanted`, as "--songs 2 (it has 4), ...";
+// "" when they are the same.
+std::string SettingsDifference(const fs::path& manifest, const json& wanted) {
+  json old;
+  try {
+    old = json::parse(storage::ReadFile(manifest.string()));
+  } catch (const std::exception& e) {
+    return manifest.filename().string() + " cannot be read (" + e.what() + ")";
+  }
+  static const std::vector<std::pair<std::string, std::string>> names = {
+      {"seed", "--seed"},
+      {"songs", "--songs"},
+      {"dances_per_song", "--dances-per-song"},
+      {"seconds", "--seconds"},
+      {"sample_rate", "sample rate"},
+      {"fps", "fps"},
+      {"floor_height_m", "floor height"}};
+  std::string differences;
+  for (const auto& [key, name] : names) {
+    const json had = old.is_object() && old.contains(key) ? old[key] : json();
+    if (had == wanted[key]) continue;
+    if (!differences.empty()) differences += ", ";
+    differences += name + " " + wanted[key].dump() + " (it has " +
+                   (had.is_null() ? std::string("none") : had.dump()) + ")";
+  }
+  return differences;
+}
+
+// Refuses a folder that holds anything but an earlier synth corpus made with the same settings
+// (its synth.json, or the mark of an interrupted run): synth would replace a user's files that
+// have the names it writes, or a corpus the user may still want. `replace` lets an earlier
+// corpus of other settings go (`--force`); files synth did not write are never replaced.
+void RequireEmptyOrSameSynthFolder(const fs::path& folder, const json& wanted, bool replace) {
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) return;
-  if (fs::exists(folder / kManifest, ec) || fs::exists(folder / kPartialManifest, ec)) return;
+  const fs::path manifest = ManifestOf(folder);
+  if (!manifest.empty()) {
+    const std::string differences = SettingsDifference(manifest, wanted);
+    if (differences.empty() || replace) return;
+    throw Error(ErrorKind::kUsage,
+                folder.string() + ": holds an earlier `choreo synth` corpus made with other " +
+                    "settings: " + differences +
+                    "; nothing was changed: pass --force to replace it, or write into a new or " +
+                    "empty folder");
+  }
   const fs::directory_iterator first(folder, ec);
   if (ec || first == fs::directory_iterator()) return;
   throw Error(ErrorKind::kUsage, folder.string() +
@@ -76,13 +137,12 @@ void RequireEmptyOrSynthFolder(const fs::path& folder) {
                                      "): write the corpus into a new or empty folder");
 }
 
-// Files listed by an earlier synth.json (or the partial one of an interrupted run) in `folder`;
-// only names this writer makes.
+// Files listed by the manifest in `folder` (synth.json, or the partial one of an interrupted
+// run, which lists every file that run may have written); only names this writer makes.
 std::set<std::string> PreviousFiles(const fs::path& folder) {
   std::set<std::string> files;
-  fs::path manifest = folder / kManifest;
-  if (!fs::exists(manifest)) manifest = folder / kPartialManifest;
-  if (!fs::exists(manifest)) return files;
+  const fs::path manifest = ManifestOf(folder);
+  if (manifest.empty()) return files;
   json old;
   try {
     old = json::parse(storage::ReadFile(manifest.string()));
@@ -90,21 +150,38 @@ std::set<std::string> PreviousFiles(const fs::path& folder) {
     log::Warn(manifest.string() + ": unreadable, earlier files are kept (" + e.what() + ")");
     return files;
   }
-  const std::vector<std::string> music_shapes = {"music/mAA9.wav", "music/mAA9.beats.json"};
-  const std::vector<std::string> motion_shapes = {"motions/gAA_sAA_cAll_d99_mAA9_ch99.pkl"};
-  auto add = [&](const json& entry, const char* key, const std::vector<std::string>& shapes) {
-    if (!entry.is_object() || !entry.contains(key) || !entry[key].is_string()) return;
-    const std::string name = entry[key].get<std::string>();
+  const std::vector<std::string> shapes = {"music/mAA9.wav", "music/mAA9.beats.json",
+                                           "motions/gAA_sAA_cAll_d99_mAA9_ch99.pkl"};
+  auto add = [&](const json& name) {
+    if (!name.is_string()) return;
     for (const std::string& shape : shapes) {
-      if (MatchesShape(name, shape)) files.insert(name);
+      if (MatchesShape(name.get<std::string>(), shape)) files.insert(name.get<std::string>());
     }
   };
-  if (old.contains("music") && old["music"].is_array()) {
-    for (const json& m : old["music"]) add(m, "file", music_shapes), add(m, "beats", music_shapes);
+  if (!old.is_object()) return files;
+  for (const char* list : {"music", "sequences"}) {
+    if (!old.contains(list) || !old[list].is_array()) continue;
+    for (const json& entry : old[list]) {
+      if (!entry.is_object()) continue;
+      for (const char* key : {"file", "beats"}) {
+        if (entry.contains(key)) add(entry[key]);
+      }
+    }
   }
-  if (old.contains("sequences") && old["sequences"].is_array()) {
-    for (const json& s : old["sequences"]) add(s, "file", motion_shapes);
+  if (old.contains("files") && old["files"].is_array()) {
+    for (const json& name : old["files"]) add(name);
   }
+  return files;
+}
+
+// The files `plan` writes that a manifest lists (music, beats, pickles).
+std::set<std::string> PlannedFiles(const synth::CorpusPlan& plan) {
+  std::set<std::string> files;
+  for (const synth::SongPlan& s : plan.songs) {
+    files.insert("music/" + s.music_id + ".wav");
+    files.insert("music/" + s.music_id + ".beats.json");
+  }
+  for (const synth::DancePlan& d : plan.dances) files.insert("motions/" + d.name + ".pkl");
   return files;
 }
 
@@ -135,18 +212,27 @@ SyntheticCorpusSummary WriteSyntheticCorpus(const std::string& folder_name,
                                             ProgressSink& progress) {
   const synth::CorpusPlan plan = synth::PlanCorpus(settings.plan);
   const fs::path folder(folder_name);
-  RequireEmptyOrSynthFolder(folder);
+  const json wanted = SettingsJson(settings);
+  RequireEmptyOrSameSynthFolder(folder, wanted, settings.replace_other_settings);
   MakeFolder(folder);
   MakeFolder(folder / "motions");
   MakeFolder(folder / "music");
   MakeFolder(folder / "splits");
   const std::set<std::string> previous = PreviousFiles(folder);
-  std::error_code ec;
-  if (fs::exists(folder / kManifest, ec)) {
-    fs::rename(folder / kManifest, folder / kPartialManifest, ec);
-    Require(!ec, ErrorKind::kIo,
-            (folder / kManifest).string() + ": cannot rename: " + ec.message());
+  // While the run is under way the folder's manifest is the partial one: this run's settings and
+  // every file of the earlier corpus or of this one, so that a rerun knows what is synth's.
+  {
+    json partial = {{"format", "choreo synthetic corpus, being written"}};
+    partial.update(wanted);
+    std::set<std::string> files = previous;
+    const std::set<std::string> planned = PlannedFiles(plan);
+    files.insert(planned.begin(), planned.end());
+    partial["files"] = files;
+    storage::WriteFileAtomically((folder / kPartialManifest).string(), partial.dump(1) + "\n");
   }
+  std::error_code ec;
+  fs::remove(folder / kManifest, ec);
+  Require(!ec, ErrorKind::kIo, (folder / kManifest).string() + ": cannot remove: " + ec.message());
 
   SyntheticCorpusSummary summary;
   summary.folder = folder.string();
@@ -271,20 +357,13 @@ SyntheticCorpusSummary WriteSyntheticCorpus(const std::string& folder_name,
     if (current.count(stale)) continue;
     if (fs::remove(folder / stale, ec)) ++summary.removed_stale;
   }
-  const json manifest = {
-      {"format", "choreo synthetic corpus"},
-      {"version", 1},
-      {"seed", settings.plan.seed},
-      {"songs", summary.songs},
-      {"dances_per_song", settings.plan.dances_per_song},
-      {"seconds", settings.plan.seconds},
-      {"sample_rate", settings.music.sample_rate},
-      {"fps", settings.dance.fps},
-      {"floor_height_m", settings.dance.floor_height},
+  json manifest = {{"format", "choreo synthetic corpus"}, {"version", 1}};
+  manifest.update(wanted);
+  manifest.update(json{
       {"beats_format", "music/<music id>.beats.json: beat_times and downbeat_times in seconds"},
       {"styles", styles},
       {"music", music},
-      {"sequences", sequences}};
+      {"sequences", sequences}});
   storage::WriteFileAtomically((folder / kManifest).string(), manifest.dump(1) + "\n");
   fs::remove(folder / kPartialManifest, ec);
 

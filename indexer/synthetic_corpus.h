@@ -26,6 +26,9 @@ struct SyntheticCorpusSettings {
   synth::CorpusPlanSettings plan;  // songs, dances per song, seconds, seed
   synth::MusicSettings music;
   synth::DanceSettings dance;
+  // Replace an earlier corpus in the folder that was made with other settings (`--force`);
+  // without it such a folder is refused.
+  bool replace_other_settings = false;
 };
 
 struct SyntheticCorpusSummary {
@@ -39,8 +42,11 @@ struct SyntheticCorpusSummary {
 };
 
 // Throws Error(kUsage) for bad counts (synth::PlanCorpus), Error(kIo) naming the folder or file
-// that cannot be written. An earlier corpus in `folder` (one with a synth.json) is replaced:
-// its files that the new one does not have are removed; nothing else in the folder is touched.
+// that cannot be written. `folder` must be new, empty, or hold an earlier corpus (its synth.json,
+// or the partial manifest of an interrupted run) made with the same settings, unless
+// `replace_other_settings`; otherwise Error(kUsage) names the folder and the settings that
+// differ, and nothing is touched. An earlier corpus is replaced: its files that the new one does
+// not have are removed; nothing else in the folder is touched.
 SyntheticCorpusSummary WriteSyntheticCorpus(const std::string& folder,
                                             const SyntheticCorpusSettings& settings,
                                             ProgressSink& progress);

@@ -59,6 +59,7 @@ Data BuildSyntheticData(const QualitySettings& s, ProgressSink& progress) {
   corpus.plan.dances_per_song = s.quick ? 6 : 23;
   corpus.plan.seconds = s.quick ? 8.0 : 13.0;
   corpus.plan.seed = 7;
+  corpus.replace_other_settings = true;  // the work folder is the suite's own (--quick or not)
   indexer::WriteSyntheticCorpus((work / "corpus").string(), corpus, progress);
   indexer::IndexSettings index;
   index.corpus.corpus = (work / "corpus").string();

@@ -68,6 +68,7 @@ void RunBench(const BenchOptions& o, int threads, ProgressSink& progress) {
   corpus.plan.songs = o.quick ? 10 : 30;
   corpus.plan.dances_per_song = o.quick ? 4 : 12;
   corpus.plan.seconds = o.quick ? 20.0 : 30.0;
+  corpus.replace_other_settings = true;  // the work folder is the benchmark's own
   std::printf("synthesising %d songs and %d dances of %.0f s in %s ...\n", corpus.plan.songs,
               corpus.plan.songs * corpus.plan.dances_per_song, corpus.plan.seconds,
               (work / "corpus").string().c_str());

@@ -14,6 +14,7 @@ namespace {
 struct SynthOptions {
   std::string folder;
   synth::CorpusPlanSettings plan;
+  bool force = false;
 };
 
 void SetupSynth(CLI::App* command) {
@@ -35,9 +36,12 @@ void SetupSynth(CLI::App* command) {
   command
       ->add_option("--seed", options->plan.seed, "Random seed: the same seed gives the same corpus")
       ->capture_default_str();
+  command->add_flag("--force", options->force,
+                    "Replace an earlier corpus in DIR made with other settings");
   command->footer(
       "Writes DIR/motions/*.pkl (AIST++ SMPL pickles), DIR/music/*.wav (+ .beats.json with the\n"
-      "true beat times), DIR/splits/, DIR/ignore_list.txt and DIR/synth.json. An AIST++-sized\n"
+      "true beat times), DIR/splits/, DIR/ignore_list.txt and DIR/synth.json. DIR must be new,\n"
+      "empty or an earlier corpus of the same settings (or of any, with --force). An AIST++-sized\n"
       "corpus: --songs 60 --dances-per-song 23.");
   command->callback([common, options] {
     CommandScope scope(*common);
@@ -46,6 +50,7 @@ void SetupSynth(CLI::App* command) {
     const auto start = std::chrono::steady_clock::now();
     indexer::SyntheticCorpusSettings settings;
     settings.plan = options->plan;
+    settings.replace_other_settings = options->force;
     const indexer::SyntheticCorpusSummary s =
         indexer::WriteSyntheticCorpus(options->folder, settings, bar);
     const double seconds =

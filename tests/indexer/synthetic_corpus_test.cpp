@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -222,8 +223,9 @@ TEST(SyntheticCorpus, ReplacesAnEarlierCorpusAndLeavesOtherFilesAlone) {
   NullProgress progress;
   WriteSyntheticCorpus(dir.string(), Small(4, 2, 2.0), progress);
   std::ofstream(dir / "notes.txt") << "mine";
-  const SyntheticCorpusSummary second =
-      WriteSyntheticCorpus(dir.string(), Small(2, 1, 2.0), progress);
+  SyntheticCorpusSettings smaller = Small(2, 1, 2.0);
+  smaller.replace_other_settings = true;
+  const SyntheticCorpusSummary second = WriteSyntheticCorpus(dir.string(), smaller, progress);
   EXPECT_EQ(second.removed_stale, (4 * 2 - 2) + (4 - 2) * 2);
   std::size_t pickles = 0, wavs = 0;
   for (const auto& e : fs::directory_iterator(dir / "motions"))
@@ -259,6 +261,63 @@ TEST(SyntheticCorpus, RefusesAFolderOfOtherFilesAndResumesAnInterruptedRun) {
   WriteSyntheticCorpus(other.string(), Small(2, 1, 2.0), progress);
   EXPECT_TRUE(fs::exists(other / "synth.json"));
   EXPECT_FALSE(fs::exists(other / ".synth.json.partial"));
+}
+
+std::map<std::string, std::string> Contents(const fs::path& dir) {
+  std::map<std::string, std::string> contents;
+  for (const std::string& f : AllFiles(dir)) contents[f] = storage::ReadFile((dir / f).string());
+  return contents;
+}
+
+TEST(SyntheticCorpus, RefusesAnEarlierCorpusOfOtherSettingsUnlessAskedAndRedoesTheSame) {
+  const fs::path dir = testing::ScratchDir() + "/corpus";
+  NullProgress progress;
+  WriteSyntheticCorpus(dir.string(), Small(3, 1, 2.0), progress);
+  const auto before = Contents(dir);
+  // Other settings: a usage error naming the folder and each setting that differs; nothing moves.
+  SyntheticCorpusSettings other = Small(2, 1, 3.0);
+  other.plan.seed = 6;
+  try {
+    WriteSyntheticCorpus(dir.string(), other, progress);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    const std::string what = e.what();
+    for (const char* part : {"made with other settings", "--songs 2 (it has 3)",
+                             "--seconds 3.0 (it has 2.0)", "--seed 6 (it has 5)", "--force"}) {
+      EXPECT_NE(what.find(part), std::string::npos) << part << " in: " << what;
+    }
+    EXPECT_EQ(what.rfind(dir.string(), 0), 0u) << what;
+    EXPECT_EQ(what.find("dances-per-song"), std::string::npos) << "it is the same: " << what;
+  }
+  EXPECT_EQ(Contents(dir), before);
+  // The same settings again: the same corpus, byte for byte.
+  WriteSyntheticCorpus(dir.string(), Small(3, 1, 2.0), progress);
+  EXPECT_EQ(Contents(dir), before);
+  // A run of other settings that was asked for and interrupted (its partial manifest left) is
+  // resumed by the same settings, refused for the first ones, and leaves no file of either.
+  other.replace_other_settings = true;
+  WriteSyntheticCorpus(dir.string(), other, progress);
+  const auto other_corpus = Contents(dir);
+  fs::remove(dir / "synth.json");
+  storage::WriteFileAtomically((dir / ".synth.json.partial").string(),
+                               nlohmann::json{{"seed", 6},
+                                              {"songs", 2},
+                                              {"dances_per_song", 1},
+                                              {"seconds", 3.0},
+                                              {"sample_rate", 44100.0},
+                                              {"fps", 60.0},
+                                              {"floor_height_m", 0.0},
+                                              {"files", {"music/mBR0.wav", "music/mZZ9.wav"}}}
+                                   .dump());
+  std::ofstream(dir / "music" / "mZZ9.wav") << "written by the interrupted run";
+  const auto interrupted = Contents(dir);
+  EXPECT_THROW(WriteSyntheticCorpus(dir.string(), Small(3, 1, 2.0), progress), Error);
+  EXPECT_EQ(Contents(dir), interrupted);
+  other.replace_other_settings = false;
+  WriteSyntheticCorpus(dir.string(), other, progress);
+  EXPECT_EQ(Contents(dir), other_corpus);
+  EXPECT_FALSE(fs::exists(dir / "music" / "mZZ9.wav")) << "listed as synth's, not in the corpus";
 }
 
 TEST(SyntheticCorpus, UnwritableFolderIsAnIoErrorAndWritesNothing) {

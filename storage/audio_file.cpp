@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "core/error.h"
@@ -100,6 +102,29 @@ std::string OpenFailure(const std::string& path) {
   return said;
 }
 
+// The sample frames the header of an uncompressed file (WAV, AIFF, AU) declares. libsndfile
+// shrinks `frames` to what the file holds and says so only in its log, on the line of the audio
+// data chunk: "data : 176400 (should be 132300)". A size of 0xFFFFFFFF is a stream's "unknown".
+sf_count_t DeclaredFrames(SNDFILE* file, sf_count_t frames) {
+  char log[8192] = {};
+  sf_command(file, SFC_GET_LOG_INFO, log, sizeof(log));
+  std::istringstream lines(log);
+  for (std::string line; std::getline(lines, line);) {
+    line.erase(0, line.find_first_not_of(' '));
+    const bool data_chunk = line.rfind("data ", 0) == 0 || line.rfind("SSND ", 0) == 0 ||
+                            line.rfind("Data Size ", 0) == 0;
+    const std::size_t colon = line.find(':');
+    const std::size_t should = line.find("(should be ");
+    if (!data_chunk || colon == std::string::npos || should == std::string::npos) continue;
+    const unsigned long long declared = std::strtoull(line.c_str() + colon + 1, nullptr, 10);
+    const unsigned long long held = std::strtoull(line.c_str() + should + 11, nullptr, 10);
+    if (declared == 0xFFFFFFFFull || held == 0 || held >= declared || frames <= 0) continue;
+    return static_cast<sf_count_t>(
+        std::llround(static_cast<double>(frames) * static_cast<double>(declared) / held));
+  }
+  return frames;
+}
+
 // A decode that stopped early (an error, or fewer frames than the header declares): a warning
 // naming how much was read, or an error when that is less than half of the declared length.
 void CheckDecodedLength(const std::string& path, std::size_t decoded, sf_count_t declared,
@@ -183,7 +208,8 @@ DecodedAudio LoadAudio(const std::string& path, double target_rate) {
     }
     total_frames += static_cast<std::size_t>(got);
   }
-  CheckDecodedLength(path, total_frames, info.frames, source_rate, sf_error(file.get()));
+  CheckDecodedLength(path, total_frames, DeclaredFrames(file.get(), info.frames), source_rate,
+                     sf_error(file.get()));
   Require(total_frames > 0, ErrorKind::kInvalidInput, path + ": contains no audio samples");
   decoded.source_frames = total_frames;
   if (resampler) {

@@ -19,7 +19,8 @@ struct DecodedAudio {
 
 // Decodes `path` and resamples to `target_rate` Hz (<= 0: keep the file's rate). Errors name the
 // file: kNotFound (missing), kFormat (not audio libsndfile can decode, corrupt, unsupported
-// rate), kInvalidInput (no samples, NaN/Inf samples). Streams in chunks: memory is the output
+// rate, or a decode that ends before half of the length its header declares; after half, a
+// warning), kInvalidInput (no samples, NaN/Inf samples). Streams in chunks: memory is the output
 // plus ~1 MB. Rates from 1 kHz to 768 kHz are accepted.
 DecodedAudio LoadAudio(const std::string& path, double target_rate);
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "storage/file_util.h"
 #include "storage/hdf5_file.h"
 #include "tests/support/test_support.h"
 
@@ -121,6 +122,29 @@ TEST(CliAnalyze, UsageAndInputErrorsHaveTheirExitCodes) {
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("nope.flac"), std::string::npos) << missing.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/nope.h5"));
+}
+
+TEST(CliAnalyze, ATruncatedWavIsAnErrorBelowHalfAndAWarningAbove) {
+  const std::string dir = testing::ScratchDir();
+  const std::string bytes = storage::ReadFile(WriteClicks(dir));
+  storage::WriteFileAtomically(dir + "/cut30.wav", bytes.substr(0, bytes.size() * 3 / 10));
+  storage::WriteFileAtomically(dir + "/cut70.wav", bytes.substr(0, bytes.size() * 7 / 10));
+  const auto cut30 = RunChoreo({"analyze", dir + "/cut30.wav", "-o", dir + "/cut30.h5"});
+  EXPECT_EQ(cut30.exit_code, 1) << cut30.err;
+  EXPECT_NE(cut30.err.find(dir + "/cut30.wav: decoding stopped after 2.4"), std::string::npos)
+      << cut30.err;
+  EXPECT_NE(cut30.err.find("of the 8.000 s its header declares"), std::string::npos) << cut30.err;
+  std::size_t left = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    left += e.path().filename().string().rfind("cut30.h5", 0) == 0;
+  }
+  EXPECT_EQ(left, 0u) << "nothing written for the damaged song";
+  // Above half: the part that is there is analysed, with a warning.
+  const auto cut70 = RunChoreo({"analyze", dir + "/cut70.wav", "-o", dir + "/cut70.h5"});
+  EXPECT_EQ(cut70.exit_code, 0) << cut70.err;
+  EXPECT_NE(cut70.err.find(dir + "/cut70.wav: decoding stopped after 5.6"), std::string::npos)
+      << cut70.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/cut70.h5"));
 }
 
 }  // namespace

@@ -60,6 +60,11 @@ double Amplitude440(const std::vector<float>& y, double rate) {
   return 2 * std::hypot(s, c) / static_cast<double>(to - from);
 }
 
+std::string ReadFileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 ErrorKind KindOf(const std::function<void()>& fn, std::string* message = nullptr) {
   try {
     fn();
@@ -257,6 +262,63 @@ TEST(AudioFile, ADamagedFileIsAWarningOrBelowHalfItsLengthAnError) {
     EXPECT_NE(message.find(path + ": decoding stopped after"), std::string::npos) << message;
     EXPECT_NE(message.find("6.000 s its header declares"), std::string::npos) << message;
   }
+}
+
+// libsndfile reads a WAV, AIFF or AU whose data is shorter than its header says as a shorter
+// file, without an error: choreo compares with what the header declares.
+TEST(AudioFile, ATruncatedUncompressedFileIsAWarningOrBelowHalfItsLengthAnError) {
+  const std::string dir = testing::ScratchDir();
+  const std::vector<float> song = StereoSine(44100, 6.0);
+  const log::Level level = log::GetLevel();
+  log::SetLevel(log::Level::kWarning);
+  for (const auto& [extension, format] :
+       std::vector<std::pair<std::string, int>>{{"wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16},
+                                                {"aiff", SF_FORMAT_AIFF | SF_FORMAT_PCM_24},
+                                                {"au", SF_FORMAT_AU | SF_FORMAT_FLOAT}}) {
+    const std::string whole = dir + "/whole." + extension;
+    ASSERT_TRUE(WriteAudio(whole, format, 44100, 2, song));
+    const std::string bytes = ReadFileBytes(whole);
+    const std::string cut70 = dir + "/cut70." + extension, cut30 = dir + "/cut30." + extension;
+    std::ofstream(cut70, std::ios::binary) << bytes.substr(0, bytes.size() * 7 / 10);
+    std::ofstream(cut30, std::ios::binary) << bytes.substr(0, bytes.size() * 3 / 10);
+
+    ::testing::internal::CaptureStderr();
+    const DecodedAudio complete = LoadAudio(whole, 0);
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << "an intact file: no warning";
+    EXPECT_EQ(complete.source_frames, 6u * 44100u) << extension;
+    ::testing::internal::CaptureStderr();
+    const DecodedAudio partial = LoadAudio(cut70, 0);
+    const std::string warning = ::testing::internal::GetCapturedStderr();
+    EXPECT_NEAR(partial.samples.size() / 44100.0, 4.2, 0.05) << extension;
+    EXPECT_NE(warning.find(cut70 + ": decoding stopped after 4.2"), std::string::npos) << warning;
+    EXPECT_NE(warning.find("of the 6.000 s its header declares (the file is damaged or truncated)"),
+              std::string::npos)
+        << warning;
+    std::string message;
+    EXPECT_EQ(KindOf([&] { LoadAudio(cut30, 0); }, &message), ErrorKind::kFormat) << extension;
+    EXPECT_NE(message.find(cut30 + ": decoding stopped after 1.8"), std::string::npos) << message;
+    EXPECT_NE(message.find("of the 6.000 s its header declares"), std::string::npos) << message;
+  }
+  log::SetLevel(level);
+}
+
+// A WAV written to a pipe declares its data size as 0xFFFFFFFF ("unknown"): read to the end.
+TEST(AudioFile, AStreamedWavOfUnknownLengthIsReadWithoutAWarning) {
+  const std::string dir = testing::ScratchDir();
+  ASSERT_TRUE(WriteAudio(dir + "/whole.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 44100, 2,
+                         StereoSine(44100, 2.0)));
+  std::string bytes = ReadFileBytes(dir + "/whole.wav");
+  ASSERT_EQ(bytes.substr(36, 4), "data");
+  bytes.replace(4, 4, "\xff\xff\xff\xff");
+  bytes.replace(40, 4, "\xff\xff\xff\xff");
+  std::ofstream(dir + "/streamed.wav", std::ios::binary) << bytes;
+  const log::Level level = log::GetLevel();
+  log::SetLevel(log::Level::kWarning);
+  ::testing::internal::CaptureStderr();
+  const DecodedAudio streamed = LoadAudio(dir + "/streamed.wav", 0);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  log::SetLevel(level);
+  EXPECT_EQ(streamed.source_frames, 2u * 44100u);
 }
 
 TEST(AudioFile, SilenceHasNoBeatsAndAWarningShortFilesAreDefined) {

@@ -23,17 +23,17 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // A finished song: its provenance exists (written after the motion) for the same song and
-// settings, the motion still has the size and checksum the provenance recorded, and its preview
-// (written last) exists when one is asked for.
+// settings, the motion still has the size and checksum the provenance recorded, and so does its
+// preview (written last, then recorded in the provenance) when one is asked for.
 bool Finished(const BatchJob& job, const json& settings, bool preview) {
   std::error_code ec;
   const std::string provenance = ProvenancePath(job.output);
   if (!fs::is_regular_file(job.output, ec) || !fs::is_regular_file(provenance, ec)) return false;
-  if (preview && !fs::is_regular_file(PreviewPathFor(job.output), ec)) return false;
   try {
     const json p = json::parse(storage::ReadFile(provenance, std::uint64_t{1} << 28));
     return p.value("song", "") == job.song && p.contains("settings") && p["settings"] == settings &&
-           OutputFileMatches(p, job.output);
+           OutputFileMatches(p, job.output) &&
+           (!preview || PreviewFileMatches(p, PreviewPathFor(job.output)));
   } catch (const std::exception&) {
     return false;  // unreadable: make it again
   }
@@ -112,6 +112,7 @@ BatchSummary RunBatch(const Generator& generator, const std::vector<BatchJob>& j
         WriteGeneration(job.output, job.song, settings.generate, &g, generator, settings.compress);
         if (settings.preview) {
           WriteGenerationPreview(PreviewPathFor(job.output), job.song, job.output, g);
+          RecordPreviewFile(ProvenancePath(job.output), PreviewPathFor(job.output));
         }
         out.status = SongOutcome::Status::kGenerated;
         out.frames = g.synthesis.motion.FrameCount();

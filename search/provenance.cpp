@@ -44,13 +44,32 @@ json OutputFileRecord(const std::string& output) {
 
 }  // namespace
 
-bool OutputFileMatches(const json& provenance, const std::string& output) {
+namespace {
+
+// Whether `file` still has the size and checksum of the record `provenance[key]`.
+bool FileMatchesRecord(const json& provenance, const char* key, const std::string& file) {
   std::error_code ec;
-  const auto it = provenance.find("output_file");
+  const auto it = provenance.find(key);
   if (it == provenance.end() || !it->is_object()) return false;
-  const std::uintmax_t bytes = std::filesystem::file_size(output, ec);
+  const std::uintmax_t bytes = std::filesystem::file_size(file, ec);
   return !ec && it->value("bytes", std::uintmax_t{0}) == bytes &&
-         it->value("checksum", "") == storage::FileChecksum(output);
+         it->value("checksum", "") == storage::FileChecksum(file);
+}
+
+}  // namespace
+
+bool OutputFileMatches(const json& provenance, const std::string& output) {
+  return FileMatchesRecord(provenance, "output_file", output);
+}
+
+void RecordPreviewFile(const std::string& provenance_path, const std::string& preview) {
+  json provenance = json::parse(storage::ReadFile(provenance_path, std::uint64_t{1} << 28));
+  provenance["preview_file"] = OutputFileRecord(preview);
+  storage::WriteFileAtomically(provenance_path, provenance.dump(2) + "\n");
+}
+
+bool PreviewFileMatches(const json& provenance, const std::string& preview) {
+  return FileMatchesRecord(provenance, "preview_file", preview);
 }
 
 json SettingsJson(const Generator& generator, const GenerateSettings& settings) {

@@ -9,7 +9,8 @@
 //    "database": {...}, "settings": {...}, "retrieved_music": [...], "path_cost": ...,
 //    "segments": [{"start_frame", "end_frame", "track", "source_first_frame",
 //                  "source_last_frame", "stretch", "transition", "music", "segment"}, ...],
-//    "fills": [...], "warnings": [...], "output_file": {"bytes", "checksum"}}
+//    "fills": [...], "warnings": [...], "output_file": {"bytes", "checksum"},
+//    "preview_file": {"bytes", "checksum"} (batch --preview only)}
 // Nothing in it depends on the run (no timings), so equal runs write equal bytes.
 #pragma once
 
@@ -38,5 +39,11 @@ nlohmann::json ProvenanceJson(const Generation& generation, const Generator& gen
 void WriteProvenance(const std::string& path, nlohmann::json provenance, const std::string& output);
 // True when `output` still has the size and checksum its provenance recorded.
 bool OutputFileMatches(const nlohmann::json& provenance, const std::string& output);
+
+// Adds "preview_file": the size and checksum of the HTML preview `preview` (written after the
+// provenance, which it embeds) to the provenance at `provenance_path`, rewritten atomically.
+void RecordPreviewFile(const std::string& provenance_path, const std::string& preview);
+// True when `preview` still has the size and checksum its provenance recorded.
+bool PreviewFileMatches(const nlohmann::json& provenance, const std::string& preview);
 
 }  // namespace choreo::search

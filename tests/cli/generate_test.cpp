@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "storage/checksum.h"
 #include "storage/file_util.h"
 #include "tests/support/test_support.h"
 
@@ -372,6 +373,35 @@ TEST(BatchCommand, ARerunRedoesADamagedOutput) {
     EXPECT_EQ(storage::ReadFile(out), original);
   }
   r = RunChoreo({"batch", d.db, d.test_songs[0], "-o", dir + "/out", "-q"});
+  EXPECT_EQ(json::parse(storage::ReadFile(dir + "/out/batch-summary.json"))["skipped"], 1);
+}
+
+// Issue 17: the HTML page of `batch --preview` is recorded in the provenance (size and
+// checksum) like the dance, so a rerun redoes a song whose page is truncated, emptied or changed.
+TEST(BatchCommand, ARerunRedoesADamagedPreviewPage) {
+  const CliDatabase& d = Shared();
+  ASSERT_GE(d.test_songs.size(), 1u);
+  const std::string dir = testing::ScratchDir();
+  const std::string stem = dir + "/out/" + fs::path(d.test_songs[0]).stem().string();
+  const std::vector<std::string> batch = {"batch",     d.db, d.test_songs[0], "-o", dir + "/out",
+                                          "--preview", "-q"};
+  auto r = RunChoreo(batch);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string page = storage::ReadFile(stem + ".html");
+  const json record = json::parse(storage::ReadFile(stem + ".bvh.provenance.json"))["preview_file"];
+  EXPECT_EQ(record["bytes"], page.size());
+  EXPECT_EQ(record["checksum"], storage::FileChecksum(stem + ".html"));
+  std::string changed = page;
+  changed[changed.size() / 2] = changed[changed.size() / 2] == 'a' ? 'b' : 'a';
+  for (const std::string& damaged : {page.substr(0, 1000), std::string(), changed}) {
+    storage::WriteFileAtomically(stem + ".html", damaged);
+    r = RunChoreo(batch);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json summary = json::parse(storage::ReadFile(dir + "/out/batch-summary.json"));
+    EXPECT_EQ(summary["generated"], 1) << damaged.size() << " bytes";
+    EXPECT_EQ(storage::ReadFile(stem + ".html"), page);
+  }
+  r = RunChoreo(batch);
   EXPECT_EQ(json::parse(storage::ReadFile(dir + "/out/batch-summary.json"))["skipped"], 1);
 }
 

@@ -1,4 +1,4 @@
 choreo_library(choreo_storage)
 target_link_libraries(choreo_storage ${CHOREO_LIBRARY_SCOPE} choreo_core PkgConfig::HDF5
-                      PkgConfig::SNDFILE PkgConfig::SOXR PkgConfig::ZLIB PkgConfig::XXHASH
+                      PkgConfig::SNDFILE PkgConfig::MPG123 PkgConfig::SOXR PkgConfig::ZLIB PkgConfig::XXHASH
                       nlohmann_json::nlohmann_json)

@@ -1,5 +1,6 @@
 #include "storage/audio_file.h"
 
+#include <mpg123.h>
 #include <sndfile.h>
 #include <soxr.h>
 
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -18,7 +20,7 @@
 namespace choreo::storage {
 namespace {
 
-constexpr sf_count_t kChunkFrames = 1 << 16;
+constexpr std::size_t kChunkFrames = 1 << 16;
 
 struct SndfileCloser {
   void operator()(SNDFILE* file) const { sf_close(file); }
@@ -125,22 +127,145 @@ sf_count_t DeclaredFrames(SNDFILE* file, sf_count_t frames) {
   return frames;
 }
 
-// A decode that stopped early (an error, or fewer frames than the header declares): a warning
-// naming how much was read, or an error when that is less than half of the declared length.
-void CheckDecodedLength(const std::string& path, std::size_t decoded, sf_count_t declared,
-                        double rate, int sf_status) {
-  const bool known = declared > 0 && declared < (sf_count_t{1} << 40);
+// A decode that stopped early (a decoder error, or fewer frames than the header declares): a
+// warning naming how much was read, or an error when that is less than half of the declared
+// length. `decoder_error` is "" when the decoder reached the end without one.
+void CheckDecodedLength(const std::string& path, std::size_t decoded, long long declared,
+                        double rate, const std::string& decoder_error) {
+  const bool known = declared > 0 && declared < (1LL << 40);
   const bool short_read = known && decoded < static_cast<std::size_t>(declared);
-  if (sf_status == SF_ERR_NO_ERROR && !short_read) return;
+  if (decoder_error.empty() && !short_read) return;
   const std::string what =
       path + ": decoding stopped after " + Seconds(decoded / rate) +
       (known ? " of the " + Seconds(declared / rate) + " its header declares" : "") +
-      (sf_status != SF_ERR_NO_ERROR ? " (" + std::string(sf_error_number(sf_status)) + ")"
-                                    : " (the file is damaged or truncated)");
+      (!decoder_error.empty() ? " (" + decoder_error + ")" : " (the file is damaged or truncated)");
   const bool less_than_half =
       known ? 2 * decoded < static_cast<std::size_t>(declared) : decoded == 0;
   Require(!less_than_half, ErrorKind::kFormat, what);
   log::Warn(what);
+}
+
+// An open audio file read as interleaved float frames.
+class Decoder {
+ public:
+  virtual ~Decoder() = default;
+  // Up to `frames` frames into `out`; 0 at the end, or after an error (then Failure() says which).
+  virtual std::size_t Read(float* out, std::size_t frames) = 0;
+  virtual std::string Failure() const = 0;
+  int channels = 0;
+  int sample_rate = 0;
+  long long declared_frames = 0;  // the length the file declares; <= 0 when unknown
+};
+
+class SndfileDecoder : public Decoder {
+ public:
+  SndfileDecoder(SNDFILE* file, const SF_INFO& info) : file_(file) {
+    channels = info.channels;
+    sample_rate = info.samplerate;
+    declared_frames = DeclaredFrames(file, info.frames);
+  }
+  std::size_t Read(float* out, std::size_t frames) override {
+    const sf_count_t got = sf_readf_float(file_.get(), out, static_cast<sf_count_t>(frames));
+    return got > 0 ? static_cast<std::size_t>(got) : 0;
+  }
+  std::string Failure() const override {
+    const int status = sf_error(file_.get());
+    return status == SF_ERR_NO_ERROR ? "" : sf_error_number(status);
+  }
+
+ private:
+  std::unique_ptr<SNDFILE, SndfileCloser> file_;
+};
+
+struct Mpg123Closer {
+  void operator()(mpg123_handle* handle) const {
+    mpg123_close(handle);
+    mpg123_delete(handle);
+  }
+};
+
+// MPEG audio (MP3, MP2) through libmpg123 itself, with the flags libsndfile gives it (so the
+// samples are the ones libsndfile decoded) plus MPG123_QUIET, which libsndfile cannot set: the
+// library's notes on damaged frames went to stderr, even under -q.
+class Mp3Decoder : public Decoder {
+ public:
+  explicit Mp3Decoder(const std::string& path) {
+    int status = MPG123_OK;
+    handle_.reset(mpg123_new(nullptr, &status));
+    Require(handle_ != nullptr, ErrorKind::kInternal,
+            path + ": cannot start the MP3 decoder: " + mpg123_plain_strerror(status));
+    mpg123_handle* h = handle_.get();
+    mpg123_param(h, MPG123_ADD_FLAGS,
+                 MPG123_QUIET | MPG123_FORCE_FLOAT | MPG123_GAPLESS | MPG123_NO_FRANKENSTEIN, 0.0);
+    mpg123_param(h, MPG123_REMOVE_FLAGS, MPG123_AUTO_RESAMPLE, 0.0);
+    long rate = 0;
+    int encoding = 0;
+    if (mpg123_open(h, path.c_str()) != MPG123_OK ||
+        mpg123_getformat(h, &rate, &channels, &encoding) != MPG123_OK) {
+      throw Error(ErrorKind::kFormat, path + ": cannot decode audio: no MPEG audio frame " +
+                                          "could be read (" + mpg123_strerror(h) + ")");
+    }
+    sample_rate = static_cast<int>(rate);
+    off_t length = mpg123_length(h);
+    if (length <= 0 && mpg123_scan(h) == MPG123_OK) length = mpg123_length(h);
+    long accurate = 0;
+    double unused = 0.0;
+    mpg123_getstate(h, MPG123_ACCURATE, &accurate, &unused);
+    // Without a header that gives the length, it is estimated from the file's size: allow two
+    // frames of slack before a decode counts as short.
+    declared_frames = accurate ? length : std::max<long long>(0, length - 2 * 1152);
+    if (encoding != MPG123_ENC_FLOAT_32) mpg123_format(h, rate, channels, MPG123_ENC_FLOAT_32);
+  }
+  std::size_t Read(float* out, std::size_t frames) override {
+    if (ended_) return 0;
+    const std::size_t frame_bytes = sizeof(float) * static_cast<std::size_t>(channels);
+    std::size_t bytes = 0;
+    const int status = mpg123_read(handle_.get(), out, frames * frame_bytes, &bytes);
+    if (status == MPG123_NEW_FORMAT) {
+      error_ = "the sample rate or channel count changes inside the stream";
+    } else if (status != MPG123_OK && status != MPG123_DONE) {
+      error_ = mpg123_strerror(handle_.get());
+    }
+    ended_ = status != MPG123_OK || bytes == 0;
+    return bytes / frame_bytes;
+  }
+  std::string Failure() const override { return error_; }
+
+ private:
+  std::unique_ptr<mpg123_handle, Mpg123Closer> handle_;
+  std::string error_;
+  bool ended_ = false;
+};
+
+// Whether `path` starts with an MPEG audio frame header, after an ID3v2 tag if there is one (a
+// tag can precede FLAC or WAV as well).
+bool StartsWithMpegAudio(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char b[10] = {};
+  if (!in.read(reinterpret_cast<char*>(b), 10)) return false;
+  if (b[0] == 'I' && b[1] == 'D' && b[2] == '3') {
+    const std::streamoff size =
+        ((b[6] & 0x7F) << 21) | ((b[7] & 0x7F) << 14) | ((b[8] & 0x7F) << 7) | (b[9] & 0x7F);
+    in.seekg(10 + size + ((b[5] & 0x10) ? 10 : 0));
+    if (!in.read(reinterpret_cast<char*>(b), 4)) return false;
+  }
+  const int layer = (b[1] >> 1) & 3, bitrate = b[2] >> 4, rate = (b[2] >> 2) & 3;
+  return b[0] == 0xFF && (b[1] & 0xE0) == 0xE0 && layer != 0 && bitrate != 15 && rate != 3;
+}
+
+// The decoder for `path`: libmpg123 for MPEG audio, libsndfile for the rest.
+std::unique_ptr<Decoder> OpenDecoder(const std::string& path) {
+  if (StartsWithMpegAudio(path)) return std::make_unique<Mp3Decoder>(path);
+  SF_INFO info{};
+  SNDFILE* file = sf_open(path.c_str(), SFM_READ, &info);
+  if (file == nullptr) {
+    throw Error(ErrorKind::kFormat, path + ": cannot decode audio: " + OpenFailure(path));
+  }
+  if ((info.format & SF_FORMAT_TYPEMASK) == SF_FORMAT_MPEG) {
+    sf_close(file);
+    return std::make_unique<Mp3Decoder>(path);
+  }
+  return std::make_unique<SndfileDecoder>(file, info);
 }
 
 }  // namespace
@@ -153,38 +278,35 @@ DecodedAudio LoadAudio(const std::string& path, double target_rate) {
   Require(target_rate <= 0 || (target_rate >= 1000 && target_rate <= 768000),
           ErrorKind::kInvalidInput,
           path + ": target sample rate " + std::to_string(target_rate) + " Hz is out of range");
-  SF_INFO info{};
-  std::unique_ptr<SNDFILE, SndfileCloser> file(sf_open(path.c_str(), SFM_READ, &info));
-  if (file == nullptr) {
-    throw Error(ErrorKind::kFormat, path + ": cannot decode audio: " + OpenFailure(path));
-  }
-  Require(info.channels >= 1, ErrorKind::kFormat, path + ": audio has no channels");
-  Require(info.samplerate >= 1000 && info.samplerate <= 768000, ErrorKind::kFormat,
-          path + ": unsupported sample rate " + std::to_string(info.samplerate) + " Hz");
+  const std::unique_ptr<Decoder> decoder = OpenDecoder(path);
+  Require(decoder->channels >= 1, ErrorKind::kFormat, path + ": audio has no channels");
+  Require(decoder->sample_rate >= 1000 && decoder->sample_rate <= 768000, ErrorKind::kFormat,
+          path + ": unsupported sample rate " + std::to_string(decoder->sample_rate) + " Hz");
 
   DecodedAudio decoded;
-  decoded.source_sample_rate = info.samplerate;
-  decoded.source_channels = info.channels;
-  const double source_rate = info.samplerate;
+  decoded.source_sample_rate = decoder->sample_rate;
+  decoded.source_channels = decoder->channels;
+  const double source_rate = decoder->sample_rate;
   if (target_rate <= 0) target_rate = source_rate;
   decoded.sample_rate = target_rate;
   const bool resample = source_rate != target_rate;
-  const int channels = info.channels;
-  if (info.frames > 0 && info.frames < (sf_count_t{1} << 40)) {
-    decoded.samples.reserve(
-        ResampledLength(static_cast<std::size_t>(info.frames), source_rate, target_rate) + 512);
+  const int channels = decoder->channels;
+  if (decoder->declared_frames > 0 && decoder->declared_frames < (1LL << 40)) {
+    decoded.samples.reserve(ResampledLength(static_cast<std::size_t>(decoder->declared_frames),
+                                            source_rate, target_rate) +
+                            512);
   }
   std::unique_ptr<Resampler> resampler;
   if (resample) resampler = std::make_unique<Resampler>(path, source_rate, target_rate);
 
-  std::vector<float> interleaved(static_cast<std::size_t>(kChunkFrames) * channels);
-  std::vector<float> mono(static_cast<std::size_t>(kChunkFrames));
+  std::vector<float> interleaved(kChunkFrames * static_cast<std::size_t>(channels));
+  std::vector<float> mono(kChunkFrames);
   std::size_t total_frames = 0;
   for (;;) {
-    const sf_count_t got = sf_readf_float(file.get(), interleaved.data(), kChunkFrames);
-    if (got <= 0) break;
-    for (sf_count_t i = 0; i < got; ++i) {
-      const float* frame = interleaved.data() + static_cast<std::size_t>(i) * channels;
+    const std::size_t got = decoder->Read(interleaved.data(), kChunkFrames);
+    if (got == 0) break;
+    for (std::size_t i = 0; i < got; ++i) {
+      const float* frame = interleaved.data() + i * channels;
       float value;
       if (channels == 1) {
         value = frame[0];
@@ -199,17 +321,17 @@ DecodedAudio LoadAudio(const std::string& path, double target_rate) {
                         Seconds((total_frames + i) / source_rate) + ") is " +
                         (std::isnan(value) ? "NaN" : "infinite"));
       }
-      mono[static_cast<std::size_t>(i)] = value;
+      mono[i] = value;
     }
     if (resampler) {
-      resampler->Process(mono.data(), static_cast<std::size_t>(got), decoded.samples);
+      resampler->Process(mono.data(), got, decoded.samples);
     } else {
-      decoded.samples.insert(decoded.samples.end(), mono.begin(), mono.begin() + got);
+      decoded.samples.insert(decoded.samples.end(), mono.begin(),
+                             mono.begin() + static_cast<std::ptrdiff_t>(got));
     }
-    total_frames += static_cast<std::size_t>(got);
+    total_frames += got;
   }
-  CheckDecodedLength(path, total_frames, DeclaredFrames(file.get(), info.frames), source_rate,
-                     sf_error(file.get()));
+  CheckDecodedLength(path, total_frames, decoder->declared_frames, source_rate, decoder->Failure());
   Require(total_frames > 0, ErrorKind::kInvalidInput, path + ": contains no audio samples");
   decoded.source_frames = total_frames;
   if (resampler) {

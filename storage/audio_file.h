@@ -1,4 +1,5 @@
-// Audio decoding for analysis: any format libsndfile reads, mixed to mono by the channel mean,
+// Audio decoding for analysis: any format libsndfile reads (MPEG audio through libmpg123 itself,
+// quietly, to the same samples), mixed to mono by the channel mean,
 // resampled with soxr (high quality) to the analysis rate (not resampled when already there).
 #pragma once
 

@@ -147,5 +147,36 @@ TEST(CliAnalyze, ATruncatedWavIsAnErrorBelowHalfAndAWarningAbove) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/cut70.h5"));
 }
 
+// Issue 17: -q is errors only, libmpg123's notes on damaged frames included.
+TEST(CliAnalyze, ADamagedMp3PrintsNoDecoderNotesAndNothingUnderQuiet) {
+  const std::string dir = testing::ScratchDir();
+  SF_INFO info{};
+  info.samplerate = 44100;
+  info.channels = 1;
+  info.format = SF_FORMAT_MPEG | SF_FORMAT_MPEG_LAYER_III;
+  SNDFILE* f = sf_open((dir + "/song.mp3").c_str(), SFM_WRITE, &info);
+  ASSERT_NE(f, nullptr) << sf_strerror(nullptr);
+  std::vector<float> y(44100 * 6);
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    y[i] = static_cast<float>(0.5 * std::sin(0.0627 * i) * ((i / 11025) % 2));
+  }
+  sf_writef_float(f, y.data(), static_cast<sf_count_t>(y.size()));
+  sf_close(f);
+  std::string bytes = storage::ReadFile(dir + "/song.mp3");
+  for (std::size_t k = 0; k < 20; ++k) {
+    for (std::size_t j = 0; j < 4; ++j) bytes[bytes.size() / 4 + k * bytes.size() / 40 + j] ^= 0x5A;
+  }
+  storage::WriteFileAtomically(dir + "/garbled.mp3", bytes);
+  const auto quiet = RunChoreo({"analyze", "-q", dir + "/garbled.mp3", "-o", dir + "/q.h5"});
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/q.h5"));
+  const auto loud = RunChoreo({"analyze", dir + "/garbled.mp3", "-o", dir + "/l.h5"});
+  EXPECT_EQ(loud.exit_code, 0) << loud.err;
+  for (const char* library : {"mpg123", "Note:", "Illegal", "dequantization"}) {
+    EXPECT_EQ(loud.err.find(library), std::string::npos) << library << " in: " << loud.err;
+  }
+}
+
 }  // namespace
 }  // namespace choreo

@@ -264,6 +264,74 @@ TEST(AudioFile, ADamagedFileIsAWarningOrBelowHalfItsLengthAnError) {
   }
 }
 
+// Every frame of `path` as libsndfile decodes it, mixed to mono as LoadAudio mixes.
+std::vector<float> MonoBySndfile(const std::string& path) {
+  SF_INFO info{};
+  SNDFILE* file = sf_open(path.c_str(), SFM_READ, &info);
+  if (file == nullptr) return {};
+  std::vector<float> frames(static_cast<std::size_t>(info.frames) * info.channels);
+  frames.resize(static_cast<std::size_t>(sf_readf_float(file, frames.data(), info.frames)) *
+                info.channels);
+  sf_close(file);
+  std::vector<float> mono;
+  for (std::size_t i = 0; i < frames.size(); i += info.channels) {
+    double sum = 0.0;
+    for (int c = 0; c < info.channels; ++c) sum += frames[i + c];
+    mono.push_back(static_cast<float>(sum / info.channels));
+  }
+  return mono;
+}
+
+// `bytes` with 4 random bytes every 1/40 of the file from a quarter in: damaged MPEG frames.
+std::string Garbled(std::string bytes) {
+  std::mt19937_64 rng(1);
+  for (std::size_t k = 0; k < 20; ++k) {
+    const std::size_t at = bytes.size() / 4 + k * bytes.size() / 40;
+    for (std::size_t j = 0; j < 4; ++j) bytes[at + j] = static_cast<char>(rng());
+  }
+  return bytes;
+}
+
+// MP3 is decoded with libmpg123 itself (quietly), to the very samples libsndfile gives.
+TEST(AudioFile, AnMp3DecodesToTheSamplesLibsndfileGivesAndTheDecoderPrintsNothing) {
+  const std::string dir = testing::ScratchDir();
+  const std::string mp3 = dir + "/song.mp3";
+  ASSERT_TRUE(
+      WriteAudio(mp3, SF_FORMAT_MPEG | SF_FORMAT_MPEG_LAYER_III, 44100, 2, StereoSine(44100, 6.0)));
+  const std::vector<float> reference = MonoBySndfile(mp3);
+  ASSERT_GT(reference.size(), 5u * 44100u);
+  const log::Level level = log::GetLevel();
+  log::SetLevel(log::Level::kWarning);
+  ::testing::internal::CaptureStderr();
+  const DecodedAudio decoded = LoadAudio(mp3, 0);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(decoded.source_channels, 2);
+  EXPECT_EQ(decoded.source_sample_rate, 44100);
+  EXPECT_EQ(decoded.samples, reference) << "not the samples libsndfile decodes";
+  // Named .wav, or behind an ID3v2 tag, it is still MPEG audio.
+  const std::string bytes = ReadFileBytes(mp3);
+  std::ofstream(dir + "/misnamed.wav", std::ios::binary) << bytes;
+  std::ofstream(dir + "/tagged.mp3", std::ios::binary)
+      << std::string("ID3\x03\x00\x00\x00\x00\x00\x0a", 10) << std::string(10, '\0') << bytes;
+  EXPECT_EQ(LoadAudio(dir + "/misnamed.wav", 0).samples, reference);
+  EXPECT_EQ(LoadAudio(dir + "/tagged.mp3", 0).samples, reference);
+
+  // Damaged frames: libmpg123's own notes ("Illegal Audio-MPEG-Header", "dequantization
+  // failed") reached stderr through libsndfile; now only choreo's messages do.
+  std::ofstream(dir + "/garbled.mp3", std::ios::binary) << Garbled(bytes);
+  ::testing::internal::CaptureStderr();
+  LoadAudio(dir + "/garbled.mp3", 0);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  for (const char* library : {"mpg123", "Note:", "Illegal", "dequantization", "resync"}) {
+    EXPECT_EQ(err.find(library), std::string::npos) << library << " in: " << err;
+  }
+  log::SetLevel(log::Level::kQuiet);
+  ::testing::internal::CaptureStderr();
+  LoadAudio(dir + "/garbled.mp3", 0);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << "errors only";
+  log::SetLevel(level);
+}
+
 // libsndfile reads a WAV, AIFF or AU whose data is shorter than its header says as a shorter
 // file, without an error: choreo compares with what the header declares.
 TEST(AudioFile, ATruncatedUncompressedFileIsAWarningOrBelowHalfItsLengthAnError) {

@@ -1,4 +1,5 @@
-// Audio decoding for analysis: any format libsndfile reads, mixed to mono by the channel mean,
+// Audio decoding for analysis: any format libsndfile reads (MPEG audio through libmpg123 itself,
+// quietly, to the same samples), mixed to mono by the channel mean,
 // resampled with soxr (high quality) to the analysis rate (not resampled when already there).
 #pragma once
 
@@ -20,7 +21,8 @@ struct DecodedAudio {
 
 // Decodes `path` and resamples to `target_rate` Hz (<= 0: keep the file's rate). Errors name the
 // file: kNotFound (missing), kFormat (not audio libsndfile can decode, corrupt, unsupported
-// rate), kInvalidInput (no samples, NaN/Inf samples). Streams in chunks: memory is the output
+// rate, or a decode that ends before half of the length its header declares; after half, a
+// warning), kInvalidInput (no samples, NaN/Inf samples). Streams in chunks: memory is the output
 // plus ~1 MB. Rates from 1 kHz to 768 kHz are accepted.
 DecodedAudio LoadAudio(const std::string& path, double target_rate);
 

@@ -423,7 +423,7 @@ void MoveContext::HoldFoot(Side actual, double beat) {
   FootTrack& track = tracks_.feet[static_cast<int>(actual)];
   FootKey hold = track.Last();
   if (hold.beat >= beat) return;
-  hold.beat = beat, hold.lift = 0.0, hold.sharpness = 1.0;
+  hold.beat = beat, hold.lift = 0.0, hold.sharpness = 1.0, hold.contact = FootContact::kBall;
   track.Add(hold);
 }
 
@@ -484,6 +484,20 @@ void MoveContext::InsertStep(Side side, double from, double to, const Eigen::Vec
   tracks_.feet[static_cast<int>(actual)].InsertSwing(Beat(from), {key});
 }
 
+void MoveContext::InsertTurn(Side side, double from, double to, double yaw_deg,
+                             FootContact contact) {
+  const Side actual = Actual(side);
+  tracks_.feet[static_cast<int>(actual)].InsertTurn(Beat(from), Beat(to), FootYaw(actual, yaw_deg),
+                                                    contact);
+}
+
+double MoveContext::TurnedOut(Side side) const {
+  const Side actual = Actual(side);
+  const double yaw = tracks_.feet[static_cast<int>(actual)].At(Beat(0.0)).yaw;
+  const double turned = std::remainder(yaw - FootYaw(actual, 0.0), 2.0 * M_PI) / kDegrees;
+  return frame_.mirrored ? -turned : turned;
+}
+
 std::vector<FootKey> MoveContext::KickKeys(Side actual, double at, double to,
                                            const Eigen::Vector3d& peak, double pitch_deg,
                                            const Eigen::Vector2d& land) const {
@@ -527,6 +541,7 @@ void MoveContext::Pivot(Side side, double from, double to, double yaw_deg, doubl
   key.pitch = pitch_deg * kDegrees;
   key.lift = 0.0;
   key.sharpness = 1.0;
+  key.contact = FootContact::kBall;
   tracks_.feet[static_cast<int>(actual)].Add(key);
 }
 

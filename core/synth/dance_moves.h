@@ -67,6 +67,11 @@ class MoveContext {
   // As Kick, but into a move that is already keyed, as InsertStep.
   void InsertKick(Side side, double from, double at, double to, const Eigen::Vector3d& peak,
                   double pitch_deg, const Eigen::Vector2d& land);
+  // The planted foot `side`, standing still from `from` to `to` in a move that is already keyed,
+  // turns about `contact` to face `yaw_deg` (move-local; FootTrack::InsertTurn).
+  void InsertTurn(Side side, double from, double to, double yaw_deg, FootContact contact);
+  // How far (degrees, move-local) the foot `side` is turned from where Home faces.
+  double TurnedOut(Side side) const;
   // The planted foot `side` turns about its toe to face `yaw_deg` and rises by `pitch_deg`.
   void Pivot(Side side, double from, double to, double yaw_deg, double pitch_deg = 0.0);
   // The whole body leaves the floor at `from`, is `height` m up at `peak`, lands at `to`.

@@ -21,7 +21,9 @@ std::vector<DanceStyle> MakeStyles() {
   s[0].arm_bias = Bias(5, 5, 15), s[0].energy = 2, s[0].sharpness = 1.6;
   s[0].moves = {{"toprock", 3}, {"kick", 2}, {"hop", 0.6}, {"turn", 1}, {"bounce", 1}};
   s[0].basic_moves = {"toprock", "kick"};
-  s[0].step_reach = 0.2, s[0].step_lift = 0.16;                            // wide toprock steps
+  s[0].step_reach = 0.2, s[0].step_lift = 0.16;
+  s[0].swivel_share = 0.8,
+  s[0].quick_share = 0.4;  // Indian-step twists, quick toprock // wide toprock steps
   s[0].kick_share = 0.3, s[0].kick_height = 0.3, s[0].level_range = 0.24;  // get-downs
   // pop: hits and isolations, robot arms, waves; upright, stiff, almost no bounce.
   s[1].genre = "gPO", s[1].stance_width = 0.3, s[1].drop = 0.02, s[1].groove = 0.03;
@@ -31,6 +33,7 @@ std::vector<DanceStyle> MakeStyles() {
   s[1].basic_moves = {"pop", "arm_wave"};
   s[1].step_share = 0.7, s[1].step_lift = 0.1, s[1].arm_flow = 25;  // robot arms hold angles
   s[1].kick_share = 0.1, s[1].kick_height = 0.2;
+  s[1].swivel_share = 0.8, s[1].quick_share = 0.2;  // twist-o-flex
   // lock: points, punches, knee lifts, freezes; sharp.
   s[2].genre = "gLO", s[2].stance_width = 0.32, s[2].drop = 0.05, s[2].groove = 0.07;
   s[2].lean_deg = 6, s[2].arm = MakeArm(-68, 15, 40), s[2].arm_bias = Bias(0, 0, 10);
@@ -39,6 +42,7 @@ std::vector<DanceStyle> MakeStyles() {
   s[2].basic_moves = {"point", "punch"};
   s[2].step_share = 0.7, s[2].step_lift = 0.14, s[2].arm_flow = 40;
   s[2].kick_share = 0.35, s[2].kick_height = 0.35;  // lock kicks
+  s[2].swivel_share = 0.7, s[2].quick_share = 0.3;
   // middle hip-hop: the down bounce, grooves, step touches; knees bent.
   s[3].genre = "gMH", s[3].stance_width = 0.3, s[3].turnout_deg = 5, s[3].drop = 0.06;
   s[3].groove = 0.09, s[3].lean_deg = 8, s[3].arm = MakeArm(-72, 20, 40);
@@ -47,6 +51,7 @@ std::vector<DanceStyle> MakeStyles() {
   s[3].basic_moves = {"bounce", "groove"};
   s[3].step_share = 0.9, s[3].step_lift = 0.14;
   s[3].kick_share = 0.15, s[3].kick_height = 0.25;
+  s[3].swivel_share = 0.8, s[3].quick_share = 0.3;
   // LA hip-hop: laid back sways and grooves, arms low and loose.
   s[4].genre = "gLH", s[4].stance_width = 0.28, s[4].turnout_deg = 5, s[4].drop = 0.03;
   s[4].groove = 0.1, s[4].lean_deg = -2, s[4].arm = MakeArm(-80, 10, 20);
@@ -55,6 +60,7 @@ std::vector<DanceStyle> MakeStyles() {
   s[4].basic_moves = {"step_touch", "sway"};
   s[4].step_share = 0.8, s[4].step_lift = 0.12, s[4].arm_flow = 30;  // laid back
   s[4].kick_share = 0.1, s[4].kick_height = 0.2;
+  s[4].swivel_share = 0.8, s[4].quick_share = 0.25;  // heel-toe swivels
   // house: jacking torso, quick footwork; leaning forward, arms forward.
   s[5].genre = "gHO", s[5].stance_width = 0.24, s[5].drop = 0.05, s[5].groove = 0.1;
   s[5].lean_deg = 12, s[5].arm = MakeArm(-62, 25, 55), s[5].arm_bias = Bias(0, 15, 15);
@@ -63,6 +69,8 @@ std::vector<DanceStyle> MakeStyles() {
   s[5].basic_moves = {"jack", "toe_tap"};
   s[5].step_lift = 0.08, s[5].stride = 0.26, s[5].arm_flow = 25;  // low, quick shuffles that travel
   s[5].kick_share = 0.4, s[5].kick_height = 0.2;                  // flicks
+  // Heel-toe swivels between the steps, shuffles.
+  s[5].step_share = 0.8, s[5].swivel_share = 0.9, s[5].quick_share = 0.6;
   // waack: arm whips over the head, points, poses; upright, arms high.
   s[6].genre = "gWA", s[6].stance_width = 0.28, s[6].drop = 0.02, s[6].groove = 0.05;
   s[6].lean_deg = -3, s[6].arm = MakeArm(-60, 10, 30), s[6].arm_bias = Bias(15, -5, 0);
@@ -71,6 +79,7 @@ std::vector<DanceStyle> MakeStyles() {
   s[6].basic_moves = {"waack", "point"};
   s[6].arm_flow = 55, s[6].step_share = 0.8, s[6].step_lift = 0.1;  // whips on light feet
   s[6].kick_share = 0.15, s[6].kick_height = 0.25;
+  s[6].swivel_share = 0.6, s[6].quick_share = 0.3;
   // krump: stomps, chest pops, jabs; low, wide, forward, arms bent high, hard.
   s[7].genre = "gKR", s[7].stance_width = 0.44, s[7].turnout_deg = 10, s[7].drop = 0.09;
   s[7].groove = 0.1, s[7].lean_deg = 16, s[7].arm = MakeArm(-45, 30, 85);
@@ -79,6 +88,7 @@ std::vector<DanceStyle> MakeStyles() {
   s[7].basic_moves = {"stomp", "chest_pop"};
   s[7].step_lift = 0.24, s[7].step_reach = 0.18;  // stomps
   s[7].kick_share = 0.1, s[7].kick_height = 0.22, s[7].level_range = 0.22;
+  s[7].swivel_share = 0.4, s[7].quick_share = 0.15;
   // street jazz: jazz squares, rock steps, kicks, turns; upright, turned out, arms out.
   s[8].genre = "gJS", s[8].stance_width = 0.26, s[8].turnout_deg = 15, s[8].drop = 0.025;
   s[8].groove = 0.05, s[8].lean_deg = 2, s[8].arm = MakeArm(-50, 15, 25);
@@ -86,7 +96,8 @@ std::vector<DanceStyle> MakeStyles() {
   s[8].moves = {{"jazz_square", 3}, {"rock_step", 2}, {"kick", 1.5}, {"turn", 1}, {"sway", 0.5}};
   s[8].basic_moves = {"jazz_square", "rock_step"};
   s[8].step_share = 0.9, s[8].step_lift = 0.12, s[8].arm_flow = 40;
-  s[8].kick_share = 0.4, s[8].kick_height = 0.45;  // jazz kicks
+  s[8].kick_share = 0.4, s[8].kick_height = 0.45;   // jazz kicks
+  s[8].swivel_share = 0.8, s[8].quick_share = 0.4;  // swivels, kick-ball-changes
   // ballet jazz, in 3/4: balances, waltz boxes and turns, port de bras; turned out, rising,
   // arms rounded.
   s[9].genre = "gJB", s[9].stance_width = 0.2, s[9].turnout_deg = 30, s[9].drop = 0.01;
@@ -95,8 +106,9 @@ std::vector<DanceStyle> MakeStyles() {
   s[9].moves = {{"balance", 3}, {"waltz_box", 2}, {"waltz_turn", 2}, {"port_de_bras", 2}};
   s[9].basic_moves = {"balance", "port_de_bras"};
   s[9].step_lift = 0.1, s[9].arm_flow = 30;  // small steps on the ball of the foot, rounded arms
-  s[9].kick_share = 0.35, s[9].kick_height = 0.4;  // battements and developpes
-  s[9].level_range = 0.2;                          // plies
+  s[9].kick_share = 0.35, s[9].kick_height = 0.4;   // battements and developpes
+  s[9].level_range = 0.2;                           // plies
+  s[9].swivel_share = 0.5, s[9].quick_share = 0.4;  // pas de bourree
   return s;
 }
 

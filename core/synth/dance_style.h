@@ -38,6 +38,14 @@ struct DanceStyle {
   double step_lift = 0.09;
   double stride = 0.2;
   double step_reach = 0.15;  // metres a step may land away from home (out, forward or back)
+  // Of the other beats, the share in which the free foot swivels on its heel, toes up, out or in
+  // by up to swivel_deg (twists, heel-toe swivels), or back to where it faces.
+  double swivel_share = 0.0;
+  double swivel_deg = 30.0;
+  // Of the steps, the share that are a quick ball change: the free foot steps, and right after
+  // it lands the other foot steps after it, two weight changes on one beat (shuffles,
+  // kick-ball-changes, pas de bourree).
+  double quick_share = 0.0;
   // Of those steps, the share in which the free foot first kicks up and out in front, about
   // kick_height metres high (flicks, kick-ball-changes, battements).
   double kick_share = 0.0;

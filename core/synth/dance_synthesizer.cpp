@@ -25,6 +25,8 @@ constexpr double kReachSlack = 3.0;        // metres of pelvis rise allowed per 
 // kSquatFrom + kSquatRange, and lets the knees bend kSquatExtraKneeDeg further.
 constexpr double kSquatFrom = 0.12, kSquatRange = 0.12;
 constexpr double kSquatHeelRaise = 18.0 * kDegrees;
+constexpr double kWidestKneeTurn = 25.0 * kDegrees;  // from where the pelvis faces
+constexpr int kContactIterations = 4;  // of the leg's IK, to keep a planted foot's contact point
 constexpr double kSquatExtraKneeDeg = 20.0;
 
 Eigen::Vector2d RotateHeading(const Eigen::Vector2d& v, double heading_rad) {
@@ -62,12 +64,15 @@ struct Choreography {
   std::vector<PlacedMove> moves;
 };
 
-constexpr double kFloorRadius = 1.0;
+constexpr double kFloorRadius = 1.0;  // the dancer wanders within this far of the middle
 // Farthest a footwork step lands from home: farther, the ankle could not keep the foot flat.
 constexpr double kLongestStep = 0.25;
 constexpr double kWidestStance = 0.5;  // metres between the toes after a footwork step
 // Beats both feet stay down after a footwork beat before the next step leaves: the accent.
-constexpr double kStepDelay = 0.1;  // the dancer wanders within this far of the middle
+constexpr double kStepDelay = 0.1;
+// Where a ball change's first step lands, in beats after the footwork beat: off the half beat,
+// so that its stop does not read as a beat of its own.
+constexpr double kQuickLanding = 0.6;
 
 // Where the dancer is heading on the floor; a new spot when the old one is reached, always
 // inside the floor, so travel drifts back towards the middle.
@@ -92,28 +97,54 @@ bool Airborne(const Track& hop, double from, double to) {
   return false;
 }
 
+// True if the dancer sinks into a squat (heels raised) between `from` and `to`.
+bool Squatting(const DanceTracks& tracks, double from, double to) {
+  for (double u = 0.0; u <= 1.0; u += 0.125) {
+    const double beat = from + u * (to - from);
+    if (tracks.pose[2].At(beat) + tracks.groove.At(beat) > kSquatFrom) return true;
+  }
+  return false;
+}
+
+// The free foot swivels on its heel (on its ball in a squat, whose heels are up): back to
+// where it faces when it is turned, else out (or, less often, in) by up to the style's swivel.
+void Swivel(MoveContext& step, const DanceStyle& style, Side side, bool squatting, Random& random) {
+  const double outward = side == Side::kLeft ? 1.0 : -1.0;
+  double yaw = 0.0;
+  if (std::abs(step.TurnedOut(side)) < 10.0)
+    yaw = outward * (random.Chance(0.7) ? 1.0 : -0.6) * style.swivel_deg * random.Uniform(0.6, 1.0);
+  step.InsertTurn(side, kStepDelay, 1.0, yaw, squatting ? FootContact::kBall : FootContact::kHeel);
+}
+
 // Footwork between a move's own steps: AIST++ dancers step or shift their weight on most
 // beats, so on a beat where both feet stand still the unweighted foot steps (leaving the floor
 // after the last beat and landing on this one), part way along the dancer's path, and the
-// weight follows it onto the new foot.
+// weight follows it onto the new foot; or it swivels on its heel; or, in a quick ball change,
+// the other foot steps after it.
 void AddFootwork(DanceTracks& tracks, const DanceStyle& style, const Dancer& dancer, int start,
                  int beats, FloorPath& path, Random& random) {
   for (int k = 1; k <= beats; ++k) {
     const double from = start + k - 1, to = start + k;
     if (!tracks.feet[0].StillBetween(from, to) || !tracks.feet[1].StillBetween(from, to) ||
-        Airborne(tracks.hop, from, to) || !random.Chance(style.step_share))
+        Airborne(tracks.hop, from, to))
       continue;
     const double weight = tracks.pose[1].At(from);
     const Side side = weight < 0.4 ? Side::kRight : weight > 0.6 ? Side::kLeft : path.next_side;
+    const Side other = side == Side::kLeft ? Side::kRight : Side::kLeft;
     MoveFrame frame;
     frame.start_beat = from;
     frame.heading_deg = tracks.pose[0].At(to);
     const Eigen::Vector3d l = tracks.feet[0].At(from).toe, r = tracks.feet[1].At(from).toe;
     frame.center = Eigen::Vector2d(0.5 * (l.x() + r.x()), 0.5 * (l.z() + r.z())) -
                    RotateHeading(Eigen::Vector2d(0, kToeForward), frame.heading_deg * kDegrees);
+    MoveContext step(tracks, frame, style, dancer, 1, random);
+    if (!random.Chance(style.step_share)) {
+      if (random.Chance(style.swivel_share))
+        Swivel(step, style, side, Squatting(tracks, from, to), random);
+      continue;
+    }
     const Eigen::Vector2d travel =
         path.Toward(frame.center, style.stride * dancer.amplitude, random);
-    MoveContext step(tracks, frame, style, dancer, 1, random);
     const Eigen::Vector2d local = RotateHeading(travel, -frame.heading_deg * kDegrees);
     // Out to the side, forward or back of home by up to the style's reach (never across the
     // other foot), so that the next step has somewhere to go.
@@ -123,11 +154,15 @@ void AddFootwork(DanceTracks& tracks, const DanceStyle& style, const Dancer& dan
     if (offset.norm() > kLongestStep) offset *= kLongestStep / offset.norm();
     Eigen::Vector2d land = step.Home(side) + offset;
     // No wider than the legs can straddle with both feet flat.
-    const Eigen::Vector3d other = tracks.feet[1 - static_cast<int>(side)].At(from).toe;
-    const Eigen::Vector2d other_local = RotateHeading(
-        Eigen::Vector2d(other.x(), other.z()) - frame.center, -frame.heading_deg * kDegrees);
+    const auto local_toe = [&](Side s) {
+      const Eigen::Vector3d toe = tracks.feet[static_cast<int>(s)].At(from).toe;
+      return RotateHeading(Eigen::Vector2d(toe.x(), toe.z()) - frame.center,
+                           -frame.heading_deg * kDegrees);
+    };
+    const Eigen::Vector2d other_local = local_toe(other);
     const Eigen::Vector2d apart = land - other_local;
     if (apart.norm() > kWidestStance) land = other_local + apart * (kWidestStance / apart.norm());
+    Side weighted = side;
     if (random.Chance(style.kick_share)) {
       // On the way the free foot flicks up and out in front, toes pointed, then lands.
       const double height = style.kick_height * dancer.amplitude * random.Uniform(0.6, 1.0);
@@ -135,13 +170,23 @@ void AddFootwork(DanceTracks& tracks, const DanceStyle& style, const Dancer& dan
       const Eigen::Vector3d peak(home.x() + outward * random.Uniform(0.0, 0.5) * height, height,
                                  home.y() + random.Uniform(0.5, 1.0) * height);
       step.InsertKick(side, kStepDelay, 0.55, 1.0, peak, 35.0, land);
+    } else if (random.Chance(style.quick_share)) {
+      // Ball change: the free foot lands by the middle of the beat, and the other one follows it
+      // half as far, landing on the beat.
+      const double lift = style.step_lift * random.Uniform(0.5, 0.9);
+      step.InsertStep(side, kStepDelay, kQuickLanding, land, lift);
+      Eigen::Vector2d follow = other_local + 0.5 * (land - local_toe(side));
+      const Eigen::Vector2d spread = follow - land;
+      if (spread.norm() > kWidestStance) follow = land + spread * (kWidestStance / spread.norm());
+      step.InsertStep(other, kQuickLanding + kStepDelay, 1.0, follow, 0.7 * lift);
+      weighted = other;
     } else {
       step.InsertStep(side, kStepDelay, 1.0, land, style.step_lift * random.Uniform(0.7, 1.3));
     }
-    const double landed = side == Side::kLeft ? 0.2 : 0.8;
+    const double landed = weighted == Side::kLeft ? 0.2 : 0.8;
     const double move_weight = tracks.pose[1].At(to);
     if (std::abs(move_weight - 0.5) < 0.2) tracks.pose[1].SetValue(to, landed);
-    path.next_side = side == Side::kLeft ? Side::kRight : Side::kLeft;
+    path.next_side = weighted == Side::kLeft ? Side::kRight : Side::kLeft;
   }
 }
 
@@ -163,6 +208,7 @@ Choreography Choreograph(const DanceSpec& spec, const Dancer& dancer, int beats_
       key.toe = Eigen::Vector3d(w.x(), 0.0, w.y());
       const double turnout = side == Side::kLeft ? style.turnout_deg : -style.turnout_deg;
       key.yaw = (frame.heading_deg + turnout) * kDegrees;
+      c.tracks.feet[static_cast<int>(side)].SetHeelToBall(HeelToBall(side));
       c.tracks.feet[static_cast<int>(side)].Add(key);
     }
     c.tracks.hop.Add(0.0, 0.0);
@@ -294,13 +340,15 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
     // foot points its toes as much.
     // (Not while kicking: the squat and the kick together would fold the hip too far.)
     const double kicking =
-        std::clamp(std::max(feet[0].toe.y(), feet[1].toe.y()) / kLiftedKneeHeight, 0.0, 1.0);
+        std::clamp(std::max(feet[0].Height(), feet[1].Height()) / kLiftedKneeHeight, 0.0, 1.0);
     const double squat = (1.0 - kicking) * std::clamp((drop - kSquatFrom) / kSquatRange, 0.0, 1.0);
     const double deepest_knee_deg = kDeepestKneeDeg + squat * kSquatExtraKneeDeg;
     Eigen::Quaterniond foot_rotation[2];
     Eigen::Vector3d ankle[2];
     for (int s = 0; s < 2; ++s) {
-      const double pitch = feet[s].pitch + squat * kSquatHeelRaise;
+      // (A foot swivelling on its heel keeps it down.)
+      const bool on_ball = feet[s].contact == FootContact::kBall;
+      const double pitch = feet[s].pitch + (on_ball ? squat * kSquatHeelRaise : 0.0);
       foot_rotation[s] = Eigen::AngleAxisd(feet[s].yaw, Eigen::Vector3d::UnitY()) *
                          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX());
       Eigen::Vector3d toe = feet[s].toe;
@@ -312,7 +360,7 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
     // holding it up.
     Eigen::Vector3d support[2] = {feet[0].toe, feet[1].toe};
     for (int s = 0; s < 2; ++s) {
-      const double lifted = std::clamp(feet[s].toe.y() / kLiftedKneeHeight, 0.0, 1.0);
+      const double lifted = std::clamp(feet[s].Height() / kLiftedKneeHeight, 0.0, 1.0);
       support[s] += 0.5 * lifted * (feet[1 - s].toe - feet[s].toe);
     }
     const double blend = 0.2 + 0.6 * pose.weight;
@@ -330,7 +378,7 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
       const double dh = std::hypot(hip.x() - ankle[s].x(), hip.z() - ankle[s].z());
       // A lifted foot bends its knee freely (a knee lift, a kick's chamber): the limit eases
       // off over the first kLiftedKneeHeight of the lift, so the pelvis does not rise with it.
-      const double lifted = std::clamp(feet[s].toe.y() / kLiftedKneeHeight, 0.0, 1.0);
+      const double lifted = std::clamp(feet[s].Height() / kLiftedKneeHeight, 0.0, 1.0);
       const double knee = deepest_knee_deg + lifted * (settings.ik.max_knee_deg - deepest_knee_deg);
       const double folded = 1.001 * LegLength(side, knee);
       if (dh < folded) {
@@ -346,7 +394,7 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
       if (dh < reach) {
         // A foot in the air need not be reached exactly: the bound eases off as it rises
         // (continuously, so the pelvis does not jump when a foot leaves or lands).
-        const double slack = kReachSlack * std::max(0.0, feet[s].toe.y() - 0.03);
+        const double slack = kReachSlack * std::max(0.0, feet[s].Height() - 0.03);
         const double max_hip_y = ankle[s].y() + std::sqrt(reach * reach - dh * dh) + slack;
         root.y() = std::min(root.y(), max_hip_y - (hip.y() - root.y()));
       }
@@ -363,16 +411,37 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
       // A planted knee points over its toes; a lifted one turns halfway back towards where the
       // pelvis faces and up (a kick's chamber), so that neither a turned-out leg nor a foot
       // kicked out in front twists the hip beyond its range.
-      const double lifted = std::clamp(feet[s].toe.y() / kLiftedKneeHeight, 0.0, 1.0);
+      const double lifted = std::clamp(feet[s].Height() / kLiftedKneeHeight, 0.0, 1.0);
       const double facing = (heading + pose.pelvis_yaw) * kDegrees;
-      const double knee_yaw =
+      double knee_yaw =
           feet[s].yaw + 0.5 * lifted * std::remainder(facing - feet[s].yaw, 2.0 * M_PI);
+      // A foot turned far out (turnout and a swivel) turns the knee only as far as the hip
+      // rotates; the ankle turns the rest.
+      knee_yaw = facing + std::clamp(std::remainder(knee_yaw - facing, 2.0 * M_PI),
+                                     -kWidestKneeTurn, kWidestKneeTurn);
       in.knee_direction =
           (Eigen::AngleAxisd(knee_yaw, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitZ() +
            lifted * Eigen::Vector3d::UnitY())
               .normalized();
       in.foot_rotation = foot_rotation[s];
-      const LegIkResult leg = SolveLegIk(in, settings.ik);
+      LegIkResult leg = SolveLegIk(in, settings.ik);
+      // An ankle that cannot turn as far as asked turns the foot about the ankle, which would
+      // move the point it stands on: move the ankle instead, so that this point stays put.
+      if (feet[s].planted) {
+        const Side side = static_cast<Side>(s);
+        const bool on_heel = feet[s].contact == FootContact::kHeel;
+        const auto from_ankle = [&](const Eigen::Quaterniond& foot) {
+          return on_heel ? HeelFromAnkle(side, foot) : ToeFromAnkle(side, foot);
+        };
+        const Eigen::Vector3d point = ankle[s] + from_ankle(foot_rotation[s]);
+        for (int i = 0; i < kContactIterations; ++i) {
+          const Eigen::Vector3d target =
+              point - from_ankle(pelvis * leg.hip * leg.knee * leg.ankle);
+          if ((target - in.ankle_target).norm() < 1e-6) break;
+          in.ankle_target = target;
+          leg = SolveLegIk(in, settings.ik);
+        }
+      }
       r[s == 0 ? kLeftHip : kRightHip] = leg.hip;
       r[s == 0 ? kLeftKnee : kRightKnee] = leg.knee;
       r[s == 0 ? kLeftAnkle : kRightAnkle] = leg.ankle;
@@ -383,17 +452,20 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
 
     double xyz[kJointCount * 3];
     ForwardKinematicsPose(root, r, xyz);
+    // The lowest point of a foot: its ball (the toe joint) or its heel.
     const auto lowest_of = [&](int s) {
-      return std::min(xyz[3 * (s == 0 ? kLeftAnkle : kRightAnkle) + 1],
-                      xyz[3 * (s == 0 ? kLeftToes : kRightToes) + 1]);
+      const int ankle_joint = s == 0 ? kLeftAnkle : kRightAnkle;
+      const Eigen::Quaterniond foot = r[kRoot] * r[s == 0 ? kLeftHip : kRightHip] *
+                                      r[s == 0 ? kLeftKnee : kRightKnee] * r[ankle_joint];
+      const double heel = xyz[3 * ankle_joint + 1] + HeelFromAnkle(static_cast<Side>(s), foot).y();
+      return std::min(heel, xyz[3 * (s == 0 ? kLeftToes : kRightToes) + 1]);
     };
     // A foot in the air whose ankle could not turn as far as asked (a deep bend, a long step)
     // hangs lower than its path: lift it back onto the path, so that it neither dips under the
     // floor nor, being the lowest joint, lifts the planted foot off it.
     for (int s = 0; s < 2; ++s) {
       if (feet[s].planted || !feet[1 - s].planted) continue;
-      const double planted_toe = xyz[3 * (s == 0 ? kRightToes : kLeftToes) + 1];
-      const double dip = (planted_toe + feet[s].toe.y() - feet[1 - s].toe.y()) - lowest_of(s);
+      const double dip = (lowest_of(1 - s) + feet[s].Height()) - lowest_of(s);
       if (dip <= 0.0) continue;
       ankle[s].y() += dip;
       solve_leg(s);
@@ -412,7 +484,7 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
     }
     // Feet on the floor: put the lowest foot joint where the lowest foot should be.
     const double lowest = std::min(lowest_of(0), lowest_of(1));
-    const double target = floor + std::min(feet[0].toe.y(), feet[1].toe.y()) + hop;
+    const double target = floor + std::min(feet[0].Height(), feet[1].Height()) + hop;
     root.y() += target - lowest;
     m.root_positions[f] = root;
     dance.left_contact[f] = feet[0].planted && hop <= 0.0;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 namespace choreo::synth {
 namespace {
 
@@ -87,7 +89,7 @@ void FootTrack::InsertSwing(double from, const std::vector<FootKey>& path) {
   const Eigen::Vector3d stood = hold.toe;
   const double yaw = hold.yaw;
   if (hold.beat < from) {  // a key at `from` (the end of an earlier swing) stays as it is
-    hold.beat = from, hold.lift = 0.0, hold.sharpness = 1.0;
+    hold.beat = from, hold.lift = 0.0, hold.sharpness = 1.0, hold.contact = FootContact::kBall;
     InsertKey(keys_, hold);
   }
   for (const FootKey& key : path) InsertKey(keys_, key);
@@ -97,6 +99,49 @@ void FootTrack::InsertSwing(double from, const std::vector<FootKey>& path) {
     k.toe = landing.toe;
     if (k.yaw == yaw) k.yaw = landing.yaw;
   }
+}
+
+Eigen::Vector3d FootTrack::HeelOf(const FootKey& key) const {
+  return key.toe - Eigen::AngleAxisd(key.yaw, Eigen::Vector3d::UnitY()) *
+                       Eigen::AngleAxisd(key.pitch, Eigen::Vector3d::UnitX()) * heel_to_ball_;
+}
+
+void FootTrack::InsertTurn(double from, double to, double yaw, FootContact contact) {
+  FootKey key = keys_[SegmentEnd(keys_, from) - 1];
+  const Eigen::Vector3d heel = HeelOf(key);
+  key.beat = to, key.yaw = yaw, key.lift = 0.0, key.sharpness = 1.0, key.contact = contact;
+  if (contact == FootContact::kHeel) {
+    key.pitch = 0.0;
+    key.toe = heel + Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) * heel_to_ball_;
+    key.toe.y() = 0.0;
+  }
+  InsertSwing(from, {key});
+}
+
+FootState FootTrack::TurnAt(const FootKey& a, const FootKey& b, double u) const {
+  FootState s;
+  s.planted = a.toe.y() <= 0.0;
+  s.contact = b.contact;
+  const double e = Ease(u, b.sharpness);
+  // Turning on the floor, the foot first rolls onto its contact point, turns in the middle of
+  // the segment and rolls back last, like a swing's lift: no other point of it turns on the floor.
+  const bool turning = b.yaw != a.yaw && s.planted;
+  const double turn = turning ? Ease((u - kLiftShare) / (1.0 - 2.0 * kLiftShare), b.sharpness) : e;
+  s.yaw = a.yaw + (b.yaw - a.yaw) * turn;
+  const double arc = turning ? std::pow(std::sin(M_PI * std::clamp(u, 0.0, 1.0)), 2) : 0.0;
+  s.pitch = a.pitch + (b.pitch - a.pitch) * e;
+  if (b.contact == FootContact::kBall) {
+    s.toe = a.toe;
+    s.pitch += kPivotHeelRaise * arc;
+    return s;
+  }
+  const auto rotation = [](double yaw, double pitch) {
+    return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) *
+           Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX());
+  };
+  s.pitch -= kSwivelToeLift * arc;
+  s.toe = HeelOf(a) + rotation(s.yaw, s.pitch) * heel_to_ball_;
+  return s;
 }
 
 FootState FootTrack::At(double beat) const {
@@ -113,14 +158,11 @@ FootState FootTrack::At(double beat) const {
   const FootKey& b = keys_[end];
   const double u = (beat - a.beat) / (b.beat - a.beat);
   const double e = Ease(u, b.sharpness);
+  const bool on_floor = a.toe.y() <= 0.0 && b.toe.y() <= 0.0 && b.lift == 0.0;
+  if ((a.toe == b.toe && b.lift == 0.0) || (on_floor && b.contact == FootContact::kHeel))
+    return TurnAt(a, b, u);
   s.yaw = a.yaw + (b.yaw - a.yaw) * e;
   s.pitch = a.pitch + (b.pitch - a.pitch) * e;
-  const bool still = a.toe == b.toe && b.lift == 0.0;
-  if (still) {
-    s.toe = a.toe;
-    s.planted = a.toe.y() <= 0.0;
-    return s;
-  }
   // The foot first rises, travels in the middle of the swing and comes down last, so it is
   // never moving sideways while (nearly) on the floor; sin^2 gives zero vertical speed at both
   // ends, so the step's accent is a stop.

@@ -59,6 +59,16 @@ Eigen::Vector3d ToeFromAnkle(Side side, const Eigen::Quaterniond& foot_rotation)
   return foot_rotation * motion::RestOffsets()[Bones(side).toe];
 }
 
+Eigen::Vector3d HeelFromAnkle(Side side, const Eigen::Quaterniond& foot_rotation) {
+  const Eigen::Vector3d& toe = motion::RestOffsets()[Bones(side).toe];
+  return foot_rotation * Eigen::Vector3d(-toe.x() / 3.0, toe.y(), -toe.z() / 3.0);
+}
+
+Eigen::Vector3d HeelToBall(Side side) {
+  const Eigen::Quaterniond flat = Eigen::Quaterniond::Identity();
+  return ToeFromAnkle(side, flat) - HeelFromAnkle(side, flat);
+}
+
 LegIkResult SolveLegIk(const LegIkInput& in, const LegIkSettings& settings) {
   const LegBones b = Bones(in.side);
   const auto& offsets = motion::RestOffsets();

@@ -40,5 +40,11 @@ Eigen::Vector3d HipPosition(Side side, const Eigen::Vector3d& position,
                             const Eigen::Quaterniond& rotation);
 // The ankle-to-toe vector of `side`'s foot turned by the global foot rotation.
 Eigen::Vector3d ToeFromAnkle(Side side, const Eigen::Quaterniond& foot_rotation);
+// The ankle-to-heel vector likewise. SMPL has no heel joint: the heel is taken under the ankle,
+// as low as the ball (the toe joint), and a third of the ankle-to-ball distance behind it, so a
+// flat foot stands on its ball and heel at once.
+Eigen::Vector3d HeelFromAnkle(Side side, const Eigen::Quaterniond& foot_rotation);
+// The heel-to-ball vector of `side`'s flat, unturned foot (horizontal).
+Eigen::Vector3d HeelToBall(Side side);
 
 }  // namespace choreo::synth

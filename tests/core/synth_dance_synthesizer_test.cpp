@@ -15,6 +15,7 @@
 #include "core/motion/forward_kinematics.h"
 #include "core/synth/dance_moves.h"
 #include "core/synth/joint_limits.h"
+#include "core/synth/leg_ik.h"
 #include "core/synth/music_style.h"
 
 namespace choreo::synth {
@@ -137,47 +138,120 @@ TEST(SynthDanceSynthesizer, BeatAlignOnTheirOwnMusicIsAtLeastAistppLevel) {
   }
 }
 
-TEST(SynthDanceSynthesizer, FeetStayOnTheFloorAndDoNotSlide) {
+// The two points a foot stands on, world positions per frame: the ball (SMPL's toe joint) and
+// the heel (from the ankle and the foot's global rotation, as the synthesizer defines it).
+struct FootPoints {
+  std::vector<Eigen::Vector3d> ball[2], heel[2];  // Side order
+};
+FootPoints PointsOf(const motion::Motion& m, const JointPositions& p) {
+  using namespace motion;
+  FootPoints points;
+  for (int s = 0; s < 2; ++s) {
+    const int chain[4] = {kRoot, s == 0 ? kLeftHip : kRightHip, s == 0 ? kLeftKnee : kRightKnee,
+                          s == 0 ? kLeftAnkle : kRightAnkle};
+    for (int f = 0; f < p.frames; ++f) {
+      Eigen::Quaterniond foot = Eigen::Quaterniond::Identity();
+      for (int j : chain) foot = foot * m.Rotation(f, j);
+      points.heel[s].push_back(p.At(f, chain[3]) + HeelFromAnkle(static_cast<Side>(s), foot));
+      points.ball[s].push_back(p.At(f, s == 0 ? kLeftToes : kRightToes));
+    }
+  }
+  return points;
+}
+
+// Real dancers' supporting feet roll and turn (heel raises, pivots on the ball, swivels on the
+// heel), so the rule is about the points that touch the floor: a foot stands on its ball or its
+// heel, nothing of it goes under the floor, and a point on the floor does not slide.
+TEST(SynthDanceSynthesizer, FeetStayOnTheFloorAndTheirContactPointsDoNotSlide) {
   using namespace motion;
   for (int style = 0; style < int(DanceStyles().size()); ++style) {
     for (bool basic : {true, false}) {
       SCOPED_TRACE(std::string(DanceStyles()[style].genre) + (basic ? " sBM" : " sFM"));
       DanceSettings settings;
       settings.floor_height = 0.25;  // any floor: the dancer stands on it
-      const Dance dance = SynthesizeDance(Spec(style, basic, 3 * style + 2, 70 + style), settings);
+      const DanceSpec spec = Spec(style, basic, 3 * style + 2, 70 + style);
+      const Dance dance = SynthesizeDance(spec, settings);
       const JointPositions p = ForwardKinematics(dance.motion);
-      int on_floor = 0, airborne = 0;
-      for (int f = 0; f < p.frames; ++f) {
-        double lowest = 1e9;
-        for (int j : {kLeftAnkle, kRightAnkle, kLeftToes, kRightToes})
-          lowest = std::min(lowest, p.At(f, j).y());
-        ASSERT_GT(lowest, settings.floor_height - 1e-4)
-            << "a foot is under the floor at frame " << f;
-        if (lowest < settings.floor_height + 1e-4) ++on_floor;
-        if (lowest > settings.floor_height + 0.01) ++airborne;
-        // A planted foot (as the synthesizer says) is on the floor.
-        for (int s = 0; s < 2; ++s) {
-          const bool planted = (s == 0 ? dance.left_contact : dance.right_contact)[f];
-          if (!planted) continue;
-          EXPECT_NEAR(p.At(f, s == 0 ? kLeftToes : kRightToes).y(), settings.floor_height, 1e-4)
-              << f;
+      const FootPoints points = PointsOf(dance.motion, p);
+      const double floor = settings.floor_height;
+      const auto lowest_of = [&](int s, int f) {
+        return std::min(points.ball[s][f].y(), points.heel[s][f].y());
+      };
+      // Frames of the dance's hops: the only time both feet may leave the floor.
+      std::vector<char> hopping(p.frames, 0);
+      for (const PlacedMove& m : dance.moves) {
+        if (m.name != "hop") continue;
+        for (int f = 0; f < p.frames; ++f) {
+          const double beat = BeatPosition(spec.beat_times, f / 60.0);
+          hopping[f] |= beat >= m.start_beat && beat <= m.start_beat + m.beats;
         }
       }
-      EXPECT_GT(on_floor, 0.9 * p.frames) << "frames with a foot on the floor";
-      EXPECT_LT(airborne, 0.05 * p.frames) << "frames in the air";
-      // No sliding, measured on the geometry alone: a toe within 1 cm of the floor in two
-      // consecutive frames moves less than 2 mm sideways (0.12 m/s).
-      for (int f = 1; f < p.frames; ++f) {
-        for (int j : {kLeftToes, kRightToes}) {
-          const Eigen::Vector3d a = p.At(f - 1, j), b = p.At(f, j);
-          if (a.y() > settings.floor_height + 0.01 || b.y() > settings.floor_height + 0.01)
-            continue;
-          EXPECT_LT(std::hypot(a.x() - b.x(), a.z() - b.z()), 0.002)
-              << "toe " << j << " slides at frame " << f;
+      int on_floor = 0, airborne = 0;
+      for (int f = 0; f < p.frames; ++f) {
+        double lowest = std::min(lowest_of(0, f), lowest_of(1, f));
+        for (int j : {kLeftAnkle, kRightAnkle}) lowest = std::min(lowest, p.At(f, j).y());
+        ASSERT_GT(lowest, floor - 1e-4) << "a foot is under the floor at frame " << f;
+        if (lowest < floor + 1e-4) ++on_floor;
+        if (lowest > floor + 0.01) {
+          ++airborne;
+          EXPECT_TRUE(hopping[f]) << "both feet off the floor outside a hop at frame " << f;
+        }
+        // A planted foot (as the synthesizer says) stands on its ball or its heel.
+        for (int s = 0; s < 2; ++s) {
+          const bool planted = (s == 0 ? dance.left_contact : dance.right_contact)[f];
+          if (planted) {
+            EXPECT_NEAR(lowest_of(s, f), floor, 1e-4) << f;
+          }
+        }
+      }
+      const int hop_frames = static_cast<int>(std::count(hopping.begin(), hopping.end(), 1));
+      EXPECT_GT(on_floor, 0.9 * (p.frames - hop_frames)) << "frames with a foot on the floor";
+      EXPECT_LT(airborne, 0.12 * p.frames) << "frames in the air (hops)";
+      // No sliding, measured on the geometry alone: a ball or heel within 1 cm of the floor in
+      // two consecutive frames moves less than 2 mm sideways (0.12 m/s).
+      for (int s = 0; s < 2; ++s) {
+        for (const auto* track : {&points.ball[s], &points.heel[s]}) {
+          for (int f = 1; f < p.frames; ++f) {
+            const Eigen::Vector3d a = (*track)[f - 1], b = (*track)[f];
+            if (a.y() > floor + 0.01 || b.y() > floor + 0.01) continue;
+            EXPECT_LT(std::hypot(a.x() - b.x(), a.z() - b.z()), 0.002)
+                << (track == &points.ball[s] ? "ball" : "heel") << " of foot " << s
+                << " slides at frame " << f;
+          }
         }
       }
     }
   }
+}
+
+// ... and they do roll and turn: in most styles' free dances a foot stands still on its ball
+// while its heel moves (a heel raise, a pivot), and feet also swivel on the heel (the ball moves).
+TEST(SynthDanceSynthesizer, SupportingFeetRollAndTurnAboutTheirContactPoint) {
+  int swivelling = 0, rolling = 0;
+  for (int style = 0; style < int(DanceStyles().size()); ++style) {
+    const Dance dance = SynthesizeDance(Spec(style, false, 3 * style + 1, 170 + style));
+    const JointPositions p = motion::ForwardKinematics(dance.motion);
+    const FootPoints points = PointsOf(dance.motion, p);
+    const double floor = DanceSettings{}.floor_height;
+    int on_heel = 0, on_ball = 0;  // foot-frames
+    for (int s = 0; s < 2; ++s) {
+      for (int f = 1; f < p.frames; ++f) {
+        const auto speed = [&](const std::vector<Eigen::Vector3d>& track) {
+          return (track[f] - track[f - 1]).norm() * 60.0;
+        };
+        const auto down = [&](const std::vector<Eigen::Vector3d>& track) {
+          return track[f].y() < floor + 1e-4 && speed(track) < 0.01;
+        };
+        on_heel += down(points.heel[s]) && speed(points.ball[s]) > 0.2;
+        on_ball += down(points.ball[s]) && speed(points.heel[s]) > 0.2;
+      }
+    }
+    swivelling += on_heel >= 10;
+    rolling += on_ball >= 10;
+  }
+  // Most moves sit in a squat (heels up), where a free foot turns on its ball instead.
+  EXPECT_GE(swivelling, 1) << "of 10 styles swivel on the heel";
+  EXPECT_GE(rolling, 6) << "of 10 styles roll or pivot on the ball";
 }
 
 TEST(SynthDanceSynthesizer, JointAnglesStayWithinHumanLimits) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace choreo::synth {
@@ -78,7 +79,7 @@ TEST(SynthKeyframes, FootSwingLeavesAndMeetsTheFloorVertically) {
   }
 }
 
-TEST(SynthKeyframes, PlantedFootPivotsInPlace) {
+TEST(SynthKeyframes, PlantedFootPivotsInPlaceOnItsRaisedHeel) {
   FootTrack foot;
   FootKey a;
   a.toe = Eigen::Vector3d(0.1, 0.0, 0.2);
@@ -92,7 +93,50 @@ TEST(SynthKeyframes, PlantedFootPivotsInPlace) {
   EXPECT_TRUE(s.planted);
   EXPECT_EQ(s.toe, a.toe);
   EXPECT_NEAR(s.yaw, 0.5, 1e-12);
-  EXPECT_NEAR(s.pitch, 0.15, 1e-12);
+  // Halfway the heel is up by the pivot's raise on top of the keys' pitch.
+  EXPECT_NEAR(s.pitch, 0.15 + kPivotHeelRaise, 1e-12);
+  // The foot turns only once the heel is off the floor, and is flat again before it stops.
+  EXPECT_DOUBLE_EQ(foot.At(0.2).yaw, 0.0);
+  EXPECT_DOUBLE_EQ(foot.At(0.8).yaw, 1.0);
+  EXPECT_DOUBLE_EQ(foot.At(1.0).pitch, 0.3);
+}
+
+TEST(SynthKeyframes, HeelSwivelKeepsTheHeelAndLiftsTheToes) {
+  const Eigen::Vector3d heel_to_ball(0.05, 0.0, 0.16);
+  FootTrack foot;
+  foot.SetHeelToBall(heel_to_ball);
+  FootKey a;
+  a.toe = Eigen::Vector3d(0.1, 0.0, 0.2);
+  a.yaw = 0.2;
+  foot.Add(a);
+  FootKey later = a;  // the foot would stand here till beat 2: it stays on the swivel's spot
+  later.beat = 2.0;
+  foot.Add(later);
+  foot.InsertTurn(0.0, 1.0, 0.9, FootContact::kHeel);
+  const auto rotation = [](double yaw, double pitch) {
+    return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) *
+           Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX());
+  };
+  const Eigen::Vector3d heel = a.toe - rotation(a.yaw, 0.0) * heel_to_ball;
+  for (int i = 0; i < 100; ++i) {
+    const FootState s = foot.At(i / 100.0);
+    SCOPED_TRACE(i);
+    EXPECT_TRUE(s.planted);
+    EXPECT_EQ(s.contact, FootContact::kHeel);
+    EXPECT_LE(s.pitch, 0.0) << "the toes rise, the heel stays down";
+    EXPECT_NEAR((s.toe - rotation(s.yaw, s.pitch) * heel_to_ball - heel).norm(), 0.0, 1e-12);
+    // The toes are off the floor by 1 cm before the foot turns.
+    if (s.toe.y() < 0.01) {
+      EXPECT_TRUE(std::abs(s.yaw - 0.2) < 1e-12 || std::abs(s.yaw - 0.9) < 1e-12) << s.yaw;
+    }
+  }
+  EXPECT_NEAR(foot.At(0.5).pitch, -kSwivelToeLift, 1e-12);
+  const FootState end = foot.At(1.5);
+  EXPECT_TRUE(end.planted);
+  EXPECT_NEAR(end.yaw, 0.9, 1e-12);
+  EXPECT_NEAR((end.toe - (heel + rotation(0.9, 0.0) * heel_to_ball)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(foot.At(2.0).toe, end.toe) << "a later hold keeps the swivelled foot where it is";
+  EXPECT_DOUBLE_EQ(end.Height(), 0.0);
 }
 
 }  // namespace

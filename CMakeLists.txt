@@ -15,6 +15,8 @@ option(CHOREO_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(CHOREO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CHOREO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CHOREO_BUILD_BENCH "Build the benchmarks" ON)
+option(CHOREO_UNITY_TESTS "Compile each test folder in batches of files (unity build)" ON)
+set(CHOREO_UNITY_BATCH 8 CACHE STRING "Test files per compile when CHOREO_UNITY_TESTS is on")
 # `mpirun -n R choreo index|batch` (docs/scale.md): on when an MPI implementation is found.
 find_package(MPI QUIET COMPONENTS C)
 option(CHOREO_MPI "Run index and batch across the ranks of an MPI job" ${MPI_C_FOUND})

@@ -26,21 +26,31 @@ set(sanitize -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
 set(choreo_libraries ${CHOREO_LIBRARY_DIR}/indexer/libchoreo_indexer.a
     ${CHOREO_LIBRARY_DIR}/storage/libchoreo_storage.a ${CHOREO_LIBRARY_DIR}/core/libchoreo_core.a)
 
-# choreo_fuzzer(<name> <reader sources...>): fuzz/<name>_fuzzer.cpp with the sources it fuzzes.
+# The readers under test, instrumented, each compiled once for all the targets (a target that
+# does not call a reader carries its unused code, which changes nothing for libFuzzer).
+set(reader_sources storage/smpl_pickle_reader.cpp storage/numpy_pickle.cpp storage/numpy_array.cpp
+                   storage/npz.cpp storage/bvh.cpp indexer/corpus.cpp storage/dance_database.cpp
+                   storage/database_settings.cpp storage/audio_file.cpp)
+list(TRANSFORM reader_sources PREPEND "${root}/")
+# -gline-tables-only: a finding's stack trace keeps file and line, at a fraction of -g's cost.
+# NDEBUG as in the release libraries they link.
+set(fuzz_compile_options -O1 -gline-tables-only -DNDEBUG ${sanitize})
+add_library(choreo_fuzz_readers OBJECT ${reader_sources})
+target_include_directories(choreo_fuzz_readers PRIVATE ${root})
+target_compile_options(choreo_fuzz_readers PRIVATE ${fuzz_compile_options})
+target_link_libraries(choreo_fuzz_readers PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json
+                                                  PkgConfig::LIBS TBB::tbb)
+
+# choreo_fuzzer(<name>): fuzz/<name>_fuzzer.cpp with the instrumented readers.
 function(choreo_fuzzer name)
-  list(TRANSFORM ARGN PREPEND "${root}/")
-  add_executable(${name}_fuzzer ${name}_fuzzer.cpp ${ARGN})
+  add_executable(${name}_fuzzer ${name}_fuzzer.cpp $<TARGET_OBJECTS:choreo_fuzz_readers>)
   target_include_directories(${name}_fuzzer PRIVATE ${root})
-  target_compile_options(${name}_fuzzer PRIVATE -O1 -g ${sanitize})
+  target_compile_options(${name}_fuzzer PRIVATE ${fuzz_compile_options})
   target_link_options(${name}_fuzzer PRIVATE ${sanitize})
   target_link_libraries(${name}_fuzzer PRIVATE ${choreo_libraries} PkgConfig::LIBS TBB::tbb
                                                Eigen3::Eigen nlohmann_json::nlohmann_json gomp)
 endfunction()
 
-choreo_fuzzer(pickle storage/smpl_pickle_reader.cpp storage/numpy_pickle.cpp
-              storage/numpy_array.cpp)
-choreo_fuzzer(npz storage/npz.cpp storage/numpy_array.cpp storage/smpl_pickle_reader.cpp)
-choreo_fuzzer(bvh storage/bvh.cpp)
-choreo_fuzzer(csv_manifest indexer/corpus.cpp)
-choreo_fuzzer(database_manifest storage/dance_database.cpp storage/database_settings.cpp)
-choreo_fuzzer(wav storage/audio_file.cpp)
+foreach(name pickle npz bvh csv_manifest database_manifest wav)
+  choreo_fuzzer(${name})
+endforeach()

@@ -6,6 +6,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
+# ccache when it is installed: a developer's rebuilds hit it; CI's clean machine pays the full
+# compile either way (docs/architecture.md, "Build", has the stage times).
+launcher=()
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
 
 echo "== folder includes (docs/architecture.md, \"Folders\") =="
 scripts/check_includes.sh
@@ -15,13 +21,15 @@ find core storage mpi preview eval indexer search cli python bench tests fuzz \(
   xargs -0 clang-format --dry-run --Werror
 
 echo "== release build (warnings are errors) =="
-cmake -S . -B build-check -DCMAKE_BUILD_TYPE=Release -DCHOREO_WERROR=ON
+cmake -S . -B build-check -DCMAKE_BUILD_TYPE=Release -DCHOREO_WERROR=ON "${launcher[@]}"
 cmake --build build-check -j "$jobs"
 ctest --test-dir build-check --output-on-failure -j "$jobs"
 
 echo "== ASan + UBSan build =="
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCHOREO_WERROR=ON -DCHOREO_SANITIZE=ON \
-  -DCHOREO_BUILD_BENCH=OFF
+# -O1 -g1: ASan's and UBSan's reports keep function, file and line (-g1 is GCC's line tables),
+# and the build costs about half the CPU of RelWithDebInfo's -O2 -g.
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DCHOREO_WERROR=ON -DCHOREO_SANITIZE=ON -DCHOREO_BUILD_BENCH=OFF "${launcher[@]}"
 cmake --build build-asan -j "$jobs"
 # Tests labelled `tools` drive outside programs (Blender, the glTF validator, mpirun, Python) on
 # choreo's outputs: the release pass runs them; under ASan they would check nothing new.

@@ -13,8 +13,11 @@ out=build-fuzz
 choreo="$release/choreo"
 [[ -x "$choreo" ]] || { echo "fuzz: $choreo not built" >&2; exit 1; }
 
-cmake -S fuzz -B "$out" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DCHOREO_LIBRARY_DIR="$release" >/dev/null
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+# No build type: fuzz/CMakeLists.txt sets the only optimisation and debug flags (-O1, line tables).
+cmake -S fuzz -B "$out" -DCMAKE_BUILD_TYPE= -DCMAKE_CXX_COMPILER=clang++ \
+  -DCHOREO_LIBRARY_DIR="$release" "${launcher[@]}" >/dev/null
 cmake --build "$out" -j "$(nproc)"
 
 # Seeds: a small synthetic corpus and database written by choreo itself, plus fuzz/corpus/<target>.

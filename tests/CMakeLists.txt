@@ -14,6 +14,11 @@ target_compile_definitions(choreo_test_support PRIVATE
 
 function(choreo_test_executable target sources)
   add_executable(${target} ${sources})
+  # A unity build: each compile takes CHOREO_UNITY_BATCH files of the folder at once, so the
+  # GoogleTest, Eigen and choreo headers are parsed once per batch, not once per file
+  # (docs/architecture.md, "Build"). File-local names must therefore be unique in the folder.
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ${CHOREO_UNITY_TESTS}
+                                             UNITY_BUILD_BATCH_SIZE ${CHOREO_UNITY_BATCH})
   target_link_libraries(${target} PRIVATE choreo_test_support choreo_core choreo_storage
                                           choreo_preview choreo_indexer choreo_eval choreo_search
                                           choreo_bench_quality

@@ -27,11 +27,7 @@ namespace choreo::search {
 namespace {
 namespace fs = std::filesystem;
 using testdata::SharedDatabase;
-
-const Generator& SharedGenerator() {
-  static const Generator generator(SharedDatabase().index);
-  return generator;
-}
+using testdata::SharedGenerator;
 
 // Largest per-frame joint displacement between frames f and f + 1.
 double MaxJointStep(const motion::JointPositions& joints, int f) {

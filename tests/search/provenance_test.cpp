@@ -18,11 +18,7 @@ namespace choreo::search {
 namespace {
 
 using nlohmann::json;
-
-const Generator& SharedGenerator() {
-  static const Generator generator(testdata::SharedDatabase().index);
-  return generator;
-}
+using testdata::SharedGenerator;
 
 struct Generated {
   Generation generation;

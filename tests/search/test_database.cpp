@@ -148,4 +148,9 @@ std::string StyleOf(const std::string& music_file) {
   return stem.size() >= 3 ? stem.substr(1, 2) : stem;
 }
 
+const Generator& SharedGenerator() {
+  static const Generator generator(SharedDatabase().index);
+  return generator;
+}
+
 }  // namespace choreo::search::testdata

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "search/generator.h"
 #include "storage/dance_database.h"
 
 namespace choreo::search::testdata {
@@ -21,6 +22,9 @@ struct TestDatabase {
 
 // 40 songs (4 per style), 2 dances of 12 s per song, K = 16 clusters.
 const TestDatabase& SharedDatabase();
+
+// A generator over SharedDatabase()'s index, made once per process.
+const Generator& SharedGenerator();
 
 // A small database that does not depend on the dance synthesizer (core/synth): one click-track
 // song per entry of `bpms` (indexer test data: a click on every beat over a chord, pitch by

@@ -10,12 +10,12 @@
 namespace choreo::storage {
 namespace {
 
-void RunPython(const std::string& dir, const std::string& script) {
+void RunNumpy(const std::string& dir, const std::string& script) {
   const auto result = testing::RunPython(script, {dir});
   ASSERT_EQ(result.exit_code, 0) << result.out << result.err;
 }
 
-SmplPickle Sample(int frames) {
+SmplPickle SamplePickle(int frames) {
   SmplPickle p;
   p.frames = frames;
   p.scaling = 1.5;
@@ -25,7 +25,7 @@ SmplPickle Sample(int frames) {
   return p;
 }
 
-std::string MessageOf(const std::string& bytes) {
+std::string NpzErrorOf(const std::string& bytes) {
   try {
     ParseNpz(bytes, "bad.npz");
   } catch (const Error& e) {
@@ -38,16 +38,16 @@ std::string MessageOf(const std::string& bytes) {
 
 TEST(Npz, ReadsWhatNumpyWritesStoredAndDeflated) {
   const std::string dir = testing::ScratchDir();
-  RunPython(dir,
-            "import numpy as np, sys\n"
-            "d = sys.argv[1]\n"
-            "a = (np.arange(5 * 72) * 0.01).reshape(5, 72)\n"
-            "kw = dict(smpl_poses=a.astype(np.float32), smpl_trans=np.asfortranarray(np.ones((5, "
-            "3)) * 2),\n"
-            "          smpl_scaling=np.array([2.0], np.float32), fps=np.float64(30), "
-            "gender=np.array('female'))\n"
-            "np.savez(d + '/stored.npz', **kw)\n"
-            "np.savez_compressed(d + '/deflated.npz', **kw)\n");
+  RunNumpy(dir,
+           "import numpy as np, sys\n"
+           "d = sys.argv[1]\n"
+           "a = (np.arange(5 * 72) * 0.01).reshape(5, 72)\n"
+           "kw = dict(smpl_poses=a.astype(np.float32), smpl_trans=np.asfortranarray(np.ones((5, "
+           "3)) * 2),\n"
+           "          smpl_scaling=np.array([2.0], np.float32), fps=np.float64(30), "
+           "gender=np.array('female'))\n"
+           "np.savez(d + '/stored.npz', **kw)\n"
+           "np.savez_compressed(d + '/deflated.npz', **kw)\n");
   for (const std::string name : {"stored", "deflated"}) {
     SCOPED_TRACE(name);
     const NumpyDict dict = ReadNpz(dir + "/" + name + ".npz");
@@ -65,8 +65,8 @@ TEST(Npz, ReadsWhatNumpyWritesStoredAndDeflated) {
 
 TEST(Npz, WriterOutputLoadsInNumpyAndIsDeterministic) {
   const std::string dir = testing::ScratchDir();
-  WriteSmplNpz(dir + "/m.npz", Sample(7), 60.0);
-  RunPython(
+  WriteSmplNpz(dir + "/m.npz", SamplePickle(7), 60.0);
+  RunNumpy(
       dir,
       "import numpy as np, sys\n"
       "z = np.load(sys.argv[1] + '/m.npz')\n"
@@ -85,10 +85,10 @@ TEST(Npz, WriterOutputLoadsInNumpyAndIsDeterministic) {
 
 TEST(Npz, TruncatedAtEveryByteIsAFormatError) {
   const std::string dir = testing::ScratchDir();
-  WriteSmplNpz(dir + "/m.npz", Sample(1), 60.0);
+  WriteSmplNpz(dir + "/m.npz", SamplePickle(1), 60.0);
   const std::string bytes = ReadFile(dir + "/m.npz");
   for (std::size_t n = 0; n < bytes.size(); ++n) {
-    ASSERT_NE(MessageOf(bytes.substr(0, n)), "no error") << n;
+    ASSERT_NE(NpzErrorOf(bytes.substr(0, n)), "no error") << n;
   }
 }
 
@@ -109,36 +109,36 @@ TEST(Npz, CorruptAndHostileArchivesGiveClearErrors) {
 
   std::string flipped = good;
   flipped[30 + 5 + 64 + 2] ^= 0x40;  // a data byte
-  EXPECT_NE(MessageOf(flipped).find("CRC-32"), std::string::npos);
+  EXPECT_NE(NpzErrorOf(flipped).find("CRC-32"), std::string::npos);
 
   std::string huge = good;  // deflated member claiming 2^32-1 bytes from a handful
   huge[directory + 10] = 8;
   Put32(&huge, directory + 24, 0xfffffff0u);
-  EXPECT_NE(MessageOf(huge).find("claims"), std::string::npos) << MessageOf(huge);
+  EXPECT_NE(NpzErrorOf(huge).find("claims"), std::string::npos) << NpzErrorOf(huge);
 
   std::string zip64 = good;  // sizes overflowed to the zip64 field that is not there
   Put32(&zip64, directory + 24, 0xffffffffu);
-  EXPECT_NE(MessageOf(zip64).find("zip64"), std::string::npos) << MessageOf(zip64);
+  EXPECT_NE(NpzErrorOf(zip64).find("zip64"), std::string::npos) << NpzErrorOf(zip64);
 
   std::string encrypted = good;
   encrypted[directory + 8] = 1;
-  EXPECT_NE(MessageOf(encrypted).find("encrypted"), std::string::npos);
+  EXPECT_NE(NpzErrorOf(encrypted).find("encrypted"), std::string::npos);
 
   std::string bzip2 = good;
   bzip2[directory + 10] = 12;
-  EXPECT_NE(MessageOf(bzip2).find("compression method 12"), std::string::npos);
+  EXPECT_NE(NpzErrorOf(bzip2).find("compression method 12"), std::string::npos);
 
   std::string far = good;  // central directory offset past the end
   Put32(&far, good.size() - 6, 0x7fffffffu);
-  EXPECT_NE(MessageOf(far).find("past the end"), std::string::npos);
+  EXPECT_NE(NpzErrorOf(far).find("past the end"), std::string::npos);
 
   std::string many = good;  // 65535 members in a directory of one
   many[good.size() - 12] = static_cast<char>(0xff),
                      many[good.size() - 11] = static_cast<char>(0xff);
-  EXPECT_NE(MessageOf(many).find("too many"), std::string::npos);
+  EXPECT_NE(NpzErrorOf(many).find("too many"), std::string::npos);
 
   EXPECT_NE(
-      MessageOf("PK\x03\x04 this is not really a zip archive").find("end-of-central-directory"),
+      NpzErrorOf("PK\x03\x04 this is not really a zip archive").find("end-of-central-directory"),
       std::string::npos);
 }
 
@@ -195,7 +195,7 @@ TEST(Npz, MalformedNpyMembers) {
       {std::string("\x93NUMPY\x01\x00\xff\x00", 10), "runs past the end"},
   };
   for (const auto& [member, message] : cases) {
-    const std::string what = MessageOf(archive_with(member));
+    const std::string what = NpzErrorOf(archive_with(member));
     EXPECT_NE(what.find(message), std::string::npos) << what;
   }
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "storage/file_util.h"
 #include "storage/hdf5_file.h"
 #include "tests/support/test_support.h"
 
@@ -121,6 +122,60 @@ TEST(CliAnalyze, UsageAndInputErrorsHaveTheirExitCodes) {
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("nope.flac"), std::string::npos) << missing.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/nope.h5"));
+}
+
+TEST(CliAnalyze, ATruncatedWavIsAnErrorBelowHalfAndAWarningAbove) {
+  const std::string dir = testing::ScratchDir();
+  const std::string bytes = storage::ReadFile(WriteClicks(dir));
+  storage::WriteFileAtomically(dir + "/cut30.wav", bytes.substr(0, bytes.size() * 3 / 10));
+  storage::WriteFileAtomically(dir + "/cut70.wav", bytes.substr(0, bytes.size() * 7 / 10));
+  const auto cut30 = RunChoreo({"analyze", dir + "/cut30.wav", "-o", dir + "/cut30.h5"});
+  EXPECT_EQ(cut30.exit_code, 1) << cut30.err;
+  EXPECT_NE(cut30.err.find(dir + "/cut30.wav: decoding stopped after 2.4"), std::string::npos)
+      << cut30.err;
+  EXPECT_NE(cut30.err.find("of the 8.000 s its header declares"), std::string::npos) << cut30.err;
+  std::size_t left = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    left += e.path().filename().string().rfind("cut30.h5", 0) == 0;
+  }
+  EXPECT_EQ(left, 0u) << "nothing written for the damaged song";
+  // Above half: the part that is there is analysed, with a warning.
+  const auto cut70 = RunChoreo({"analyze", dir + "/cut70.wav", "-o", dir + "/cut70.h5"});
+  EXPECT_EQ(cut70.exit_code, 0) << cut70.err;
+  EXPECT_NE(cut70.err.find(dir + "/cut70.wav: decoding stopped after 5.6"), std::string::npos)
+      << cut70.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/cut70.h5"));
+}
+
+// Issue 17: -q is errors only, libmpg123's notes on damaged frames included.
+TEST(CliAnalyze, ADamagedMp3PrintsNoDecoderNotesAndNothingUnderQuiet) {
+  const std::string dir = testing::ScratchDir();
+  SF_INFO info{};
+  info.samplerate = 44100;
+  info.channels = 1;
+  info.format = SF_FORMAT_MPEG | SF_FORMAT_MPEG_LAYER_III;
+  SNDFILE* f = sf_open((dir + "/song.mp3").c_str(), SFM_WRITE, &info);
+  ASSERT_NE(f, nullptr) << sf_strerror(nullptr);
+  std::vector<float> y(44100 * 6);
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    y[i] = static_cast<float>(0.5 * std::sin(0.0627 * i) * ((i / 11025) % 2));
+  }
+  sf_writef_float(f, y.data(), static_cast<sf_count_t>(y.size()));
+  sf_close(f);
+  std::string bytes = storage::ReadFile(dir + "/song.mp3");
+  for (std::size_t k = 0; k < 20; ++k) {
+    for (std::size_t j = 0; j < 4; ++j) bytes[bytes.size() / 4 + k * bytes.size() / 40 + j] ^= 0x5A;
+  }
+  storage::WriteFileAtomically(dir + "/garbled.mp3", bytes);
+  const auto quiet = RunChoreo({"analyze", "-q", dir + "/garbled.mp3", "-o", dir + "/q.h5"});
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/q.h5"));
+  const auto loud = RunChoreo({"analyze", dir + "/garbled.mp3", "-o", dir + "/l.h5"});
+  EXPECT_EQ(loud.exit_code, 0) << loud.err;
+  for (const char* library : {"mpg123", "Note:", "Illegal", "dequantization"}) {
+    EXPECT_EQ(loud.err.find(library), std::string::npos) << library << " in: " << loud.err;
+  }
 }
 
 }  // namespace

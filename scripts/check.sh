@@ -27,7 +27,7 @@ ctest --test-dir build-check --output-on-failure -j "$jobs"
 
 echo "== ASan + UBSan build =="
 # -O1 -g1: ASan's and UBSan's reports keep function, file and line (-g1 is GCC's line tables),
-# and the build costs about half the CPU of RelWithDebInfo's -O2 -g.
+# and a file compiles in 38-47 % less CPU than at RelWithDebInfo's -O2 -g (docs/architecture.md).
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DCHOREO_WERROR=ON -DCHOREO_SANITIZE=ON -DCHOREO_BUILD_BENCH=OFF "${launcher[@]}"
 cmake --build build-asan -j "$jobs"

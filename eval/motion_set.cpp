@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "storage/database_schema.h"
 #include "storage/motion_io.h"
+#include "storage/provenance.h"
 
 namespace choreo::eval {
 namespace {

@@ -29,7 +29,7 @@ struct MotionEntry {
 };
 
 // The provenance JSON `choreo generate` writes beside `motion_file` (docs/search.md): the first
-// of STEM.json, FILE.json, FILE.provenance.json (storage::ProvenancePathFor) that exists; ""
+// of STEM.json, FILE.json, FILE.provenance.json (storage/provenance.h) that exists; ""
 // when none does.
 std::string FindProvenance(const std::string& motion_file);
 

@@ -3,31 +3,20 @@
 // caller that generated the dance in-process (bench/quality). One rule for both.
 //
 // The keys read (docs/eval.md): "song", and "segments" (beat intervals) and "fills" (before the
-// first beat, after the last) with "start_frame" and optionally "track", "source_first_frame",
-// "source_last_frame", "transition".
+// first beat, after the last), read by storage/provenance.h.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "core/metrics/seam_metrics.h"
+#include "storage/provenance.h"
 
 namespace choreo::eval {
 
-// One piece of a stitched dance: its first output frame and, when known, its source.
-struct SourcePiece {
-  int start_frame = 0;
-  std::string track;  // the source track, as any stable text; empty: not stated
-  int source_first_frame = -1, source_last_frame = -1;  // -1: not stated
-  int transition = -1;                                  // 1 blended, 0 not, -1 not stated
-};
-
 // Every piece start after the first (in output order; pieces starting on the same frame count
-// once) is a junction. It needed a transition if the piece says so, or if it does not continue
-// the previous piece in its source (known when both name their track and source frames: the
-// same track, and this piece's first source frame is the previous one's last, since beat
-// intervals share their boundary frame).
-std::vector<metrics::Junction> JunctionsOf(std::vector<SourcePiece> pieces);
+// once) is a junction; it needed a transition when storage::IsSeam says so.
+std::vector<metrics::Junction> JunctionsOf(std::vector<storage::ProvenancePiece> pieces);
 
 struct DanceProvenance {
   std::string song;  // the song it was generated for; "" if not given

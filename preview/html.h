@@ -27,7 +27,7 @@ struct PreviewSegment {
   int source_last_frame = -1;
   double stretch = 0.0;     // output length / source length; 0 when not given
   bool transition = false;  // a blended transition leads into this segment
-  bool seam = false;        // not the continuation of the previous segment in its source
+  bool seam = false;        // storage::IsSeam with the previous segment (storage/provenance.h)
 };
 
 struct PreviewProvenance {

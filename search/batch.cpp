@@ -31,8 +31,8 @@ bool Finished(const BatchJob& job, const json& settings, bool preview) {
   if (!fs::is_regular_file(job.output, ec) || !fs::is_regular_file(provenance, ec)) return false;
   if (preview && !fs::is_regular_file(PreviewPathFor(job.output), ec)) return false;
   try {
-    const json p = json::parse(storage::ReadFile(provenance, std::uint64_t{1} << 28));
-    return p.value("song", "") == job.song && p.contains("settings") && p["settings"] == settings &&
+    const storage::Provenance p = storage::ReadProvenance(provenance);
+    return p.song == job.song && !p.settings.is_null() && p.settings == settings &&
            OutputFileMatches(p, job.output);
   } catch (const std::exception&) {
     return false;  // unreadable: make it again

@@ -1,56 +1,35 @@
 #include "search/provenance.h"
 
-#include <filesystem>
-
-#include "storage/checksum.h"
 #include "storage/dance_database.h"
-#include "storage/file_util.h"
-#include "storage/motion_io.h"
+#include "storage/provenance.h"
 
 namespace choreo::search {
-namespace {
 
 using nlohmann::json;
 
-json PlacedJson(const PlacedSegment& p, const storage::DatabaseIndex& index) {
-  json j = {{"start_frame", p.start_frame},
-            {"end_frame", p.end_frame},
-            {"track", p.track >= 0 ? json(index.tracks[p.track].name) : json(nullptr)},
-            {"source_first_frame", p.source_first_frame},
-            {"source_last_frame", p.source_last_frame},
-            {"stretch", p.stretch},
-            {"transition", p.transition},
-            {"song_beats", p.song_beats},
-            {"source_beats", p.source_beats},
-            {"part", p.part}};
-  if (p.inner_source_beat >= 0) j["inner_source_beat"] = p.inner_source_beat;
-  if (p.track >= 0) j["music"] = index.music[index.tracks[p.track].music].id;
-  if (p.segment >= 0) j["segment"] = p.segment;
-  return j;
+storage::ProvenancePiece ProvenancePieceOf(const PlacedSegment& p,
+                                           const storage::DatabaseIndex& index) {
+  storage::ProvenancePiece piece;
+  piece.start_frame = p.start_frame;
+  piece.end_frame = p.end_frame;
+  if (p.track >= 0) {
+    piece.track = index.tracks[p.track].name;
+    piece.music = index.music[index.tracks[p.track].music].id;
+  }
+  piece.source_first_frame = p.source_first_frame;
+  piece.source_last_frame = p.source_last_frame;
+  piece.stretch = p.stretch;
+  piece.transition = p.transition ? 1 : 0;
+  piece.song_beats = p.song_beats;
+  piece.source_beats = p.source_beats;
+  piece.part = p.part;
+  piece.inner_source_beat = p.inner_source_beat;
+  piece.segment = p.segment;
+  return piece;
 }
-
-}  // namespace
 
 std::string ProvenancePath(const std::string& output) {
   return storage::ProvenancePathFor(output);
-}
-
-namespace {
-
-json OutputFileRecord(const std::string& output) {
-  return {{"bytes", std::filesystem::file_size(output)},
-          {"checksum", storage::FileChecksum(output)}};
-}
-
-}  // namespace
-
-bool OutputFileMatches(const json& provenance, const std::string& output) {
-  std::error_code ec;
-  const auto it = provenance.find("output_file");
-  if (it == provenance.end() || !it->is_object()) return false;
-  const std::uintmax_t bytes = std::filesystem::file_size(output, ec);
-  return !ec && it->value("bytes", std::uintmax_t{0}) == bytes &&
-         it->value("checksum", "") == storage::FileChecksum(output);
 }
 
 json SettingsJson(const Generator& generator, const GenerateSettings& settings) {
@@ -84,10 +63,11 @@ json ProvenanceJson(const Generation& g, const Generator& generator,
                     const GenerateSettings& settings, const std::string& song_path,
                     const std::string& output) {
   const storage::DatabaseIndex& index = generator.index();
-  json segments = json::array();
-  for (const PlacedSegment& p : g.synthesis.segments) segments.push_back(PlacedJson(p, index));
-  json fills = json::array();
-  for (const PlacedSegment& p : g.synthesis.fills) fills.push_back(PlacedJson(p, index));
+  storage::Provenance record;
+  for (const PlacedSegment& p : g.synthesis.segments)
+    record.segments.push_back(ProvenancePieceOf(p, index));
+  for (const PlacedSegment& p : g.synthesis.fills)
+    record.fills.push_back(ProvenancePieceOf(p, index));
   json music = json::array();
   for (std::size_t r = 0; r < g.music.size(); ++r) {
     const storage::MusicRecord& m = index.music[g.music[r].index];
@@ -97,18 +77,17 @@ json ProvenanceJson(const Generation& g, const Generator& generator,
                      {"tempo_term", r < g.music_tempo_terms.size() ? g.music_tempo_terms[r] : 0.0},
                      {"beat_frames", generator.piece_beat_frames()[g.music[r].index]}});
   }
-  return {
-      {"format", "choreo-provenance"},
-      {"version", kProvenanceVersion},
-      {"output", output},
-      {"fps", g.song.fps},
-      {"frames", g.synthesis.motion.FrameCount()},
-      {"song", song_path},
+  record.output = output;
+  record.fps = g.song.fps;
+  record.frames = g.synthesis.motion.FrameCount();
+  record.song = song_path;
+  record.beat_frames = g.song.beats;
+  record.settings = SettingsJson(generator, settings);
+  record.details = {
       {"song_info",
        {{"duration_seconds", g.song.duration_seconds},
         {"tempo_bpm", g.song.tempo_bpm},
         {"beats", g.song.beats.size()}}},
-      {"beat_frames", g.song.beats},
       {"database",
        {{"folder", index.folder},
         {"schema_version", storage::kDatabaseSchemaVersion},
@@ -116,19 +95,12 @@ json ProvenanceJson(const Generation& g, const Generator& generator,
         {"music", index.music.size()},
         {"segments", index.segments.size()},
         {"clusters", index.clusters()}}},
-      {"settings", SettingsJson(generator, settings)},
       {"retrieved_music", music},
       {"candidates", g.pool.size()},
       {"path_cost", g.solution.cost},
-      {"segments", segments},
-      {"fills", fills},
       {"warnings", g.warnings},
   };
-}
-
-void WriteProvenance(const std::string& path, json provenance, const std::string& output) {
-  provenance["output_file"] = OutputFileRecord(output);
-  storage::WriteFileAtomically(path, provenance.dump(2) + "\n");
+  return storage::ProvenanceJson(record);
 }
 
 }  // namespace choreo::search

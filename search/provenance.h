@@ -1,16 +1,5 @@
-// Provenance of a generated dance: JSON beside the motion file (OUT.<ext>.provenance.json for
-// OUT.<ext>, so two formats of one name keep their own) saying, for every beat interval, which
-// source track and frames it came from, at what stretch, and whether a transition was blended; plus
-// the song, the database and the settings. `choreo preview` and `choreo eval` read it;
-// docs/search.md describes every key.
-//
-//   {"format": "choreo-provenance", "version": 1, "fps": 60, "frames": N,
-//    "song": "<path>", "song_info": {...}, "beat_frames": [...],
-//    "database": {...}, "settings": {...}, "retrieved_music": [...], "path_cost": ...,
-//    "segments": [{"start_frame", "end_frame", "track", "source_first_frame",
-//                  "source_last_frame", "stretch", "transition", "music", "segment"}, ...],
-//    "fills": [...], "warnings": [...], "output_file": {"bytes", "checksum"}}
-// Nothing in it depends on the run (no timings), so equal runs write equal bytes.
+// The provenance of a generated dance from the generation: the record storage/provenance.h
+// defines (its keys, reader, writer and seam rule), filled from a Generation.
 #pragma once
 
 #include <string>
@@ -18,13 +7,20 @@
 #include <nlohmann/json.hpp>
 
 #include "search/generator.h"
+#include "storage/provenance.h"
 
 namespace choreo::search {
 
-inline constexpr int kProvenanceVersion = 1;
+using storage::kProvenanceVersion;
+using storage::OutputFileMatches;
+using storage::WriteProvenance;
 
 // OUT.<ext>.provenance.json for OUT.<ext> (dir/dance.bvh -> dir/dance.bvh.provenance.json).
 std::string ProvenancePath(const std::string& output);
+
+// One beat interval or fill of a synthesis as the provenance records it.
+storage::ProvenancePiece ProvenancePieceOf(const PlacedSegment& placed,
+                                           const storage::DatabaseIndex& index);
 
 // The settings object of the provenance: what decides the dance (a rerun compares it).
 nlohmann::json SettingsJson(const Generator& generator, const GenerateSettings& settings);
@@ -32,11 +28,5 @@ nlohmann::json SettingsJson(const Generator& generator, const GenerateSettings& 
 nlohmann::json ProvenanceJson(const Generation& generation, const Generator& generator,
                               const GenerateSettings& settings, const std::string& song_path,
                               const std::string& output);
-
-// Writes `provenance` atomically, with "output_file": the size and XXH64 checksum of the motion
-// file `output` as written (already complete), by which a rerun recognises a damaged output.
-void WriteProvenance(const std::string& path, nlohmann::json provenance, const std::string& output);
-// True when `output` still has the size and checksum its provenance recorded.
-bool OutputFileMatches(const nlohmann::json& provenance, const std::string& output);
 
 }  // namespace choreo::search

@@ -148,8 +148,4 @@ void WriteMotion(const std::string& path, const motion::Motion& motion,
   }
 }
 
-std::string ProvenancePathFor(const std::string& motion_file) {
-  return motion_file + ".provenance.json";
-}
-
 }  // namespace choreo::storage

@@ -41,10 +41,6 @@ bool IsMotionFile(const std::string& path);
 const std::vector<std::string>& MotionOutputExtensions();
 bool IsMotionOutputFile(const std::string& path);
 
-// Where the provenance of a generated motion file lives: FILE.provenance.json, after the whole
-// name, so dance.bvh and dance.pkl keep their own (dance.bvh -> dance.bvh.provenance.json).
-std::string ProvenancePathFor(const std::string& motion_file);
-
 // A motion file as read, before ReadMotion's checks, with what the format says beyond the
 // Motion: for `choreo info`, which reports problems instead of refusing the file.
 struct MotionFileDetails {

@@ -23,6 +23,7 @@
 #include "indexer/index_builder.h"
 #include "indexer/synthetic_corpus.h"
 #include "search/generator.h"
+#include "search/provenance.h"
 #include "storage/audio_file.h"
 #include "storage/motion_io.h"
 
@@ -125,12 +126,9 @@ EvaluationMotion FromGeneration(const search::Generation& g, const storage::Data
   m.fps = g.synthesis.motion.fps;
   m.joints = motion::ForwardKinematics(g.synthesis.motion);
   m.music_beats = g.song.beats;
-  std::vector<eval::SourcePiece> pieces;
+  std::vector<storage::ProvenancePiece> pieces;
   for (const auto* list : {&g.synthesis.segments, &g.synthesis.fills}) {
-    for (const search::PlacedSegment& p : *list) {
-      pieces.push_back({p.start_frame, p.track >= 0 ? db.tracks[std::size_t(p.track)].name : "",
-                        p.source_first_frame, p.source_last_frame, p.transition ? 1 : 0});
-    }
+    for (const search::PlacedSegment& p : *list) pieces.push_back(search::ProvenancePieceOf(p, db));
   }
   m.junctions = eval::JunctionsOf(std::move(pieces));
   return m;

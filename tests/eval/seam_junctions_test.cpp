@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
 
 #include "tests/eval/eval_test_util.h"
 #include "tests/support/test_support.h"
@@ -16,17 +18,28 @@ namespace {
 using nlohmann::json;
 using testutil::ExpectError;
 
-TEST(SeamJunctions, APieceContinuingItsSourceNeedsNoTransitionAnyOtherDoes) {
+storage::ProvenancePiece Piece(int start, std::string track, int first, int last, int transition) {
+  storage::ProvenancePiece p;
+  p.start_frame = start;
+  p.track = std::move(track);
+  p.source_first_frame = first;
+  p.source_last_frame = last;
+  p.transition = transition;
+  return p;
+}
+
+// Which junctions are seams is storage::IsSeam (tests/storage/provenance_test.cpp); here, that
+// every piece start after the first is a junction, once, in output order.
+TEST(SeamJunctions, EveryPieceStartAfterTheFirstIsAJunctionMarkedByTheSeamRule) {
   const std::vector<metrics::Junction> j = JunctionsOf({
-      {300, "b", 50, 80, -1},  // given out of order: sorted by start
-      {0, "a", 0, 20, -1},
-      {20, "a", 20, 40, -1},  // continues a: shared boundary frame
-      {40, "a", 41, 60, -1},  // skips a frame of a
-      {60, "b", 60, 80, -1},  // another track
-      {60, "b", 60, 80, -1},  // the same start again: one junction
-      {80, "", -1, -1, -1},   // source unknown, not stated: no transition
-      {100, "", -1, -1, 1},   // stated
-      {200, "b", 80, 90, 0},  // stated false but does not continue its predecessor
+      Piece(300, "b", 50, 80, -1),                           // given out of order: sorted by start
+      Piece(0, "a", 0, 20, -1), Piece(20, "a", 20, 40, -1),  // continues a: shared boundary frame
+      Piece(40, "a", 41, 60, -1),                            // skips a frame of a
+      Piece(60, "b", 60, 80, -1),                            // another track
+      Piece(60, "b", 60, 80, -1),                            // the same start again: one junction
+      Piece(80, "", -1, -1, -1),   // source unknown, not stated: no transition
+      Piece(100, "", -1, -1, 1),   // stated
+      Piece(200, "b", 80, 90, 0),  // stated false, the source before it unknown
   });
   ASSERT_EQ(j.size(), 7u);
   const int frames[] = {20, 40, 60, 80, 100, 200, 300};
@@ -36,7 +49,7 @@ TEST(SeamJunctions, APieceContinuingItsSourceNeedsNoTransitionAnyOtherDoes) {
     EXPECT_EQ(j[i].transition, transition[i]) << i;
   }
   EXPECT_TRUE(JunctionsOf({}).empty());
-  EXPECT_TRUE(JunctionsOf({{0, "a", 0, 10, 1}}).empty());
+  EXPECT_TRUE(JunctionsOf({Piece(0, "a", 0, 10, 1)}).empty());
 }
 
 TEST(SeamJunctions, ReadsAProvenanceFileAndItsSongBesideIt) {
@@ -74,7 +87,8 @@ TEST(SeamJunctions, MalformedProvenanceNamesTheFileAndTheKey) {
   ExpectError([&] { ReadDanceProvenance(dir + "/a.json"); }, ErrorKind::kFormat, "a.json");
   std::ofstream(dir + "/b.json") << R"({"segments": {"start_frame": 1}})";
   ExpectError([&] { ReadDanceProvenance(dir + "/b.json"); }, ErrorKind::kFormat, "\"segments\"");
-  std::ofstream(dir + "/c.json") << R"({"fills": [{"start_frame": 0}, {"track": 1}]})";
+  std::ofstream(dir + "/c.json")
+      << R"({"segments": [], "fills": [{"start_frame": 0}, {"track": 1}]})";
   ExpectError([&] { ReadDanceProvenance(dir + "/c.json"); }, ErrorKind::kFormat, "fills[1]");
 }
 

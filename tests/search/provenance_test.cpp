@@ -91,7 +91,7 @@ TEST(Provenance, EqualRunsWriteEqualBytes) {
   EXPECT_EQ(written["output_file"]["bytes"], 27);
   EXPECT_EQ(written["output_file"]["checksum"],
             storage::BytesChecksum("the motion file, as written"));
-  EXPECT_TRUE(OutputFileMatches(written, motion));
+  EXPECT_TRUE(OutputFileMatches(storage::ReadProvenance(a), motion));
   written.erase("output_file");
   EXPECT_EQ(written, Generate(GenerateSettings{}).provenance);
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
@@ -107,7 +107,7 @@ TEST(Provenance, OutputFileMatchesOnlyTheOutputAsWritten) {
   const std::string motion = dir + "/dance.pkl";
   storage::WriteFileAtomically(motion, "0123456789");
   WriteProvenance(ProvenancePath(motion), Generate(GenerateSettings{}).provenance, motion);
-  const json p = json::parse(storage::ReadFile(ProvenancePath(motion)));
+  const storage::Provenance p = storage::ReadProvenance(ProvenancePath(motion));
   EXPECT_TRUE(OutputFileMatches(p, motion));
   for (const std::string damaged : {"01234", "", "0123456788"}) {
     storage::WriteFileAtomically(motion, damaged);

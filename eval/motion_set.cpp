@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <fstream>
 
 #include "core/error.h"
+#include "storage/aist_layout.h"
 #include "storage/database_schema.h"
 #include "storage/motion_io.h"
 #include "storage/provenance.h"
@@ -52,8 +52,8 @@ void AddFolder(const std::string& path, const char* option, std::vector<MotionEn
     out.push_back(FileEntry(file.string()));
   }
   if (skipped > 0) {
-    notes.push_back(path + ": skipped " + std::to_string(skipped) +
-                    " sequence(s) listed in ignore_list.txt");
+    notes.push_back(path + ": skipped " + std::to_string(skipped) + " sequence(s) listed in " +
+                    std::string(storage::aist::kIgnoreListFile));
   }
 }
 
@@ -72,18 +72,9 @@ std::string FindProvenance(const std::string& motion_file) {
 
 std::set<std::string> IgnoreList(const std::string& dir_name) {
   const fs::path dir(dir_name);
-  std::set<std::string> names;
-  for (const fs::path& candidate :
-       {dir / "ignore_list.txt",
-        dir.filename() == "motions" ? dir.parent_path() / "ignore_list.txt" : fs::path()}) {
-    if (candidate.empty() || !IsFile(candidate)) continue;
-    std::ifstream in(candidate);
-    for (std::string line; std::getline(in, line);) {
-      line.erase(std::remove_if(line.begin(), line.end(),
-                                [](unsigned char c) { return std::isspace(c) != 0; }),
-                 line.end());
-      if (!line.empty()) names.insert(line);
-    }
+  std::set<std::string> names = storage::aist::ReadIgnoreList(dir.string());
+  if (dir.filename() == storage::aist::kMotionsFolder) {
+    names.merge(storage::aist::ReadIgnoreList(dir.parent_path().string()));
   }
   return names;
 }

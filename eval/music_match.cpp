@@ -10,27 +10,10 @@
 #include <set>
 
 #include "core/error.h"
+#include "storage/aist_layout.h"
 #include "storage/audio_file.h"
 
 namespace choreo::eval {
-
-std::string AistMusicId(const std::string& sequence) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  for (std::size_t i = 0; i <= sequence.size(); ++i) {
-    if (i == sequence.size() || sequence[i] == '_') {
-      fields.push_back(sequence.substr(start, i - start));
-      start = i + 1;
-    }
-  }
-  if (fields.size() < 5) return {};
-  const std::string& id = fields[4];
-  const bool looks =
-      id.size() >= 4 && id[0] == 'm' && std::isupper(static_cast<unsigned char>(id[1])) &&
-      std::isupper(static_cast<unsigned char>(id[2])) &&
-      std::all_of(id.begin() + 3, id.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
-  return looks ? id : std::string();
-}
 
 std::string MatchMusic(const MotionEntry& entry, const DanceProvenance* provenance,
                        const std::string& music_dir) {
@@ -42,7 +25,7 @@ std::string MatchMusic(const MotionEntry& entry, const DanceProvenance* provenan
     return provenance->song;
   }
   if (music_dir.empty()) return {};
-  const std::string id = AistMusicId(entry.sequence);
+  const std::string id = storage::aist::MusicId(entry.sequence);
   std::string found = id.empty() ? std::string() : storage::FindAudioFile(music_dir, id);
   if (found.empty()) found = storage::FindAudioFile(music_dir, entry.sequence);
   return found;

@@ -12,13 +12,10 @@
 
 namespace choreo::eval {
 
-// The AIST++ music id of a sequence name: its field 5 when it looks like m<2 capitals><digits>
-// (gBR_sBM_cAll_d04_mBR0_ch01 -> mBR0); "" otherwise.
-std::string AistMusicId(const std::string& sequence);
-
 // The audio file a motion's beats come from: the song its provenance names (Error(kNotFound) when
-// that file is missing), else music_dir/<AIST++ music id>.<ext>, else music_dir/<stem>.<ext>; ""
-// when none exists. Database tracks use the beats stored in the database: "".
+// that file is missing), else music_dir/<AIST++ music id (storage::aist::MusicId)>.<ext>, else
+// music_dir/<stem>.<ext>; "" when none exists. Database tracks use the beats stored in the
+// database: "".
 std::string MatchMusic(const MotionEntry& entry, const DanceProvenance* provenance,
                        const std::string& music_dir);
 

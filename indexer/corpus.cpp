@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "storage/aist_layout.h"
 #include "storage/audio_file.h"
 #include "storage/file_util.h"
 
@@ -32,16 +33,6 @@ std::vector<std::string> Lines(const std::string& text) {
     lines.push_back(line);
   }
   return lines;
-}
-
-// Names listed one per line (blank lines and # comments skipped).
-std::set<std::string> NameList(const std::string& path) {
-  std::set<std::string> names;
-  for (const std::string& line : Lines(storage::ReadFile(path))) {
-    const std::string name = Trim(line);
-    if (!name.empty() && name[0] != '#') names.insert(name);
-  }
-  return names;
 }
 
 // A line or a field as a message echoes it: at most 200 characters (a manifest line can be a
@@ -107,15 +98,14 @@ Corpus DiscoverAist(const CorpusOptions& options) {
 
   Corpus corpus;
   corpus.layout = "aist++";
-  std::set<std::string> ignore, split;
-  const fs::path ignore_file = root / "ignore_list.txt";
-  if (fs::is_regular_file(ignore_file)) ignore = NameList(ignore_file.string());
+  const std::set<std::string> ignore = storage::aist::ReadIgnoreList(root.string());
+  std::set<std::string> split;
   const bool use_split = options.split != "all";
   if (use_split) {
-    const fs::path split_file = root / "splits" / ("crossmodal_" + options.split + ".txt");
+    const std::string split_file = storage::aist::SplitFile(root.string(), options.split);
     Require(fs::is_regular_file(split_file), ErrorKind::kNotFound,
-            split_file.string() + ": no such split file (needed by --split " + options.split + ")");
-    split = NameList(split_file.string());
+            split_file + ": no such split file (needed by --split " + options.split + ")");
+    split = storage::aist::ReadNameList(split_file);
   }
 
   std::vector<fs::path> motion_files;
@@ -133,7 +123,7 @@ Corpus DiscoverAist(const CorpusOptions& options) {
   for (const fs::path& file : motion_files) {
     const std::string name = file.stem().string();
     const std::string display = Display(file, root);
-    const std::string id = AistMusicId(name);
+    const std::string id = storage::aist::MusicId(name);
     if (id.empty()) {
       corpus.problems.push_back({display,
                                  "not an AIST++ sequence name (gXX_sXX_cXX_dXX_mXXN_chXX), "
@@ -159,7 +149,8 @@ Corpus DiscoverAist(const CorpusOptions& options) {
         continue;
       }
       found = music_index.emplace(id, int(corpus.music.size())).first;
-      corpus.music.push_back({id, id.substr(1, 2), audio.string(), Display(audio, root)});
+      corpus.music.push_back(
+          {id, storage::aist::MusicGenre(id), audio.string(), Display(audio, root)});
     }
     corpus.tracks.push_back({name, file.string(), display, found->second});
   }
@@ -264,20 +255,6 @@ Corpus ReadManifest(const CorpusOptions& options) {
 }
 
 }  // namespace
-
-std::string AistMusicId(const std::string& sequence_name) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(sequence_name);
-  while (std::getline(in, field, '_')) fields.push_back(field);
-  if (fields.size() < 5) return "";
-  const std::string& id = fields[4];
-  const bool ok = id.size() == 4 && id[0] == 'm' &&
-                  std::isupper(static_cast<unsigned char>(id[1])) &&
-                  std::isupper(static_cast<unsigned char>(id[2])) &&
-                  std::isdigit(static_cast<unsigned char>(id[3]));
-  return ok ? id : "";
-}
 
 bool SplitCsvLine(const std::string& line, std::vector<std::string>* fields) {
   fields->clear();

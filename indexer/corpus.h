@@ -1,7 +1,8 @@
 // Corpus discovery: which motion files to index and which music goes with each.
-// (a) The AIST++ layout: CORPUS/motions/*.pkl named like gBR_sBM_cAll_d04_mBR0_ch01, whose 5th
-//     field is the music id; the music is MUSIC/<id>.wav (MUSIC defaults to CORPUS/music);
-//     optional CORPUS/ignore_list.txt and CORPUS/splits/crossmodal_{train,val,test}.txt.
+// (a) The AIST++ layout (storage/aist_layout.h): CORPUS/motions/*.pkl named like
+//     gBR_sBM_cAll_d04_mBR0_ch01, whose 5th field is the music id; the music is MUSIC/<id>.wav
+//     (MUSIC defaults to CORPUS/music); optional CORPUS/ignore_list.txt and
+//     CORPUS/splits/crossmodal_{train,val,test}.txt.
 // (b) A CSV manifest for any other corpus: motion file, music file, optional name and genre, one
 //     pair per line; relative paths are relative to the corpus folder.
 #pragma once
@@ -46,10 +47,6 @@ struct Corpus {
 // Discovers the corpus. Throws Error for what makes discovery itself impossible (no such folder,
 // a missing split file, an unreadable manifest); reports per-file trouble as problems.
 Corpus DiscoverCorpus(const CorpusOptions& options);
-
-// The music id of an AIST++ sequence name: its 5th '_'-separated field when that looks like
-// m<2 letters><digit> (gBR_sBM_cAll_d04_mBR0_ch01 -> mBR0); empty otherwise.
-std::string AistMusicId(const std::string& sequence_name);
 
 // Splits one CSV line into fields: commas separate, double quotes quote ("" is a quote).
 // Returns false for an unterminated quote.

@@ -22,8 +22,8 @@
 #include "indexer/output_folder.h"
 #include "indexer/segments.h"
 #include "indexer/source_scan.h"
-#include "indexer/tempo_hints.h"
 #include "indexer/track_builder.h"
+#include "storage/aist_layout.h"
 #include "storage/checksum.h"
 #include "storage/database_schema.h"
 #include "storage/shard_writer.h"
@@ -91,7 +91,7 @@ audio::AnalysisSettings AnalysisFor(const MusicSource& music, const IndexSetting
   analysis.source_name = music.display;
   analysis.cqt = settings.cqt;
   if (settings.aist_tempo_hints) {
-    if (const auto bpm = AistStartBpm(music.id)) {
+    if (const auto bpm = storage::aist::StartBpm(music.id)) {
       analysis.start_bpm = *bpm;
     } else {
       log::Warn(music.display + ": --aist-tempo-hints: " + music.id +

@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "storage/aist_layout.h"
 #include "storage/audio_writer.h"
 #include "storage/file_util.h"
 #include "storage/smpl_pickle.h"
@@ -212,11 +213,11 @@ SyntheticCorpusSummary WriteSyntheticCorpus(const std::string& folder_name,
     std::sort(split_names[s].begin(), split_names[s].end());
     std::string text;
     for (const std::string& name : split_names[s]) text += name + "\n";
-    const std::string file =
-        std::string("crossmodal_") + synth::SplitName(static_cast<synth::Split>(s)) + ".txt";
-    storage::WriteFileAtomically((folder / "splits" / file).string(), text);
+    storage::WriteFileAtomically(
+        storage::aist::SplitFile(folder.string(), synth::SplitName(static_cast<synth::Split>(s))),
+        text);
   }
-  storage::WriteFileAtomically((folder / "ignore_list.txt").string(), "");
+  storage::WriteFileAtomically((folder / storage::aist::kIgnoreListFile).string(), "");
 
   // The manifest, last: its presence means the corpus is complete.
   json styles = json::array();

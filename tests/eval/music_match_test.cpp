@@ -16,15 +16,6 @@ namespace choreo::eval {
 namespace {
 using testutil::ExpectError;
 
-TEST(MusicMatch, AistMusicIdIsFieldFiveWhenItLooksLikeOne) {
-  EXPECT_EQ(AistMusicId("gBR_sBM_cAll_d04_mBR0_ch01"), "mBR0");
-  EXPECT_EQ(AistMusicId("gBR_sBM_cAll_d04_mBR12_ch01"), "mBR12");
-  EXPECT_EQ(AistMusicId("gBR_sBM_cAll_d04_mbr0_ch01"), "");
-  EXPECT_EQ(AistMusicId("gBR_sBM_cAll_d04_mBRx_ch01"), "");
-  EXPECT_EQ(AistMusicId("gBR_sBM_cAll_d04"), "");
-  EXPECT_EQ(AistMusicId("dance"), "");
-}
-
 TEST(MusicMatch, ProvenanceSongFirstThenTheMusicIdThenTheStem) {
   const std::string dir = testing::ScratchDir();
   for (const char* name : {"mBR0.wav", "gBR_sBM_cAll_d04_mPO1_ch01.flac", "other.wav"}) {

@@ -28,14 +28,6 @@ bool HasProblem(const Corpus& c, const std::string& subject_part, const std::str
   return false;
 }
 
-TEST(Corpus, MusicIdIsTheFifthField) {
-  EXPECT_EQ(AistMusicId("gBR_sBM_cAll_d04_mBR0_ch01"), "mBR0");
-  EXPECT_EQ(AistMusicId("gHO_sFM_c01_d20_mHO5_ch13"), "mHO5");
-  EXPECT_EQ(AistMusicId("gBR_sBM_cAll_d04"), "");
-  EXPECT_EQ(AistMusicId("gBR_sBM_cAll_d04_xBR0_ch01"), "");
-  EXPECT_EQ(AistMusicId("softcat_sample"), "");
-}
-
 TEST(Corpus, DiscoversTheAistLayoutWithProblemsByName) {
   const std::string root = testing::ScratchDir();
   Touch(root + "/motions/gBR_sBM_cAll_d04_mBR0_ch02.pkl");

@@ -17,8 +17,7 @@ using Samples = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
 audio::AnalysisSettings Settings(double fps, const std::optional<double>& start_bpm,
                                  const std::optional<double>& bpm, const std::string& cqt) {
-  Require(fps == 60.0 || fps == 30.0, ErrorKind::kUsage,
-          "fps must be 60 or 30, got " + std::to_string(fps));
+  audio::RequireAnalysisFps(fps, "fps");
   audio::AnalysisSettings settings;
   settings.fps = fps;
   if (start_bpm) {

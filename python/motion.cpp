@@ -2,6 +2,7 @@
 // and root positions) and the motion files storage/motion_io reads and writes by extension.
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <map>
 
 #include "core/error.h"
@@ -63,11 +64,16 @@ std::string Repr(const motion::Motion& m) {
          py::str(py::float_(m.fps)).cast<std::string>() + " fps>";
 }
 
+// A motion frame rate given from Python (load, resample): finite and positive.
+void RequirePositiveFps(double fps) {
+  Require(fps > 0 && std::isfinite(fps), ErrorKind::kUsage, "fps must be positive");
+}
+
 motion::Motion Load(const py::object& path, const std::optional<double>& fps) {
   const std::string file = PathString(path);
   storage::MotionReadOptions options;
   if (fps) {
-    Require(*fps > 0, ErrorKind::kUsage, "fps must be positive");
+    RequirePositiveFps(*fps);
     options.fps = *fps;
   }
   py::gil_scoped_release release;
@@ -137,7 +143,7 @@ void BindMotion(py::module_& m) {
       .def(
           "resample",
           [](const motion::Motion& self, double fps) {
-            Require(fps > 0, ErrorKind::kUsage, "fps must be positive");
+            RequirePositiveFps(fps);
             py::gil_scoped_release release;
             return motion::ResampleFrameRate(self, fps);
           },

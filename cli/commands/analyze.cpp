@@ -28,8 +28,7 @@ struct AnalyzeOptions {
 
 // `quiet`: with -o, print nothing (errors only); without -o the printed result is the output.
 void RunAnalyze(const AnalyzeOptions& options, bool quiet) {
-  Require(options.fps == 60.0 || options.fps == 30.0, ErrorKind::kUsage,
-          "--fps must be 60 or 30, got " + std::to_string(options.fps));
+  audio::RequireAnalysisFps(options.fps, "--fps");
   if (!options.output.empty()) {
     CheckOutput(options.output, {"-o", {"h5"}, {{"AUDIO", options.input}}});
   }

@@ -96,6 +96,11 @@ CqtAlgorithm ParseCqtAlgorithm(const std::string& name) {
   throw Error(ErrorKind::kUsage, "unknown CQT algorithm '" + name + "' (full-rate or librosa)");
 }
 
+void RequireAnalysisFps(double fps, const std::string& option) {
+  Require(fps == 60.0 || fps == 30.0, ErrorKind::kUsage,
+          option + " must be 60 or 30, got " + std::to_string(fps));
+}
+
 std::vector<float> CqtChroma(const float* samples, std::size_t count, double sample_rate,
                              double tuning, CqtAlgorithm algorithm) {
   const ChromaCensSettings settings;

@@ -23,6 +23,9 @@ const std::vector<std::string>& CqtAlgorithmNames();
 const char* CqtAlgorithmName(CqtAlgorithm algorithm);
 // The algorithm a name spells; Error(kUsage) naming the choices otherwise.
 CqtAlgorithm ParseCqtAlgorithm(const std::string& name);
+// The frame rates analysis runs at: 60 (AIST++'s) and 30. Error(kUsage) naming `option` (the
+// caller's spelling: "--fps", "fps") and the value otherwise.
+void RequireAnalysisFps(double fps, const std::string& option);
 
 struct AnalysisSettings {
   double fps = 60.0;         // 60 (30720 Hz) or 30 (15360 Hz); hop is always 512 samples

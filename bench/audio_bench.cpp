@@ -26,19 +26,19 @@
 
 #include "core/audio/analysis.h"
 #include "core/parallel.h"
+#include "core/util/median.h"
+#include "core/util/timing.h"
 #include "storage/audio_file.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 using choreo::audio::AnalysisSettings;
 using choreo::audio::AnalysisTimings;
 using choreo::audio::CqtAlgorithm;
-
-double Since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using choreo::util::Clock;
+using choreo::util::Median;
+using choreo::util::Since;
 
 // CPU time of the calling thread: the machine may be shared, and a single-threaded stage's CPU
 // time is what it would take on an idle core.
@@ -46,12 +46,6 @@ double ThreadCpu() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 std::string SharedDir() {

@@ -26,10 +26,13 @@
 #include "core/error.h"
 #include "core/parallel.h"
 #include "core/progress.h"
+#include "core/util/median.h"
 #include "indexer/index_builder.h"
 #include "indexer/synthetic_corpus.h"
 
 namespace {
+
+using choreo::util::Median;
 namespace fs = std::filesystem;
 using namespace choreo;
 
@@ -140,12 +143,6 @@ RunResult RunBuild(const std::string& self, const Options& o, const std::string&
           usage.ru_stime.tv_usec * 1e-6;
   r.peak_mb = usage.ru_maxrss / 1024.0;  // kB on Linux
   return r;
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // Makes the corpus of one scale in a child too, so this process never starts TBB threads

@@ -21,11 +21,15 @@
 #include "core/motion/pose_alignment.h"
 #include "core/motion/pose_distance.h"
 #include "core/parallel.h"
+#include "core/util/median.h"
+#include "core/util/timing.h"
 #include "storage/bvh.h"
 #include "storage/gltf.h"
 #include "storage/motion_io.h"
 
 namespace {
+
+using choreo::util::Median;
 
 using namespace choreo;
 using namespace choreo::motion;
@@ -74,12 +78,6 @@ Motion RandomMotion(int frames, std::uint64_t seed) {
   return m;
 }
 
-double CpuSeconds() {
-  timespec t;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
 struct Timing {
   double wall = 0;  // seconds
   double cpu = 0;   // CPU seconds of the whole process (all threads)
@@ -87,15 +85,10 @@ struct Timing {
 
 Timing Measure(const std::function<void()>& work) {
   const auto start = std::chrono::steady_clock::now();
-  const double cpu = CpuSeconds();
+  const double cpu = choreo::util::ProcessCpuSeconds();
   work();
   return {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-          CpuSeconds() - cpu};
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+          choreo::util::ProcessCpuSeconds() - cpu};
 }
 
 // Medians of `runs` runs (after one warm-up run), at `threads` (0 = all).

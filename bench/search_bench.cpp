@@ -40,6 +40,8 @@
 #include "core/synth/corpus_plan.h"
 #include "core/synth/music_style.h"
 #include "core/synth/music_synthesizer.h"
+#include "core/util/median.h"
+#include "core/util/timing.h"
 #include "indexer/index_builder.h"
 #include "indexer/synthetic_corpus.h"
 #include "search/batch.h"
@@ -56,15 +58,12 @@ extern char** environ;
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using choreo::util::Clock;
+using choreo::util::Since;
 using nlohmann::json;
 using namespace choreo;
 
-double Since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-using search::Median;
+using choreo::util::Median;
 
 struct Options {
   std::string workdir = "bench-search";

@@ -16,10 +16,13 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/util/median.h"
 #include "storage/file_util.h"
 
 namespace choreo::cli {
 namespace {
+
+using util::Median;
 namespace fs = std::filesystem;
 
 struct Measured {
@@ -49,12 +52,6 @@ Measured Run(const std::string& command, const fs::path& log) {
   Require(WIFEXITED(status) && WEXITSTATUS(status) == 0, ErrorKind::kIo,
           "bench --scale: `" + command + "` failed (see " + log.string() + ")");
   return m;
-}
-
-double Median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 // "pass 1   12.34 s" and the like from `choreo index`'s summary.

@@ -5,24 +5,15 @@
 #include <memory>
 
 #include "core/progress.h"
+#include "core/util/timing.h"
 
 namespace choreo::search {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double Since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using util::Clock;
+using util::Since;
 
 }  // namespace
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 RetrievalMeasurement MeasureRetrieval(std::size_t pieces, int queries,
                                       const SyntheticPdfSettings& pdfs,

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/util/median.h"
 #include "search/batch.h"
 #include "search/generator.h"
 #include "search/retriever.h"
@@ -12,7 +13,7 @@
 
 namespace choreo::search {
 
-double Median(std::vector<double> values);
+using util::Median;
 
 struct RetrievalMeasurement {
   std::size_t pieces = 0;

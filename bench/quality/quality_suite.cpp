@@ -16,6 +16,7 @@
 #include "core/metrics/evaluation.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/stats/random.h"
+#include "core/util/timing.h"
 #include "eval/entry_source.h"
 #include "eval/music_match.h"
 #include "eval/seam_junctions.h"
@@ -30,14 +31,11 @@
 namespace choreo::bench {
 namespace {
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 using metrics::EvaluationMotion;
+using util::Clock;
+using util::Since;
 
 constexpr int kControlBlockFrames = 30;  // the control's shuffled blocks: half a second at 60 fps
-
-double Since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 bool IsDirectory(const fs::path& path) {
   std::error_code ec;

@@ -20,6 +20,7 @@
 #include "cli/scale_bench.h"
 #include "core/error.h"
 #include "core/parallel.h"
+#include "core/util/timing.h"
 #include "indexer/index_builder.h"
 #include "indexer/synthetic_corpus.h"
 #include "indexer/synthetic_realism.h"
@@ -31,7 +32,8 @@ namespace choreo::cli {
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
-using Clock = std::chrono::steady_clock;
+using util::Clock;
+using util::Since;
 
 struct BenchOptions {
   bool quick = false;
@@ -42,10 +44,6 @@ struct BenchOptions {
   bool quality = false;  // the quality suite; its own inputs:
   std::string database, corpus, songs;
 };
-
-double Since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 struct Row {
   std::string what;

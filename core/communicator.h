@@ -44,6 +44,37 @@ class CommunicatorScope {
   Communicator* previous_;
 };
 
+// Per-rank accounting (docs/scale.md, "Where the time goes"). With CHOREO_RANK_TIMES set in the
+// environment, a RankPhase prints on destruction, for this rank, the phase's wall and process CPU
+// seconds and the part of them spent inside collectives (waiting for the other ranks).
+class RankPhase {
+ public:
+  explicit RankPhase(std::string name);
+  ~RankPhase();
+  RankPhase(const RankPhase&) = delete;
+  RankPhase& operator=(const RankPhase&) = delete;
+  // Ends this phase (printing it) and starts the next one.
+  void Next(std::string name);
+
+ private:
+  void Start();
+  void Print() const;
+  std::string name_;
+  double wall_ = 0.0, cpu_ = 0.0, wait_wall_ = 0.0, wait_cpu_ = 0.0;
+};
+
+// Times one collective call for RankPhase (a Communicator wraps each collective in one).
+class CollectiveWait {
+ public:
+  CollectiveWait();
+  ~CollectiveWait();
+  CollectiveWait(const CollectiveWait&) = delete;
+  CollectiveWait& operator=(const CollectiveWait&) = delete;
+
+ private:
+  double wall_, cpu_;
+};
+
 // Rank r's share of [0, count) in contiguous, balanced ranges: [begin, end).
 struct RankRange {
   std::size_t begin = 0, end = 0;
@@ -55,7 +86,7 @@ RankRange RangeOfRank(std::size_t count, int rank, int ranks);
 // the number of ranks.
 std::vector<int> AssignByCost(const std::vector<std::uint64_t>& costs, int ranks);
 // AssignByCost with each file's size as its cost (a file that cannot be sized costs 0): how
-// `index` shares out its inputs and `batch` its songs.
+// `index` shares out its inputs (`batch` shares its songs by length, search/distributed_batch).
 std::vector<int> AssignByFileSize(const std::vector<std::string>& paths, int ranks);
 
 // Plain little-endian-as-in-memory packing of values for the collectives (both ends run the same

@@ -13,6 +13,8 @@ namespace choreo::search {
 
 using storage::kProvenanceVersion;
 using storage::OutputFileMatches;
+using storage::PreviewFileMatches;
+using storage::RecordPreviewFile;
 using storage::WriteProvenance;
 
 // OUT.<ext>.provenance.json for OUT.<ext> (dir/dance.bvh -> dir/dance.bvh.provenance.json).

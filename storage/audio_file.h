@@ -1,7 +1,9 @@
-// Audio decoding for analysis: any format libsndfile reads, mixed to mono by the channel mean,
+// Audio decoding for analysis: any format libsndfile reads (MPEG audio through libmpg123 itself,
+// quietly, to the same samples), mixed to mono by the channel mean,
 // resampled with soxr (high quality) to the analysis rate (not resampled when already there).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -19,7 +21,8 @@ struct DecodedAudio {
 
 // Decodes `path` and resamples to `target_rate` Hz (<= 0: keep the file's rate). Errors name the
 // file: kNotFound (missing), kFormat (not audio libsndfile can decode, corrupt, unsupported
-// rate), kInvalidInput (no samples, NaN/Inf samples). Streams in chunks: memory is the output
+// rate, or a decode that ends before half of the length its header declares; after half, a
+// warning), kInvalidInput (no samples, NaN/Inf samples). Streams in chunks: memory is the output
 // plus ~1 MB. Rates from 1 kHz to 768 kHz are accepted.
 DecodedAudio LoadAudio(const std::string& path, double target_rate);
 
@@ -28,6 +31,10 @@ DecodedAudio LoadAudio(const std::string& path, double target_rate);
 // `what` names the input in errors: kInvalidInput for a rate outside 1 kHz..768 kHz.
 std::vector<float> ResampleAudio(const float* samples, std::size_t count, double source_rate,
                                  double target_rate, const std::string& what);
+
+// The samples (frames x channels) `path`'s header declares (libsndfile, no decoding); 0 when the
+// file cannot be opened or declares no length. What decoding a song costs, which grows with it.
+std::uint64_t AudioSamples(const std::string& path);
 
 // The file extensions (lower case, no dot) choreo takes for songs when it lists a folder or looks
 // for `<name>.<ext>`, in the order it tries them: the formats of libsndfile music comes in.

@@ -82,6 +82,26 @@ std::vector<ProvenancePiece> ReadPieces(const json& list, double scale, const st
   return pieces;
 }
 
+// {"bytes", "checksum"} of a file the provenance vouches for.
+json FileRecord(const std::string& file) {
+  return {{"bytes", std::filesystem::file_size(file)}, {"checksum", FileChecksum(file)}};
+}
+
+void ReadFileRecord(const json& root, const char* key, std::uint64_t* bytes,
+                    std::string* checksum) {
+  const auto it = root.find(key);
+  if (it == root.end() || !it->is_object()) return;
+  *bytes = it->value("bytes", std::uint64_t{0});
+  *checksum = it->value("checksum", "");
+}
+
+// Whether `file` still has the recorded size and checksum (none recorded: no).
+bool FileMatches(std::uint64_t bytes, const std::string& checksum, const std::string& file) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  return !ec && !checksum.empty() && bytes == size && checksum == FileChecksum(file);
+}
+
 }  // namespace
 
 bool IsSeam(const ProvenancePiece& previous, const ProvenancePiece& next) {
@@ -176,11 +196,8 @@ Provenance ParseProvenance(const std::string& json_text, const std::string& name
   if (root.contains("song") && root.at("song").is_string())
     out.song = root.at("song").get<std::string>();
   if (root.contains("settings")) out.settings = root.at("settings");
-  const auto file = root.find("output_file");
-  if (file != root.end() && file->is_object()) {
-    out.output_bytes = file->value("bytes", std::uint64_t{0});
-    out.output_checksum = file->value("checksum", "");
-  }
+  ReadFileRecord(root, "output_file", &out.output_bytes, &out.output_checksum);
+  ReadFileRecord(root, "preview_file", &out.preview_bytes, &out.preview_checksum);
   for (const char* key :
        {"song_info", "database", "retrieved_music", "candidates", "path_cost", "warnings"}) {
     if (root.contains(key)) out.details[key] = root.at(key);
@@ -193,16 +210,22 @@ Provenance ReadProvenance(const std::string& path, double output_fps) {
 }
 
 void WriteProvenance(const std::string& path, json provenance, const std::string& output) {
-  provenance["output_file"] = {{"bytes", std::filesystem::file_size(output)},
-                               {"checksum", FileChecksum(output)}};
+  provenance["output_file"] = FileRecord(output);
   WriteFileAtomically(path, provenance.dump(2) + "\n");
 }
 
 bool OutputFileMatches(const Provenance& provenance, const std::string& output) {
-  std::error_code ec;
-  const std::uintmax_t bytes = std::filesystem::file_size(output, ec);
-  return !ec && !provenance.output_checksum.empty() && provenance.output_bytes == bytes &&
-         provenance.output_checksum == FileChecksum(output);
+  return FileMatches(provenance.output_bytes, provenance.output_checksum, output);
+}
+
+void RecordPreviewFile(const std::string& provenance_path, const std::string& preview) {
+  json provenance = json::parse(ReadFile(provenance_path, std::uint64_t{1} << 28));
+  provenance["preview_file"] = FileRecord(preview);
+  WriteFileAtomically(provenance_path, provenance.dump(2) + "\n");
+}
+
+bool PreviewFileMatches(const Provenance& provenance, const std::string& preview) {
+  return FileMatches(provenance.preview_bytes, provenance.preview_checksum, preview);
 }
 
 }  // namespace choreo::storage

@@ -11,7 +11,8 @@
 //    "database": {...}, "settings": {...}, "retrieved_music": [...], "path_cost": ...,
 //    "segments": [{"start_frame", "end_frame", "track", "source_first_frame",
 //                  "source_last_frame", "stretch", "transition", "music", "segment"}, ...],
-//    "fills": [...], "warnings": [...], "output_file": {"bytes", "checksum"}}
+//    "fills": [...], "warnings": [...], "output_file": {"bytes", "checksum"},
+//    "preview_file": {"bytes", "checksum"} (batch --preview only)}
 // Nothing in it depends on the run (no timings), so equal runs write equal bytes.
 #pragma once
 
@@ -73,6 +74,9 @@ struct Provenance {
   // The motion file as written ("output_file"): its size and XXH64 checksum; "": not stated.
   std::uint64_t output_bytes = 0;
   std::string output_checksum;
+  // The HTML preview as written ("preview_file", batch --preview); "": not stated.
+  std::uint64_t preview_bytes = 0;
+  std::string preview_checksum;
 };
 
 // OUT.<ext>.provenance.json for OUT.<ext> (dir/dance.bvh -> dir/dance.bvh.provenance.json).
@@ -97,5 +101,11 @@ Provenance ReadProvenance(const std::string& path, double output_fps = 0.0);
 void WriteProvenance(const std::string& path, nlohmann::json provenance, const std::string& output);
 // True when `output` still has the size and checksum its provenance recorded.
 bool OutputFileMatches(const Provenance& provenance, const std::string& output);
+
+// Adds "preview_file": the size and checksum of the HTML preview `preview` (written after the
+// provenance, which it embeds) to the provenance at `provenance_path`, rewritten atomically.
+void RecordPreviewFile(const std::string& provenance_path, const std::string& preview);
+// True when `preview` still has the size and checksum its provenance recorded.
+bool PreviewFileMatches(const Provenance& provenance, const std::string& preview);
 
 }  // namespace choreo::storage

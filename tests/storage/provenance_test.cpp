@@ -93,6 +93,15 @@ TEST(Provenance, TheRecordReadsBackAsWritten) {
   WriteFileAtomically(motion, "motion bytez");
   EXPECT_FALSE(OutputFileMatches(read, motion)) << "same size, other bytes";
   EXPECT_FALSE(OutputFileMatches(Provenance{}, motion)) << "no output_file recorded";
+  const std::string preview = dir + "/out.html";
+  WriteFileAtomically(preview, "<html></html>");
+  EXPECT_FALSE(PreviewFileMatches(read, preview)) << "no preview_file recorded";
+  RecordPreviewFile(ProvenancePathFor(motion), preview);
+  const Provenance with_preview = ReadProvenance(ProvenancePathFor(motion));
+  EXPECT_TRUE(PreviewFileMatches(with_preview, preview));
+  EXPECT_EQ(with_preview.output_checksum, read.output_checksum) << "output_file kept";
+  WriteFileAtomically(preview, "<html> </html>");
+  EXPECT_FALSE(PreviewFileMatches(with_preview, preview));
   EXPECT_EQ(ProvenancePathFor(dir + "/x.bvh"), dir + "/x.bvh.provenance.json");
 }
 

@@ -16,6 +16,7 @@
 #include "core/metrics/evaluation.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/stats/random.h"
+#include "core/util/timing.h"
 #include "eval/entry_source.h"
 #include "eval/music_match.h"
 #include "eval/seam_junctions.h"
@@ -23,20 +24,18 @@
 #include "indexer/index_builder.h"
 #include "indexer/synthetic_corpus.h"
 #include "search/generator.h"
+#include "search/provenance.h"
 #include "storage/audio_file.h"
 #include "storage/motion_io.h"
 
 namespace choreo::bench {
 namespace {
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 using metrics::EvaluationMotion;
+using util::Clock;
+using util::Since;
 
 constexpr int kControlBlockFrames = 30;  // the control's shuffled blocks: half a second at 60 fps
-
-double Since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 bool IsDirectory(const fs::path& path) {
   std::error_code ec;
@@ -127,12 +126,9 @@ EvaluationMotion FromGeneration(const search::Generation& g, const storage::Data
   m.fps = g.synthesis.motion.fps;
   m.joints = motion::ForwardKinematics(g.synthesis.motion);
   m.music_beats = g.song.beats;
-  std::vector<eval::SourcePiece> pieces;
+  std::vector<storage::ProvenancePiece> pieces;
   for (const auto* list : {&g.synthesis.segments, &g.synthesis.fills}) {
-    for (const search::PlacedSegment& p : *list) {
-      pieces.push_back({p.start_frame, p.track >= 0 ? db.tracks[std::size_t(p.track)].name : "",
-                        p.source_first_frame, p.source_last_frame, p.transition ? 1 : 0});
-    }
+    for (const search::PlacedSegment& p : *list) pieces.push_back(search::ProvenancePieceOf(p, db));
   }
   m.junctions = eval::JunctionsOf(std::move(pieces));
   return m;

@@ -1,6 +1,5 @@
 #include "indexer/index_builder.h"
 
-#include <sys/resource.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
@@ -17,6 +16,7 @@
 #include "core/communicator.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "core/util/timing.h"
 #include "indexer/build_cache.h"
 #include "indexer/distributed_build.h"
 #include "indexer/output_folder.h"
@@ -35,18 +35,9 @@ namespace {
 
 constexpr double kFps = storage::kDatabaseFps;
 
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-// User + system CPU seconds of this process so far.
-double ProcessCpuSeconds() {
-  struct rusage usage {};
-  ::getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_utime.tv_sec + usage.ru_utime.tv_usec * 1e-6 + usage.ru_stime.tv_sec +
-         usage.ru_stime.tv_usec * 1e-6;
-}
+using util::Clock;
+using util::ProcessCpuSeconds;
+using util::Since;
 
 void ValidateSettings(const IndexSettings& s) {
   Require(!s.output.empty(), ErrorKind::kUsage, "an output folder is required (-o DB)");

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <limits>
 #include <random>
 #include <string>
@@ -11,6 +10,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/motion/forward_kinematics.h"
+#include "core/util/timing.h"
 #include "search/provenance.h"
 #include "search/transition_costs.h"
 #include "storage/audio_file.h"
@@ -19,13 +19,8 @@
 namespace choreo::search {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double ProcessCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
+using util::Clock;
+using util::ProcessCpuSeconds;
 
 // Wall and CPU time of a phase, added to both timings at Stop.
 class PhaseClock {

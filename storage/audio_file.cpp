@@ -91,6 +91,9 @@ class Resampler {
   std::vector<float> buffer_;
 };
 
+constexpr const char* kNotAudio =
+    "its content is not audio in a format libsndfile reads (WAV, FLAC, Ogg, MP3, ...)";
+
 // Why libsndfile could not open `path`, which exists and is a regular file. (For content it does
 // not recognise, libsndfile's MPEG probe says "File does not exist or is not a regular file".)
 std::string OpenFailure(const std::string& path) {
@@ -99,7 +102,7 @@ std::string OpenFailure(const std::string& path) {
   const std::string said = sf_strerror(nullptr);
   if (said.find("does not exist") != std::string::npos ||
       said.find("not recognised") != said.npos) {
-    return "its content is not audio in a format libsndfile reads (WAV, FLAC, Ogg, MP3, ...)";
+    return kNotAudio;
   }
   return said;
 }
@@ -237,25 +240,82 @@ class Mp3Decoder : public Decoder {
   bool ended_ = false;
 };
 
-// Whether `path` starts with an MPEG audio frame header, after an ID3v2 tag if there is one (a
-// tag can precede FLAC or WAV as well).
-bool StartsWithMpegAudio(const std::string& path) {
+// The first 12 bytes of `path` after an ID3v2 tag if there is one (a tag can precede MP3, FLAC
+// or WAV); fewer when the file is shorter.
+std::string LeadingBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  unsigned char b[10] = {};
-  if (!in.read(reinterpret_cast<char*>(b), 10)) return false;
-  if (b[0] == 'I' && b[1] == 'D' && b[2] == '3') {
+  char b[12] = {};
+  in.read(b, 10);
+  if (in.gcount() == 10 && b[0] == 'I' && b[1] == 'D' && b[2] == '3') {
+    const auto u = [&](int i) { return static_cast<unsigned char>(b[i]); };
     const std::streamoff size =
-        ((b[6] & 0x7F) << 21) | ((b[7] & 0x7F) << 14) | ((b[8] & 0x7F) << 7) | (b[9] & 0x7F);
-    in.seekg(10 + size + ((b[5] & 0x10) ? 10 : 0));
-    if (!in.read(reinterpret_cast<char*>(b), 4)) return false;
+        ((u(6) & 0x7F) << 21) | ((u(7) & 0x7F) << 14) | ((u(8) & 0x7F) << 7) | (u(9) & 0x7F);
+    in.seekg(10 + size + ((u(5) & 0x10) ? 10 : 0));
+    in.read(b, 12);
+    return std::string(b, static_cast<std::size_t>(in.gcount()));
   }
-  const int layer = (b[1] >> 1) & 3, bitrate = b[2] >> 4, rate = (b[2] >> 2) & 3;
-  return b[0] == 0xFF && (b[1] & 0xE0) == 0xE0 && layer != 0 && bitrate != 15 && rate != 3;
+  in.read(b + 10, 2);
+  return std::string(b, static_cast<std::size_t>(10 + std::max<std::streamsize>(in.gcount(), 0)));
 }
 
-// The decoder for `path`: libmpg123 for MPEG audio, libsndfile for the rest.
+// Whether the bytes begin with an MPEG audio frame header.
+bool IsMpegAudio(const std::string& b) {
+  if (b.size() < 4) return false;
+  const auto u = [&](int i) { return static_cast<unsigned char>(b[i]); };
+  const int layer = (u(1) >> 1) & 3, bitrate = u(2) >> 4, rate = (u(2) >> 2) & 3;
+  return u(0) == 0xFF && (u(1) & 0xE0) == 0xE0 && layer != 0 && bitrate != 15 && rate != 3;
+}
+
+// Whether the bytes begin with the signature of a container libsndfile recognises by its content
+// (its guess_file_type: RIFF/RIFX/RF64 WAVE, W64, AIFF, 8SVX, AU, PAF, NIST, VOC, IRCAM, MAT4/5,
+// PVF, XI, CAF, Ogg, WVE, DWD, TXW, SDS, MPC2K, REX2, FLAC, AVR; HTK by its header's length).
+// For anything else libsndfile falls back to probing for MPEG frames, and libmpg123 then prints
+// notes to stderr that choreo cannot silence through libsndfile.
+bool HasSndfileSignature(const std::string& b, std::uintmax_t file_size) {
+  if (b.size() < 12) return false;
+  const auto at = [&](int i, const char* tag) { return b.compare(i, 4, tag, 4) == 0; };
+  const auto u = [&](int i) { return static_cast<unsigned char>(b[i]); };
+  if ((at(0, "RIFF") || at(0, "RIFX") || at(0, "RF64")) && at(8, "WAVE")) return true;
+  if (at(0, "FORM") && (at(8, "AIFF") || at(8, "AIFC") || at(8, "8SVX") || at(8, "16SV")))
+    return true;
+  for (const char* tag :
+       {"riff", ".snd", "dns.", "fap ", " paf", "NIST", "PVF1", "OggS", "fLaC", "2BIT", "LM89"})
+    if (at(0, tag)) return true;
+  if (at(0, "Crea") && at(4, "tive")) return true;
+  if ((u(0) == 0x64 && u(1) == 0xA3 && (u(2) & 0xF8) == 0 && u(3) == 0) ||
+      (u(0) == 0 && (u(1) & 0xF8) == 0 && u(2) == 0xA3 && u(3) == 0x64))
+    return true;  // IRCAM
+  if (b.compare(0, 12, std::string("\0\0\x03\xE8\0\0\0\x01\0\0\0\x01", 12)) == 0 ||
+      b.compare(0, 12, std::string("\0\0\0\0\x01\0\0\0\x01\0\0\0", 12)) == 0)
+    return true;  // MAT4
+  if (at(0, "MATL") && at(4, "AB 5")) return true;
+  if (at(0, "Exte") && at(4, "nded") && at(8, " Ins")) return true;
+  if (at(0, "caff") && at(8, "desc")) return true;
+  if (at(0, "ALaw") && at(4, "Soun") && at(8, "dFil")) return true;
+  if (at(0, "Diam") && at(4, "ondW") && at(8, "are ")) return true;
+  if (u(0) == '5' && u(1) == '3' && u(2) == 0 && u(3) == 0) return true;                // TXW
+  if (u(0) == 0xF0 && u(1) == 0x7E && (u(2) & 0x80) == 0 && u(3) == 0x01) return true;  // SDS
+  if (u(0) == 1 && u(1) == 4) return true;                                              // MPC2K
+  if (at(0, "CAT ") && at(8, "REX2")) return true;
+  const std::uint32_t htk_samples = (u(0) << 24) | (u(1) << 16) | (u(2) << 8) | u(3);
+  return u(8) == 0 && u(9) == 2 && u(10) == 0 && u(11) == 0 &&
+         2 * std::uintmax_t(htk_samples) + 12 == file_size;
+}
+
+// The decoder for `path`: libmpg123 for MPEG audio, libsndfile for the rest. Content with no
+// signature goes to libmpg123 too (quietly): libsndfile would only have probed it for MPEG frames.
 std::unique_ptr<Decoder> OpenDecoder(const std::string& path) {
-  if (StartsWithMpegAudio(path)) return std::make_unique<Mp3Decoder>(path);
+  const std::string leading = LeadingBytes(path);
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (IsMpegAudio(leading)) return std::make_unique<Mp3Decoder>(path);
+  if (size > 0 && !HasSndfileSignature(leading, ec ? 0 : size)) {
+    try {
+      return std::make_unique<Mp3Decoder>(path);
+    } catch (const Error&) {
+      throw Error(ErrorKind::kFormat, path + ": cannot decode audio: " + kNotAudio);
+    }
+  }
   SF_INFO info{};
   SNDFILE* file = sf_open(path.c_str(), SFM_READ, &info);
   if (file == nullptr) {

@@ -235,12 +235,18 @@ TEST(AudioFile, AnEmptyOrRandomMp3SaysWhatIsWrong) {
   std::mt19937_64 rng(9);
   std::string noise(5000, '\0');
   for (char& c : noise) c = static_cast<char>(rng());
-  std::ofstream(dir + "/noise.mp3", std::ios::binary) << noise;
-  EXPECT_EQ(KindOf([&] { LoadAudio(dir + "/noise.mp3", 30720); }, &message), ErrorKind::kFormat);
-  EXPECT_NE(message.find("noise.mp3: cannot decode audio: its content is not audio"),
-            std::string::npos)
-      << message;
-  EXPECT_EQ(message.find("does not exist"), std::string::npos) << message;
+  // Named .mp3, .wav or .flac, noise is not audio, and libmpg123 (which libsndfile probes
+  // unrecognised content with) prints nothing of its own.
+  for (const char* name : {"noise.mp3", "noise.wav", "noise.flac"}) {
+    std::ofstream(dir + "/" + name, std::ios::binary) << noise;
+    ::testing::internal::CaptureStderr();
+    EXPECT_EQ(KindOf([&] { LoadAudio(dir + "/" + name, 30720); }, &message), ErrorKind::kFormat);
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << name;
+    EXPECT_NE(message.find(std::string(name) + ": cannot decode audio: its content is not audio"),
+              std::string::npos)
+        << message;
+    EXPECT_EQ(message.find("does not exist"), std::string::npos) << message;
+  }
 }
 
 // A FLAC whose header declares 6 s: cut to 70% it decodes with a warning saying how much was
@@ -330,6 +336,11 @@ TEST(AudioFile, AnMp3DecodesToTheSamplesLibsndfileGivesAndTheDecoderPrintsNothin
       << std::string("ID3\x03\x00\x00\x00\x00\x00\x0a", 10) << std::string(10, '\0') << bytes;
   EXPECT_EQ(LoadAudio(dir + "/misnamed.wav", 0).samples, reference);
   EXPECT_EQ(LoadAudio(dir + "/tagged.mp3", 0).samples, reference);
+  // Behind a few bytes of junk (no signature of any container), the frames are still found.
+  std::ofstream(dir + "/junk-first.mp3", std::ios::binary) << std::string(100, 'j') << bytes;
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(LoadAudio(dir + "/junk-first.mp3", 0).source_sample_rate, 44100);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 
   // Damaged frames: libmpg123's own notes ("Illegal Audio-MPEG-Header", "dequantization
   // failed") reached stderr through libsndfile; now only choreo's messages do.

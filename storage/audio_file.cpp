@@ -362,9 +362,15 @@ DecodedAudio LoadAudio(const std::string& path, double target_rate) {
   const bool resample = source_rate != target_rate;
   const int channels = decoder->channels;
   if (decoder->declared_frames > 0 && decoder->declared_frames < (1LL << 40)) {
-    decoded.samples.reserve(ResampledLength(static_cast<std::size_t>(decoder->declared_frames),
-                                            source_rate, target_rate) +
-                            512);
+    // What the header declares, but no more than the file could hold: a damaged header may
+    // declare gigabytes (16 frames a byte allows for any compression audio files reach).
+    std::error_code size_error;
+    const std::uintmax_t bytes = std::filesystem::file_size(path, size_error);
+    const long long plausible =
+        size_error ? 0 : static_cast<long long>(std::min<std::uintmax_t>(bytes, 1ULL << 36)) * 16;
+    const long long frames = std::min(decoder->declared_frames, plausible);
+    decoded.samples.reserve(
+        ResampledLength(static_cast<std::size_t>(frames), source_rate, target_rate) + 512);
   }
   std::unique_ptr<Resampler> resampler;
   if (resample) resampler = std::make_unique<Resampler>(path, source_rate, target_rate);

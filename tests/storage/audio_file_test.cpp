@@ -249,6 +249,22 @@ TEST(AudioFile, AnEmptyOrRandomMp3SaysWhatIsWrong) {
   }
 }
 
+// The wav fuzzer's finding: a 73-byte WAV whose data chunk declares 4 GB. Decoding reserved
+// what the header declared (a 4 GB allocation); now it reserves what the file can hold and
+// reports the file as damaged. (fuzz/corpus/wav/oom-declares-4gb-data.wav is the input itself.)
+TEST(AudioFile, AHeaderDeclaringGigabytesInATinyFileIsAnErrorNotAnAllocation) {
+  const std::string dir = testing::ScratchDir();
+  std::string wav(
+      "RIFF\x24\x01\0\0WAVEfmt \x10\0\0\0\x01\0\x02\0\x44\xac\0\0\x10\xb1\x02\0"
+      "\x04\0\x10\0data\0\x01\xff\xff",
+      44);
+  wav += std::string(29, '\x11');
+  std::ofstream(dir + "/huge.wav", std::ios::binary) << wav;
+  std::string message;
+  EXPECT_EQ(KindOf([&] { LoadAudio(dir + "/huge.wav", 0); }, &message), ErrorKind::kFormat);
+  EXPECT_NE(message.find("huge.wav: decoding stopped after"), std::string::npos) << message;
+}
+
 // A FLAC whose header declares 6 s: cut to 70% it decodes with a warning saying how much was
 // read; cut to 30% (less than half), or garbled after its header, it is an error.
 TEST(AudioFile, ADamagedFileIsAWarningOrBelowHalfItsLengthAnError) {

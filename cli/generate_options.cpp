@@ -110,11 +110,27 @@ std::shared_ptr<GenerateSettingsOptions> AddGenerateSettings(CLI::App* command, 
       command, p, "--floor-pull",
       [](GenerateSettings& s) -> double& { return s.synthesis.floor_pull; },
       "Fastest draw back towards the start, metres per second");
+  AddSettingFlag(
+      command, p, "--no-foot-lock",
+      [](GenerateSettings& s) -> bool& { return s.synthesis.foot_lock.enabled; }, false,
+      "Let seams and the floor leash move planted feet (no foot locking)");
+  AddSetting(
+      command, p, "--foot-lock-speed",
+      [](GenerateSettings& s) -> double& { return s.synthesis.foot_lock.max_speed; },
+      "A foot slower than this (m/s, ankle or ball) near the floor counts as planted");
+  AddSetting(
+      command, p, "--foot-lock-height",
+      [](GenerateSettings& s) -> double& { return s.synthesis.foot_lock.max_height; },
+      "Metres above the lowest foot joint within which a still foot counts as planted");
+  AddSetting(
+      command, p, "--foot-lock-release",
+      [](GenerateSettings& s) -> int& { return s.synthesis.foot_lock.release_frames; },
+      "Frames over which a lifted foot's pin fades out");
   if (paper_flag) {
     command->add_flag("--paper", o->paper,
                       "The paper's method exactly (Table II comparisons): retrieval by label PDF "
                       "alone, one source beat per song beat, no stretch cost, 5+5->3 blends, no "
-                      "floor; other options given apply on top");
+                      "floor, no foot lock; other options given apply on top");
   }
   command
       ->add_option("--retriever", o->retriever,

@@ -112,6 +112,7 @@ GenerateSettings PaperSettings() {
   s.dp.stretch_weight = 0.0;
   s.synthesis.seam = SeamKind::kBlend;
   s.synthesis.floor_radius = 0.0;
+  s.synthesis.foot_lock.enabled = false;
   return s;
 }
 

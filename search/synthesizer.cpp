@@ -56,6 +56,22 @@ PlacedSegment Fill(const storage::SegmentRecord& seg, int first, int last, int s
   return p;
 }
 
+// Inertialization from a still initial pose into frames [0, end): the dance starts in the pose
+// and the offset decays with `half_life` frames (motion::Inertialize, the pose held for the two
+// frames it extrapolates from).
+void EaseInFromPose(const InitialPose& pose, int end, double half_life, motion::Motion* m) {
+  motion::Motion padded;
+  padded.fps = m->fps;
+  padded.Resize(m->FrameCount() + 2);
+  for (int f = 0; f < 2; ++f) {
+    padded.root_positions[f] = pose.root;
+    std::copy(pose.rotations.begin(), pose.rotations.end(), &padded.Rotation(f, 0));
+  }
+  for (int f = 0; f < m->FrameCount(); ++f) CopyFrame(*m, f, &padded, f + 2);
+  motion::Inertialize(&padded, 2, end + 2, half_life);
+  for (int f = 0; f < end; ++f) CopyFrame(padded, f + 2, m, f);
+}
+
 // Smooths every junction (output frames, ascending) and marks the beat interval starting there.
 void SmoothSeams(const SynthesisSettings& settings, const std::vector<int>& junctions,
                  Synthesis* out) {
@@ -109,6 +125,7 @@ void SynthesisSettings::Validate() const {
   Require(floor_pull > 0 && std::isfinite(floor_pull), ErrorKind::kUsage,
           "--floor-pull must be > 0 metres per second");
   Require(transition.blend_frames >= 1, ErrorKind::kUsage, "--blend-frames must be >= 1");
+  foot_lock.Validate();
 }
 
 TrackCache::TrackCache(const storage::DatabaseIndex& index, std::size_t capacity)
@@ -235,14 +252,16 @@ Synthesis Synthesize(const storage::DatabaseIndex& index, TrackCache& tracks,
     }
   }
 
-  // Before the first beat: the first segment's own lead-in in its source, or, from an initial
-  // pose, a spline bridge from that pose to the first segment's first pose.
+  // Before the first beat: the first segment's own lead-in in its source. From an initial pose,
+  // the paper's blend bridges that pose to the first segment's first pose with a spline (both
+  // feet glide); with inertialized seams the lead-in plays and eases in from the pose.
+  const bool ease_in = initial && settings.blend && settings.seam == SeamKind::kInertialize;
   if (beats.front() > 0) {
     const storage::SegmentRecord& seg =
         index.segments[pool.segments[DecodeUnit(path.front(), C).candidate]];
     const auto source = tracks.Motion(seg.track);
     const int b0 = beats.front();
-    if (initial) {
+    if (initial && !ease_in) {
       motion::Motion ends;
       ends.fps = song.fps;
       ends.Resize(2);
@@ -270,10 +289,21 @@ Synthesis Synthesize(const storage::DatabaseIndex& index, TrackCache& tracks,
     out.fills.push_back(Fill(seg, beats.back() + 1, F - 1, seg.last_frame + 1, *source));
   }
 
-  // From an initial pose, the bridge meets the first segment at the first beat.
-  if (initial && beats.front() > 1) junctions.insert(junctions.begin(), beats.front());
+  // From an initial pose, the spline bridge meets the first segment at the first beat.
+  if (initial && !ease_in && beats.front() > 1) junctions.insert(junctions.begin(), beats.front());
+  const bool moves_body = settings.blend || settings.floor_radius > 0.0;
+  const motion::Motion assembled =
+      settings.foot_lock.enabled && moves_body ? out.motion : motion::Motion{};
+  if (ease_in) {
+    // Mostly converged by the first beat (8 % left after three half-lives), never faster than a
+    // seam.
+    const double half_life = std::max(settings.half_life_seconds * song.fps, beats.front() / 3.0);
+    EaseInFromPose(*initial, junctions.empty() ? F : junctions.front(), half_life, &out.motion);
+  }
   if (settings.blend) SmoothSeams(settings, junctions, &out);
   if (settings.floor_radius > 0.0) KeepOnTheFloor(settings, &out.motion);
+  if (settings.foot_lock.enabled && moves_body)
+    LockFeet(assembled, settings.foot_lock, &out.motion);
   return out;
 }
 

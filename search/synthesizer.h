@@ -17,6 +17,7 @@
 #include "core/motion/motion.h"
 #include "core/motion/transition.h"
 #include "search/candidate_pool.h"
+#include "search/foot_lock.h"
 #include "search/song_analysis.h"
 #include "storage/dance_database.h"
 
@@ -64,6 +65,8 @@ struct SynthesisSettings {
   // so the root does not random-walk away over many junctions); floor_radius 0: off.
   double floor_radius = kDefaultFloorRadius;
   double floor_pull = kDefaultFloorPull;
+  // Planted feet stay where they landed through seams and the leash (foot_lock.h).
+  FootLockSettings foot_lock;
 
   void Validate() const;  // Error(kUsage) naming the option
 };

@@ -234,6 +234,16 @@ TEST(Generator, InitialPoseStartsTheDance) {
   motion::ForwardKinematicsPose(g.synthesis.motion.root_positions[0],
                                 g.synthesis.motion.local_rotations.data(), first.data());
   for (int k = 0; k < 72; ++k) EXPECT_NEAR(first[k], pose.joints[k], 1e-5);
+  // It eases in from the pose through the first segment's own lead-in, so the first beat is no
+  // seam; the paper's method bridges to the first beat with a spline (a fill of no track).
+  ASSERT_FALSE(g.synthesis.fills.empty());
+  EXPECT_EQ(g.synthesis.fills.front().start_frame, 0);
+  EXPECT_EQ(g.synthesis.fills.front().track, g.synthesis.segments.front().track);
+  EXPECT_FALSE(g.synthesis.segments.front().transition);
+  const Generation paper =
+      generator.GenerateForFile(SharedDatabase().held_out[0], PaperSettings(), &pose);
+  EXPECT_EQ(paper.synthesis.fills.front().track, -1);
+  EXPECT_TRUE(paper.synthesis.segments.front().transition);
   // The same seed gives the same pose; another seed (very likely) another.
   const InitialPose again = generator.LoadInitialPose("random", 3);
   EXPECT_EQ(again.joints, pose.joints);

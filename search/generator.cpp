@@ -4,12 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <string>
 
 #include "core/error.h"
 #include "core/log.h"
 #include "core/motion/forward_kinematics.h"
+#include "core/util/random.h"
 #include "core/util/timing.h"
 #include "search/provenance.h"
 #include "search/transition_costs.h"
@@ -281,9 +281,8 @@ InitialPose Generator::LoadInitialPose(const std::string& spec, std::uint64_t se
   if (spec == "random") {
     Require(!index_->segments.empty(), ErrorKind::kInvalidInput,
             index_->folder + ": the database has no segments to take a pose from");
-    std::mt19937_64 rng(seed);
-    const int s = static_cast<int>(rng() % index_->segments.size());
-    const storage::SegmentRecord& seg = index_->segments[s];
+    util::Random random(seed);
+    const storage::SegmentRecord& seg = index_->segments[random.Below(index_->segments.size())];
     return PoseOf(*tracks_->Motion(seg.track), seg.first_frame);
   }
   const InitPoseSpec parsed = ParseInitPoseSpec(spec);

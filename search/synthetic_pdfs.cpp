@@ -1,43 +1,34 @@
 #include "search/synthetic_pdfs.h"
 
 #include <cmath>
-#include <random>
 
 #include "core/error.h"
+#include "core/util/random.h"
 
 namespace choreo::search {
 namespace {
 
-// Uniform in (0, 1): 53 random bits, never 0.
-double Uniform(std::mt19937_64& rng) {
-  return ((rng() >> 11) + 0.5) * 0x1.0p-53;
-}
-
-double Normal(std::mt19937_64& rng) {
-  const double u = Uniform(rng), v = Uniform(rng);
-  return std::sqrt(-2.0 * std::log(u)) * std::cos(6.283185307179586 * v);
-}
-
 // Marsaglia and Tsang; shape < 1 by the boost u^(1/shape).
-double Gamma(double shape, std::mt19937_64& rng) {
-  if (shape < 1.0) return Gamma(shape + 1.0, rng) * std::pow(Uniform(rng), 1.0 / shape);
+double Gamma(double shape, util::Random& random) {
+  if (shape < 1.0)
+    return Gamma(shape + 1.0, random) * std::pow(1.0 - random.Uniform(), 1.0 / shape);
   const double d = shape - 1.0 / 3.0, c = 1.0 / std::sqrt(9.0 * d);
   for (;;) {
     double x, v;
     do {
-      x = Normal(rng);
+      x = random.Normal();
       v = 1.0 + c * x;
     } while (v <= 0.0);
     v = v * v * v;
-    const double u = Uniform(rng);
+    const double u = 1.0 - random.Uniform();  // (0, 1]: log is finite
     if (std::log(u) < 0.5 * x * x + d - d * v + d * std::log(v)) return d * v;
   }
 }
 
-std::vector<double> Dirichlet(const std::vector<double>& alpha, std::mt19937_64& rng) {
+std::vector<double> Dirichlet(const std::vector<double>& alpha, util::Random& random) {
   std::vector<double> x(alpha.size());
   double sum = 0.0;
-  for (std::size_t b = 0; b < alpha.size(); ++b) sum += x[b] = Gamma(alpha[b], rng);
+  for (std::size_t b = 0; b < alpha.size(); ++b) sum += x[b] = Gamma(alpha[b], random);
   for (double& v : x) v /= sum;
   return x;
 }
@@ -50,16 +41,16 @@ SyntheticPdfs MakeSyntheticPdfs(std::size_t count, const SyntheticPdfSettings& s
               settings.concentration > 0 && settings.epsilon >= 0,
           ErrorKind::kUsage, "synthetic PDFs: bad settings");
   const int bins = settings.bins;
-  std::mt19937_64 style_rng(settings.seed);
+  util::Random style_random(settings.seed);
   std::vector<std::vector<double>> centres;
   for (int s = 0; s < settings.styles; ++s) {
-    centres.push_back(Dirichlet(std::vector<double>(bins, settings.style_alpha), style_rng));
+    centres.push_back(Dirichlet(std::vector<double>(bins, settings.style_alpha), style_random));
   }
   SyntheticPdfs out;
   out.bins = bins;
   out.pdfs.resize(count * bins);
   out.styles.resize(count);
-  std::mt19937_64 rng(settings.seed * 0x9e3779b97f4a7c15ull + draw + 1);
+  util::Random random(settings.seed * 0x9e3779b97f4a7c15ull + draw + 1);
   std::vector<double> alpha(bins);
   for (std::size_t i = 0; i < count; ++i) {
     const int style = static_cast<int>(i % settings.styles);
@@ -67,7 +58,7 @@ SyntheticPdfs MakeSyntheticPdfs(std::size_t count, const SyntheticPdfSettings& s
     for (int b = 0; b < bins; ++b) {
       alpha[b] = std::max(settings.concentration * centres[style][b], 1e-3);
     }
-    const std::vector<double> p = Dirichlet(alpha, rng);
+    const std::vector<double> p = Dirichlet(alpha, random);
     const double norm = 1.0 + bins * settings.epsilon;
     for (int b = 0; b < bins; ++b) {
       out.pdfs[i * bins + b] = static_cast<float>((p[b] + settings.epsilon) / norm);

@@ -1,7 +1,7 @@
 // Synthetic label PDFs for retrieval tests and benchmarks at sizes no real corpus has
 // (10^5-10^6 music pieces): pieces of a few styles, each style a sparse Dirichlet centre, each
 // piece a Dirichlet draw around its style's centre, smoothed like the indexer's PDFs.
-// Deterministic for a seed (own gamma/normal code over std::mt19937_64).
+// Deterministic for a seed (own gamma code over util::Random).
 #pragma once
 
 #include <cstdint>

@@ -15,7 +15,7 @@
 #include "core/error.h"
 #include "core/metrics/evaluation.h"
 #include "core/motion/forward_kinematics.h"
-#include "core/stats/random.h"
+#include "core/util/random.h"
 #include "core/util/timing.h"
 #include "eval/entry_source.h"
 #include "eval/music_match.h"
@@ -219,7 +219,7 @@ DanceSet ShuffledControl(const DanceSet& floor) {
     const int blocks = (source.joints.frames + kControlBlockFrames - 1) / kControlBlockFrames;
     std::vector<int> order(static_cast<std::size_t>(blocks));
     for (int b = 0; b < blocks; ++b) order[std::size_t(b)] = b;
-    stats::Random random(1000 + d);
+    util::Random random(1000 + d);
     for (int b = blocks - 1; b > 0; --b) {
       std::swap(order[std::size_t(b)], order[random.Below(std::uint64_t(b) + 1)]);
     }

@@ -10,8 +10,8 @@
 #include "core/stats/blocks.h"
 #include "core/stats/kmeans.h"
 #include "core/stats/pca.h"
-#include "core/stats/random.h"
 #include "core/stats/zscore.h"
+#include "core/util/random.h"
 
 namespace choreo::stats {
 namespace {
@@ -41,7 +41,7 @@ std::vector<float> ProjectFrames(const Codebook& codebook, const float* frames, 
 // A seeded uniform sample of `wanted` of `count` row indices, ascending (Knuth's selection
 // sampling, Algorithm S: row i is taken with probability still-wanted / still-left).
 std::vector<std::size_t> SampleRows(std::size_t count, std::size_t wanted, std::uint64_t seed) {
-  Random rng(seed ^ 0x9e3779b97f4a7c15ull);
+  util::Random rng(seed ^ 0x9e3779b97f4a7c15ull);
   std::vector<std::size_t> picked;
   picked.reserve(wanted);
   for (std::size_t i = 0; i < count && picked.size() < wanted; ++i) {

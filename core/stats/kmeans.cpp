@@ -6,7 +6,7 @@
 
 #include "core/error.h"
 #include "core/stats/blocks.h"
-#include "core/stats/random.h"
+#include "core/util/random.h"
 
 namespace choreo::stats {
 namespace {
@@ -63,7 +63,7 @@ float SquaredDistance(const float* a, const float* b, std::size_t dim) {
 // k-means++ (Arthur & Vassilvitskii 2007): the first centre uniformly, each next one with
 // probability proportional to the squared distance to the nearest centre chosen so far.
 std::vector<float> SeedPlusPlus(const float* rows, std::size_t count, std::size_t dim,
-                                std::size_t clusters, Random& rng) {
+                                std::size_t clusters, util::Random& rng) {
   std::vector<float> centroids(clusters * dim);
   std::vector<double> nearest(count, std::numeric_limits<double>::infinity());
   std::vector<double> block_sums(BlockCount(count), 0.0);
@@ -144,7 +144,7 @@ KMeans FitKMeans(const float* rows, std::size_t count, int dim, const KMeansSett
               std::to_string(settings.clusters) + " clusters");
   const std::size_t k_count = static_cast<std::size_t>(settings.clusters);
   const std::size_t d = static_cast<std::size_t>(dim);
-  Random rng(settings.seed);
+  util::Random rng(settings.seed);
 
   KMeans result;
   result.dim = dim;

@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "core/error.h"
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 namespace choreo::synth {
 
@@ -41,10 +41,11 @@ CorpusPlan PlanCorpus(const CorpusPlanSettings& settings) {
     song.split = i % 7 == 5 ? Split::kVal : i % 7 == 6 ? Split::kTest : Split::kTrain;
     has_val |= song.split == Split::kVal;
     has_test |= song.split == Split::kTest;
-    Random random(MixSeed(MixSeed(settings.seed, 1), static_cast<std::uint64_t>(i)));
+    util::Random random(
+        util::MixSeed(util::MixSeed(settings.seed, 1), static_cast<std::uint64_t>(i)));
     song.spec.style = song.style;
     song.spec.bpm = style.TempoForDigit(song.digit);
-    song.spec.tonic = random.Below(12);
+    song.spec.tonic = static_cast<int>(random.Below(12));
     song.spec.seconds = settings.seconds;
     song.spec.first_beat_s = std::min(random.Uniform(0.2, 0.6), 0.25 * settings.seconds);
     song.spec.seed = random.Bits();
@@ -64,7 +65,8 @@ CorpusPlan PlanCorpus(const CorpusPlanSettings& settings) {
       dance.dancer = 3 * song.style + j % 3 + 1;
       dance.choreography = j + 1;
       dance.basic = j % 2 == 0;
-      dance.seed = MixSeed(MixSeed(settings.seed, 2), static_cast<std::uint64_t>(i * 100 + j));
+      dance.seed =
+          util::MixSeed(util::MixSeed(settings.seed, 2), static_cast<std::uint64_t>(i * 100 + j));
       char name[64];
       std::snprintf(name, sizeof(name), "%.*s_%s_cAll_d%02d_%s_ch%02d",
                     static_cast<int>(style.genre.size()), style.genre.data(),

@@ -360,7 +360,7 @@ void PortDeBras(MoveContext& c) {
 }  // namespace
 
 MoveContext::MoveContext(DanceTracks& tracks, const MoveFrame& frame, const DanceStyle& style,
-                         const Dancer& dancer, int beats, Random& random)
+                         const Dancer& dancer, int beats, util::Random& random)
     : tracks_(tracks),
       frame_(frame),
       style_(style),

@@ -13,7 +13,7 @@
 #include "core/synth/dance_style.h"
 #include "core/synth/keyframes.h"
 #include "core/synth/leg_ik.h"
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 namespace choreo::synth {
 
@@ -36,13 +36,13 @@ struct MoveFrame {
 class MoveContext {
  public:
   MoveContext(DanceTracks& tracks, const MoveFrame& frame, const DanceStyle& style,
-              const Dancer& dancer, int beats, Random& random);
+              const Dancer& dancer, int beats, util::Random& random);
 
   int beats() const { return beats_; }
   // Amplitude of this move: the style's energy times the dancer's, with a little variation.
   double Energy() const { return energy_; }
   double StanceWidth() const;
-  Random& random() { return random_; }
+  util::Random& random() { return random_; }
 
   // The style's resting pose with this dancer's arm carriage.
   Pose Neutral() const;
@@ -96,7 +96,7 @@ class MoveContext {
   const DanceStyle& style_;
   const Dancer& dancer_;
   int beats_;
-  Random& random_;
+  util::Random& random_;
   double energy_;
   double level_;  // metres the whole move sits lower
 };

@@ -130,7 +130,7 @@ const std::vector<DanceStyle>& DanceStyles() {
 }
 
 Dancer MakeDancer(int id) {
-  Random random(MixSeed(0xda9ce5ull, static_cast<std::uint64_t>(id)));
+  util::Random random(util::MixSeed(0xda9ce5ull, static_cast<std::uint64_t>(id)));
   Dancer d;
   d.id = id;
   d.amplitude = random.Uniform(0.85, 1.15);

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/synth/dance_pose.h"
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 namespace choreo::synth {
 

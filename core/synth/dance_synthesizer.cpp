@@ -7,7 +7,7 @@
 #include "core/error.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/synth/dance_moves.h"
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 namespace choreo::synth {
 namespace {
@@ -80,7 +80,7 @@ struct FloorPath {
   Eigen::Vector2d destination = Eigen::Vector2d::Zero();
   Side next_side = Side::kLeft;
 
-  Eigen::Vector2d Toward(const Eigen::Vector2d& from, double stride, Random& random) {
+  Eigen::Vector2d Toward(const Eigen::Vector2d& from, double stride, util::Random& random) {
     if ((destination - from).norm() < 0.5 * stride) {
       const double r = kFloorRadius * std::sqrt(random.Uniform());
       const double a = random.Uniform(0.0, 2.0 * M_PI);
@@ -108,7 +108,8 @@ bool Squatting(const DanceTracks& tracks, double from, double to) {
 
 // The free foot swivels on its heel (on its ball in a squat, whose heels are up): back to
 // where it faces when it is turned, else out (or, less often, in) by up to the style's swivel.
-void Swivel(MoveContext& step, const DanceStyle& style, Side side, bool squatting, Random& random) {
+void Swivel(MoveContext& step, const DanceStyle& style, Side side, bool squatting,
+            util::Random& random) {
   const double outward = side == Side::kLeft ? 1.0 : -1.0;
   double yaw = 0.0;
   if (std::abs(step.TurnedOut(side)) < 10.0)
@@ -122,7 +123,7 @@ void Swivel(MoveContext& step, const DanceStyle& style, Side side, bool squattin
 // weight follows it onto the new foot; or it swivels on its heel; or, in a quick ball change,
 // the other foot steps after it.
 void AddFootwork(DanceTracks& tracks, const DanceStyle& style, const Dancer& dancer, int start,
-                 int beats, FloorPath& path, Random& random) {
+                 int beats, FloorPath& path, util::Random& random) {
   for (int k = 1; k <= beats; ++k) {
     const double from = start + k - 1, to = start + k;
     if (!tracks.feet[0].StillBetween(from, to) || !tracks.feet[1].StillBetween(from, to) ||
@@ -191,7 +192,7 @@ void AddFootwork(DanceTracks& tracks, const DanceStyle& style, const Dancer& dan
 }
 
 Choreography Choreograph(const DanceSpec& spec, const Dancer& dancer, int beats_needed,
-                         Random& random) {
+                         util::Random& random) {
   const DanceStyle& style = DanceStyles()[spec.style];
   Choreography c;
   // Start: the resting pose on the first beat, feet at home, facing about forward.
@@ -225,7 +226,7 @@ Choreography Choreograph(const DanceSpec& spec, const Dancer& dancer, int beats_
       if (m != nullptr && std::find(vocabulary.begin(), vocabulary.end(), m) != vocabulary.end())
         basics.push_back(m);
     }
-    if (!basics.empty()) basic = basics[random.Below(static_cast<int>(basics.size()))];
+    if (!basics.empty()) basic = basics[random.Below(basics.size())];
   }
 
   FloorPath path;
@@ -301,7 +302,7 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
   using namespace motion;
   Dance dance;
   dance.dancer = MakeDancer(spec.dancer);
-  Random random(spec.seed);
+  util::Random random(spec.seed);
   const int frames = static_cast<int>(std::lround(spec.seconds * settings.fps));
   const int beats_needed =
       static_cast<int>(std::ceil(BeatPosition(spec.beat_times, spec.seconds))) + 1;

@@ -11,7 +11,7 @@
 namespace choreo::synth {
 
 // White noise for the drums: xorshift64*, fast enough to draw a value per sample, seeded from
-// the song's Random so the noise is part of the seeded, reproducible song.
+// the song's util::Random so the noise is part of the seeded, reproducible song.
 class NoiseSource {
  public:
   explicit NoiseSource(std::uint64_t seed) : state_(seed | 1) {}

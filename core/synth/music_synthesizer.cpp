@@ -6,7 +6,7 @@
 
 #include "core/error.h"
 #include "core/synth/instruments.h"
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 namespace choreo::synth {
 namespace {
@@ -92,8 +92,8 @@ Song SynthesizeSong(const SongSpec& spec, const MusicSettings& settings) {
   buffer.sample_rate = settings.sample_rate;
   buffer.samples.assign(static_cast<std::size_t>(std::ceil(spec.seconds * settings.sample_rate)),
                         0.0f);
-  Random humanise(MixSeed(spec.seed, 1));
-  NoiseSource noise(MixSeed(spec.seed, 2));
+  util::Random humanise(util::MixSeed(spec.seed, 1));
+  NoiseSource noise(util::MixSeed(spec.seed, 2));
   auto vary = [&](double velocity) { return velocity * (0.92 + 0.16 * humanise.Uniform()); };
 
   const int steps = style.StepsPerBar();

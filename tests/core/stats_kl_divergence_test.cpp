@@ -5,13 +5,14 @@
 #include <cmath>
 
 #include "core/stats/codebook.h"
+#include "core/util/random.h"
 #include "tests/core/stats_test_data.h"
 
 namespace choreo::stats {
 namespace {
 
 std::vector<float> RandomPdf(int bins, std::uint64_t seed) {
-  Random rng(seed);
+  util::Random rng(seed);
   std::vector<float> p(bins);
   double total = 0;
   for (float& x : p) total += (x = float(0.05 + rng.Uniform()));

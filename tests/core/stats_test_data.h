@@ -8,13 +8,13 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/stats/random.h"
+#include "core/util/random.h"
 
 namespace choreo::stats::testdata {
 
 // Standard normal deviates by Box-Muller from our seeded generator.
 inline std::vector<double> Gaussian(std::size_t count, std::uint64_t seed) {
-  Random rng(seed);
+  util::Random rng(seed);
   std::vector<double> out(count);
   for (std::size_t i = 0; i < count; i += 2) {
     const double u = 1.0 - rng.Uniform(), v = rng.Uniform();

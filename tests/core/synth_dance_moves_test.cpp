@@ -26,7 +26,7 @@ TEST(SynthDanceMoves, EveryMoveKeysEveryBeat) {
   for (const MoveSpec& move : Moves()) {
     for (bool mirrored : {false, true}) {
       SCOPED_TRACE(std::string(move.name) + (mirrored ? " mirrored" : ""));
-      Random random(3);
+      util::Random random(3);
       MoveFrame frame;
       frame.start_beat = 10;
       frame.mirrored = mirrored;

@@ -1,16 +1,17 @@
 // Seeded randomness with our own distributions: reproducible, in range, roughly right.
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "core/error.h"
 
-namespace choreo::synth {
+namespace choreo::util {
 namespace {
 
-TEST(SynthRandom, SameSeedSameStream) {
+TEST(UtilRandom, SameSeedSameStream) {
   Random a(42), b(42), c(43);
   bool differs = false;
   for (int i = 0; i < 100; ++i) {
@@ -26,7 +27,18 @@ TEST(SynthRandom, SameSeedSameStream) {
   EXPECT_EQ(MixSeed(5, 6), MixSeed(5, 6));
 }
 
-TEST(SynthRandom, DistributionsStayInRangeWithTheRightMoments) {
+// The synthetic corpus and the k-means seeds are made of these streams: they must not change
+// (the values are those of the synthesizers' generator before it moved here).
+TEST(UtilRandom, StreamsArePinned) {
+  Random r(5489);
+  EXPECT_EQ(r.Uniform(), 0.7868209548678019);
+  EXPECT_EQ(r.Below(1000), 908u);
+  EXPECT_EQ(r.Normal(), 1.4873239934136901);
+  EXPECT_EQ(r.Weighted({1.0, 2.0, 3.0}), 0);
+  EXPECT_EQ(MixSeed(3, 4), 3992596847233833366ull);
+}
+
+TEST(UtilRandom, DistributionsStayInRangeWithTheRightMoments) {
   Random r(7);
   const int n = 20000;
   double sum = 0, sum2 = 0;
@@ -36,9 +48,8 @@ TEST(SynthRandom, DistributionsStayInRangeWithTheRightMoments) {
     const double u = r.Uniform(2.0, 3.0);
     ASSERT_GE(u, 2.0);
     ASSERT_LT(u, 3.0);
-    const int k = r.Below(5);
-    ASSERT_GE(k, 0);
-    ASSERT_LT(k, 5);
+    const std::uint64_t k = r.Below(5);
+    ASSERT_LT(k, 5u);
     ++counts[k];
     const double z = r.Normal();
     sum += z, sum2 += z * z;
@@ -53,5 +64,20 @@ TEST(SynthRandom, DistributionsStayInRangeWithTheRightMoments) {
   EXPECT_THROW(r.Weighted({0.0, 0.0}), Error);
 }
 
+TEST(UtilRandom, BelowCoversWideBounds) {
+  // Bounds past 2^63 (k-means and the codebook draw indices of any size): about half the
+  // accepted values lie in the upper half of the range.
+  Random r(11);
+  const std::uint64_t n = (std::uint64_t{1} << 63) + 12345;
+  int upper = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const std::uint64_t x = r.Below(n);
+    ASSERT_LT(x, n);
+    upper += x >= n / 2;
+  }
+  EXPECT_NEAR(upper, 1000, 150);
+  EXPECT_EQ(r.Below(1), 0u);
+}
+
 }  // namespace
-}  // namespace choreo::synth
+}  // namespace choreo::util

@@ -1,10 +1,10 @@
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 #include <cmath>
 
 #include "core/error.h"
 
-namespace choreo::synth {
+namespace choreo::util {
 
 std::uint64_t MixSeed(std::uint64_t a, std::uint64_t b) {
   std::uint64_t z = a + 0x9e3779b97f4a7c15ull * (b + 1);
@@ -13,13 +13,14 @@ std::uint64_t MixSeed(std::uint64_t a, std::uint64_t b) {
   return z ^ (z >> 31);
 }
 
-int Random::Below(int n) {
+std::uint64_t Random::Below(std::uint64_t n) {
   Require(n > 0, ErrorKind::kInternal, "Random::Below needs a positive bound");
-  const std::uint64_t bound = static_cast<std::uint64_t>(n);
-  const std::uint64_t limit = UINT64_MAX - UINT64_MAX % bound;
+  // Accepts [0, limit), a whole multiple of n. (The synthesizers' rule: it rejects a few more
+  // values than strictly needed, with probability ~n/2^64, and keeps their streams as they were.)
+  const std::uint64_t limit = UINT64_MAX - UINT64_MAX % n;
   std::uint64_t x = engine_();
   while (x >= limit) x = engine_();
-  return static_cast<int>(x % bound);
+  return x % n;
 }
 
 double Random::Normal() {
@@ -43,4 +44,4 @@ int Random::Weighted(const std::vector<double>& weights) {
   return 0;
 }
 
-}  // namespace choreo::synth
+}  // namespace choreo::util

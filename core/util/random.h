@@ -1,16 +1,17 @@
-// Seeded randomness for the synthesizers. std::mt19937_64 gives the same stream everywhere, but
-// std:: distributions differ between library versions, so the distributions are our own: the
-// same seed gives byte-identical corpora on any machine and at any thread count.
+// Seeded random numbers: one generator for the synthesizers, k-means, the codebook, the initial
+// pose and the benchmarks' data. std::mt19937_64 gives the same stream everywhere, but std::
+// distributions differ between standard libraries, so the distributions are our own: the same
+// seed gives byte-identical corpora, clusters and dances on any machine and at any thread count.
 #pragma once
 
 #include <cstdint>
 #include <random>
 #include <vector>
 
-namespace choreo::synth {
+namespace choreo::util {
 
-// SplitMix64 of (a, b): derives independent seeds for songs, dances and instruments from one
-// master seed, so that no stream depends on how many others were drawn before it.
+// SplitMix64 of (a, b): derives independent seeds (songs, dances, instruments) from one master
+// seed, so that no stream depends on how many others were drawn before it.
 std::uint64_t MixSeed(std::uint64_t a, std::uint64_t b);
 
 class Random {
@@ -22,7 +23,7 @@ class Random {
   double Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
   double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
   // Uniform integer in [0, n); n > 0. Rejection sampling, no modulo bias.
-  int Below(int n);
+  std::uint64_t Below(std::uint64_t n);
   bool Chance(double p) { return Uniform() < p; }
   // Standard normal by Box-Muller (one value per call; the second is discarded for simplicity).
   double Normal();
@@ -33,4 +34,4 @@ class Random {
   std::mt19937_64 engine_;
 };
 
-}  // namespace choreo::synth
+}  // namespace choreo::util

@@ -13,14 +13,13 @@ Eigen::Vector3d RelativeLog(const Eigen::Quaterniond& a, const Eigen::Quaternion
   return Log(Canonical(a.conjugate() * b));
 }
 
-// The key interval holding t and the fraction into it.
-void Locate(int count, double t, int* i, double* s) {
+}  // namespace
+
+void LocateKey(int count, double t, int* i, double* s) {
   const double clamped = std::clamp(t, 0.0, double(count - 1));
   *i = std::min(static_cast<int>(std::floor(clamped)), count - 1);
   *s = clamped - *i;
 }
-
-}  // namespace
 
 Eigen::Vector3d Hermite(const Eigen::Vector3d& p0, const Eigen::Vector3d& m0,
                         const Eigen::Vector3d& p1, const Eigen::Vector3d& m1, double s) {
@@ -29,15 +28,27 @@ Eigen::Vector3d Hermite(const Eigen::Vector3d& p0, const Eigen::Vector3d& m0,
          (s3 - s2) * m1;
 }
 
+HermiteTerms QuaternionHermiteTerms(const Eigen::Quaterniond& a, const Eigen::Vector3d& wa,
+                                    const Eigen::Quaterniond& b, const Eigen::Vector3d& wb) {
+  HermiteTerms terms;
+  terms.a = a;
+  terms.w1 = wa / 3.0;
+  terms.w3 = wb / 3.0;
+  const Eigen::Quaterniond middle = Exp(-terms.w1) * a.conjugate() * b * Exp(-terms.w3);
+  terms.w2 = Log(Canonical(middle));
+  return terms;
+}
+
+Eigen::Quaterniond QuaternionHermiteAt(const HermiteTerms& terms, double s) {
+  const double r = 1.0 - s;
+  const double b1 = 1.0 - r * r * r, b2 = s * s * (3.0 - 2.0 * s), b3 = s * s * s;
+  return (terms.a * Exp(terms.w1 * b1) * Exp(terms.w2 * b2) * Exp(terms.w3 * b3)).normalized();
+}
+
 Eigen::Quaterniond QuaternionHermite(const Eigen::Quaterniond& a, const Eigen::Vector3d& wa,
                                      const Eigen::Quaterniond& b, const Eigen::Vector3d& wb,
                                      double s) {
-  const Eigen::Vector3d w1 = wa / 3.0, w3 = wb / 3.0;
-  const Eigen::Quaterniond middle = Exp(-w1) * a.conjugate() * b * Exp(-w3);
-  const Eigen::Vector3d w2 = Log(Canonical(middle));
-  const double r = 1.0 - s;
-  const double b1 = 1.0 - r * r * r, b2 = s * s * (3.0 - 2.0 * s), b3 = s * s * s;
-  return (a * Exp(w1 * b1) * Exp(w2 * b2) * Exp(w3 * b3)).normalized();
+  return QuaternionHermiteAt(QuaternionHermiteTerms(a, wa, b, wb), s);
 }
 
 Eigen::Vector3d PositionTangent(const Eigen::Vector3d* keys, int count, int i,
@@ -62,7 +73,7 @@ Eigen::Vector3d PositionSpline(const Eigen::Vector3d* keys, int count, double t,
                                std::ptrdiff_t stride) {
   int i;
   double s;
-  Locate(count, t, &i, &s);
+  LocateKey(count, t, &i, &s);
   if (s == 0.0) return keys[i * stride];
   return Hermite(keys[i * stride], PositionTangent(keys, count, i, stride), keys[(i + 1) * stride],
                  PositionTangent(keys, count, i + 1, stride), s);
@@ -72,7 +83,7 @@ Eigen::Quaterniond RotationSpline(const Eigen::Quaterniond* keys, int count, dou
                                   std::ptrdiff_t stride) {
   int i;
   double s;
-  Locate(count, t, &i, &s);
+  LocateKey(count, t, &i, &s);
   const Eigen::Quaterniond& a = keys[i * stride];
   if (s == 0.0) return a;
   const Eigen::Quaterniond b = SameHemisphere(keys[(i + 1) * stride], a);

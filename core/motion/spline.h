@@ -23,6 +23,20 @@ Eigen::Vector3d Hermite(const Eigen::Vector3d& p0, const Eigen::Vector3d& m0,
 Eigen::Quaterniond QuaternionHermite(const Eigen::Quaterniond& a, const Eigen::Vector3d& wa,
                                      const Eigen::Quaterniond& b, const Eigen::Vector3d& wb,
                                      double s);
+// QuaternionHermite in two parts, for many samples in one key interval: the terms fixed by the
+// interval's keys and tangents, then the curve at s. QuaternionHermiteAt(QuaternionHermiteTerms(
+// a, wa, b, wb), s) is QuaternionHermite(a, wa, b, wb, s) bit for bit (the same expressions).
+struct HermiteTerms {
+  Eigen::Quaterniond a;
+  Eigen::Vector3d w1, w2, w3;
+};
+HermiteTerms QuaternionHermiteTerms(const Eigen::Quaterniond& a, const Eigen::Vector3d& wa,
+                                    const Eigen::Quaterniond& b, const Eigen::Vector3d& wb);
+Eigen::Quaterniond QuaternionHermiteAt(const HermiteTerms& terms, double s);
+
+// The key interval [i, i + 1] holding time t (clamped to [0, count - 1]) and the fraction s into
+// it; s == 0 at a key.
+void LocateKey(int count, double t, int* i, double* s);
 
 // Keys are keys[0], keys[stride], ..., keys[(count - 1) * stride] at times 0 .. count - 1 (a
 // stride lets a spline run over one joint of a Motion's frame-major rotations).

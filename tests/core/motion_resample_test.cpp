@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/motion/quaternion.h"
+#include "core/motion/spline.h"
 #include "tests/support/random_motion.h"
 
 namespace choreo::motion {
@@ -71,6 +72,38 @@ TEST(MotionResample, SingleFramesAndFrameRates) {
   ASSERT_EQ(same.FrameCount(), 61);
   for (int k = 0; k < 61; ++k) ExpectSameFrame(same, k, m, k);
   EXPECT_EQ(ResampleFrameRate(m, 120.0).FrameCount(), 121);
+}
+
+// Resampling reuses each key's tangents and each interval's Hermite terms across samples: the
+// frames must still be the splines' own, bit for bit (generated dances are compared by bytes).
+void ExpectTheSplinesAt(const Motion& m, double time, const Motion& out, int frame) {
+  const int n = m.FrameCount();
+  EXPECT_EQ(out.root_positions[frame], PositionSpline(m.root_positions.data(), n, time)) << time;
+  for (int j = 0; j < kJointCount; ++j) {
+    EXPECT_EQ(out.Rotation(frame, j).coeffs(),
+              RotationSpline(&m.local_rotations[j], n, time, kJointCount).coeffs())
+        << time << " " << j;
+  }
+}
+
+TEST(MotionResample, FramesAreTheSplinesBitForBit) {
+  const Motion m = testing::RandomMotion(90, 8, 2.5);
+  for (int length : {2, 9, 21, 26, 40, 77, 150}) {  // faster, slower, and many per interval
+    const Motion r = ResampleSegment(m, 30, 21, length);
+    for (int k = 0; k < length; ++k) {
+      ExpectTheSplinesAt(m, 30 + double(std::int64_t(k) * 20) / (length - 1), r, k);
+    }
+  }
+  const Motion rate = ResampleFrameRate(m, 47.0);
+  for (int k = 0; k < rate.FrameCount(); ++k) ExpectTheSplinesAt(m, k * 60.0 / 47.0, rate, k);
+  Eigen::Vector3d root;
+  Eigen::Quaterniond rotations[kJointCount];
+  Motion one;
+  one.Resize(1);
+  SamplePose(m, 12.375, &root, rotations);
+  one.root_positions[0] = root;
+  std::copy(rotations, rotations + kJointCount, one.local_rotations.begin());
+  ExpectTheSplinesAt(m, 12.375, one, 0);
 }
 
 TEST(MotionResample, RangesOutsideTheMotionAreErrors) {

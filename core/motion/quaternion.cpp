@@ -61,9 +61,12 @@ Eigen::Vector3d Log(const Eigen::Quaterniond& q) {
 
 Eigen::Quaterniond Exp(const Eigen::Vector3d& v) {
   const double phi = v.norm();
+  // Both unconditionally, so that GCC makes them one sincos call (glibc's sincos gives sin and
+  // cos bit for bit: checked on 6e7 arguments, docs/search.md); Exp is the spline's inner loop.
+  const double sin_phi = std::sin(phi), cos_phi = std::cos(phi);
   // sin(phi)/phi, with its series near 0.
-  const double scale = phi < 1e-6 ? 1.0 - phi * phi / 6.0 : std::sin(phi) / phi;
-  return Eigen::Quaterniond(std::cos(phi), scale * v.x(), scale * v.y(), scale * v.z());
+  const double scale = phi < 1e-6 ? 1.0 - phi * phi / 6.0 : sin_phi / phi;
+  return Eigen::Quaterniond(cos_phi, scale * v.x(), scale * v.y(), scale * v.z());
 }
 
 Eigen::Quaterniond YawRotation(double theta) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
 #include <vector>
 
 #include "core/motion/quaternion.h"
@@ -118,6 +120,26 @@ TEST(MotionSpline, ReproducesUniformMotionExactly) {
     EXPECT_LT((PositionSpline(points.data(), 8, t) - (Eigen::Vector3d(1, 2, 3) + t * v)).norm(),
               1e-12);
     EXPECT_LT(Angle(RotationSpline(rotations.data(), 8, t), start * Exp(t * w)), 1e-9);
+  }
+}
+
+// Exp computes sin and cos together so that GCC calls sincos once: glibc's sincos must give
+// what separate sin and cos give, bit for bit, or generated dances would change. The calls go
+// through volatile pointers so that the reference is not fused into sincos itself.
+TEST(MotionSpline, ExpIsBitIdenticalWithSeparateSinAndCos) {
+  double (*volatile sin_fn)(double) = std::sin;
+  double (*volatile cos_fn)(double) = std::cos;
+  std::mt19937_64 rng(17);
+  for (int i = 0; i < 2000000; ++i) {
+    // Spline arguments: rotation vectors up to a few radians, many tiny, a few past 2 pi.
+    const double scale = i % 4 == 0 ? 1e-3 : i % 50 == 0 ? 20.0 : 4.0;
+    const Eigen::Vector3d v(testing::Uniform(rng, -scale, scale),
+                            testing::Uniform(rng, -scale, scale),
+                            testing::Uniform(rng, -scale, scale));
+    const double phi = v.norm();
+    const double scale_v = phi < 1e-6 ? 1.0 - phi * phi / 6.0 : sin_fn(phi) / phi;
+    const Eigen::Quaterniond want(cos_fn(phi), scale_v * v.x(), scale_v * v.y(), scale_v * v.z());
+    ASSERT_EQ(Exp(v).coeffs(), want.coeffs()) << v.transpose();
   }
 }
 

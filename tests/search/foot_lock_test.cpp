@@ -1,6 +1,7 @@
 // Foot locking on a synthetic dance whose feet stand exactly still while planted: the same dance
 // pushed across the floor at 0.1 m/s (as the leash and inertialization push a generated one)
-// slides both feet; locked, every planted ankle stays put, the legs still reach, and PFC falls back to zero.
+// slides both feet; locked, every planted ankle stays put, the legs still reach, and PFC falls
+// back to zero.
 #include "search/foot_lock.h"
 
 #include <gtest/gtest.h>

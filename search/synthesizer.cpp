@@ -115,6 +115,193 @@ void KeepOnTheFloor(const SynthesisSettings& settings, motion::Motion* m) {
   }
 }
 
+// The state Synthesize carries from step to step, and the steps.
+struct Assembly {
+  const storage::DatabaseIndex& index;
+  TrackCache& tracks;
+  const SongAnalysis& song;
+  const CandidatePool& pool;
+  const std::vector<int>& path;
+  const InitialPose* initial;
+  Synthesis out;
+  std::vector<HorizontalTransform> placement;  // per beat interval
+  std::vector<int> junctions;                  // output frames
+  int previous_last = -1;                      // the candidate the last placed unit ended with
+
+  // An output of the song's length, at its frame rate.
+  Assembly(const storage::DatabaseIndex& db, TrackCache& cache, const SongAnalysis& analysis,
+           const CandidatePool& candidates, const std::vector<int>& units, const InitialPose* pose)
+      : index(db), tracks(cache), song(analysis), pool(candidates), path(units), initial(pose) {
+    out.motion.fps = song.fps;
+    out.motion.Resize(song.frame_count);
+  }
+
+  void DanceWholeSong(int fallback);
+  void PlaceUnits();
+  void PlaceUnit(int i, const Unit& unit);
+  void RecordUnit(int i, int span, int c, int last, int length, int source_length);
+  void LeadIn(bool ease_in);
+  void FillAfterLastBeat();
+  void Finish(const SynthesisSettings& settings, bool ease_in);
+};
+
+// Fewer than two beats: one dance at its own speed for the whole song.
+void Assembly::DanceWholeSong(int fallback) {
+  const int F = song.frame_count;
+  const int c = std::clamp(fallback, 0, pool.size() - 1);
+  const storage::SegmentRecord& seg = index.segments[pool.segments[c]];
+  const auto source = tracks.Motion(seg.track);
+  HorizontalTransform t;
+  if (initial) {
+    t = motion::AlignPoses(
+            ToDouble(initial->joints.data()).data(),
+            ToDouble(pool.first_joints.data() + std::size_t(c) * kJointCount * 3).data())
+            .transform;
+  }
+  FillAtOwnSpeed(*source, seg.first_frame, t, &out.motion, 0, F - 1);
+  out.fills.push_back(Fill(seg, 0, F - 1, seg.first_frame, *source));
+  out.fills.back().candidate = c;
+  out.fills.back().segment = pool.segments[c];
+}
+
+void Assembly::PlaceUnits() {
+  const int C = pool.size();
+  for (int i = 0; i < song.segments(); ++i) {
+    const Unit unit = DecodeUnit(path[i], C);
+    if (unit.kind == UnitKind::kHalfTimeSecond) continue;  // placed with its first half
+    PlaceUnit(i, unit);
+  }
+}
+
+// The unit starting at beat interval i (two intervals at half time), its source warped onto the
+// song's beats and placed.
+void Assembly::PlaceUnit(int i, const Unit& unit) {
+  const int M = song.segments();
+  const int C = pool.size();
+  const std::vector<int>& beats = song.beats;
+  const int span = unit.kind == UnitKind::kHalfTimeFirst ? 2 : 1;
+  const int c = unit.candidate;
+  const int last = unit.kind == UnitKind::kDoubleTime ? c + 1 : c;
+  Require(last < C && (last == c || pool.predecessor[last] == c), ErrorKind::kInternal,
+          "synthesizer: a double-time unit without its continuation");
+  Require(span == 1 || (i + 1 < M && path[i + 1] == EncodeUnit(UnitKind::kHalfTimeSecond, c, C)),
+          ErrorKind::kInternal, "synthesizer: a half-time unit without its second half");
+  const int s = pool.segments[c];
+  const storage::SegmentRecord& seg = index.segments[s];
+  const storage::SegmentRecord& last_seg = index.segments[pool.segments[last]];
+  const auto source = tracks.Motion(seg.track);
+  const int source_length = last_seg.last_frame - seg.first_frame;
+  const int length = beats[i + span] - beats[i];
+  const bool continues = i > 0 && pool.predecessor[c] == previous_last && previous_last >= 0;
+  previous_last = last;
+  if (i == 0) {
+    if (initial) {
+      placement[0] = motion::AlignPoses(ToDouble(initial->joints.data()).data(),
+                                        ToDouble(index.SegmentFirstJoints(s)).data())
+                         .transform;
+    }
+  } else if (continues) {
+    placement[i] = placement[i - 1];
+  } else {
+    // Start where the previous segment ended: map this segment's first pose onto the pose
+    // now at the junction frame.
+    placement[i] = motion::AlignPoses(WorldJoints(out.motion, beats[i]).data(),
+                                      ToDouble(index.SegmentFirstJoints(s)).data())
+                       .transform;
+    junctions.push_back(beats[i]);
+  }
+  if (span == 2) placement[i + 1] = placement[i];
+  const motion::Motion warped =
+      motion::ResampleSegment(*source, seg.first_frame, source_length + 1, length + 1);
+  for (int k = 0; k <= length; ++k) CopyFrame(warped, k, &out.motion, beats[i] + k);
+  motion::ApplyTransform(placement[i], &out.motion, beats[i], beats[i + span] + 1);
+  RecordUnit(i, span, c, last, length, source_length);
+}
+
+// The PlacedSegment records of a unit placed by PlaceUnit: one per song beat interval.
+void Assembly::RecordUnit(int i, int span, int c, int last, int length, int source_length) {
+  const std::vector<int>& beats = song.beats;
+  const int s = pool.segments[c];
+  const storage::SegmentRecord& seg = index.segments[s];
+  PlacedSegment p;
+  p.candidate = c;
+  p.segment = s;
+  p.track = seg.track;
+  p.stretch = double(length) / source_length;
+  p.song_beats = span;
+  p.source_beats = last == c ? 1 : 2;
+  if (last != c) p.inner_source_beat = seg.last_frame;
+  for (int part = 0; part < span; ++part) {
+    p.part = part;
+    p.start_frame = beats[i + part];
+    p.end_frame = beats[i + part + 1];
+    // The source frames this song interval plays (its share of a half-time source beat).
+    p.source_first_frame =
+        seg.first_frame + int(std::lround((p.start_frame - beats[i]) / p.stretch));
+    p.source_last_frame = seg.first_frame + int(std::lround((p.end_frame - beats[i]) / p.stretch));
+    out.segments.push_back(p);
+  }
+}
+
+// Before the first beat: the first segment's own lead-in in its source. From an initial pose,
+// the paper's blend bridges that pose to the first segment's first pose with a spline (both
+// feet glide); with inertialized seams (`ease_in`) the lead-in plays and eases in from the pose.
+void Assembly::LeadIn(bool ease_in) {
+  const storage::SegmentRecord& seg =
+      index.segments[pool.segments[DecodeUnit(path.front(), pool.size()).candidate]];
+  const auto source = tracks.Motion(seg.track);
+  const int b0 = song.beats.front();
+  if (initial && !ease_in) {
+    motion::Motion ends;
+    ends.fps = song.fps;
+    ends.Resize(2);
+    ends.root_positions[0] = initial->root;
+    std::copy(initial->rotations.begin(), initial->rotations.end(), ends.local_rotations.begin());
+    CopyFrame(out.motion, b0, &ends, 1);
+    const motion::Motion bridge = motion::ResampleSegment(ends, 0, 2, b0 + 1);
+    for (int f = 0; f < b0; ++f) CopyFrame(bridge, f, &out.motion, f);
+    PlacedSegment p;
+    p.start_frame = 0;
+    p.end_frame = b0 - 1;
+    p.stretch = double(b0);
+    out.fills.push_back(p);
+  } else {
+    FillAtOwnSpeed(*source, seg.first_frame - b0, placement.front(), &out.motion, 0, b0 - 1);
+    out.fills.push_back(Fill(seg, 0, b0 - 1, seg.first_frame - b0, *source));
+  }
+}
+
+// After the last beat: the last segment's source goes on at its own speed.
+void Assembly::FillAfterLastBeat() {
+  const int F = song.frame_count;
+  const int b = song.beats.back();
+  const storage::SegmentRecord& seg = index.segments[pool.segments[previous_last]];
+  const auto source = tracks.Motion(seg.track);
+  FillAtOwnSpeed(*source, seg.last_frame + 1, placement.back(), &out.motion, b + 1, F - 1);
+  out.fills.push_back(Fill(seg, b + 1, F - 1, seg.last_frame + 1, *source));
+}
+
+// Seams, the ease-in from the initial pose, the floor's leash and the foot lock.
+void Assembly::Finish(const SynthesisSettings& settings, bool ease_in) {
+  const int F = song.frame_count;
+  const std::vector<int>& beats = song.beats;
+  // From an initial pose, the spline bridge meets the first segment at the first beat.
+  if (initial && !ease_in && beats.front() > 1) junctions.insert(junctions.begin(), beats.front());
+  const bool moves_body = settings.blend || settings.floor_radius > 0.0;
+  const motion::Motion assembled =
+      settings.foot_lock.enabled && moves_body ? out.motion : motion::Motion{};
+  if (ease_in) {
+    // Mostly converged by the first beat (8 % left after three half-lives), never faster than a
+    // seam.
+    const double half_life = std::max(settings.half_life_seconds * song.fps, beats.front() / 3.0);
+    EaseInFromPose(*initial, junctions.empty() ? F : junctions.front(), half_life, &out.motion);
+  }
+  if (settings.blend) SmoothSeams(settings, junctions, &out);
+  if (settings.floor_radius > 0.0) KeepOnTheFloor(settings, &out.motion);
+  if (settings.foot_lock.enabled && moves_body)
+    LockFeet(assembled, settings.foot_lock, &out.motion);
+}
+
 }  // namespace
 
 void SynthesisSettings::Validate() const {
@@ -163,148 +350,19 @@ Synthesis Synthesize(const storage::DatabaseIndex& index, TrackCache& tracks,
   Require(static_cast<int>(path.size()) == M, ErrorKind::kInternal,
           "synthesizer: the path does not have one candidate per beat interval");
   Require(pool.size() > 0, ErrorKind::kInternal, "synthesizer: empty candidate pool");
-  const int F = song.frame_count;
-  Synthesis out;
-  out.motion.fps = song.fps;
-  out.motion.Resize(F);
-
-  if (M == 0) {  // fewer than two beats: one dance at its own speed for the whole song
-    const int c = std::clamp(fallback, 0, pool.size() - 1);
-    const storage::SegmentRecord& seg = index.segments[pool.segments[c]];
-    const auto source = tracks.Motion(seg.track);
-    HorizontalTransform t;
-    if (initial) {
-      t = motion::AlignPoses(
-              ToDouble(initial->joints.data()).data(),
-              ToDouble(pool.first_joints.data() + std::size_t(c) * kJointCount * 3).data())
-              .transform;
-    }
-    FillAtOwnSpeed(*source, seg.first_frame, t, &out.motion, 0, F - 1);
-    out.fills.push_back(Fill(seg, 0, F - 1, seg.first_frame, *source));
-    out.fills.back().candidate = c;
-    out.fills.back().segment = pool.segments[c];
-    return out;
+  Assembly a(index, tracks, song, pool, path, initial);
+  if (M == 0) {  // fewer than two beats
+    a.DanceWholeSong(fallback);
+    return std::move(a.out);
   }
-
-  const std::vector<int>& beats = song.beats;
-  const int C = pool.size();
-  std::vector<HorizontalTransform> placement(M);
-  std::vector<int> junctions;  // output frames
-  int previous_last = -1;      // the candidate the last placed unit ended with
-  for (int i = 0; i < M; ++i) {
-    const Unit unit = DecodeUnit(path[i], C);
-    if (unit.kind == UnitKind::kHalfTimeSecond) continue;  // placed with its first half
-    const int span = unit.kind == UnitKind::kHalfTimeFirst ? 2 : 1;
-    const int c = unit.candidate;
-    const int last = unit.kind == UnitKind::kDoubleTime ? c + 1 : c;
-    Require(last < C && (last == c || pool.predecessor[last] == c), ErrorKind::kInternal,
-            "synthesizer: a double-time unit without its continuation");
-    Require(span == 1 || (i + 1 < M && path[i + 1] == EncodeUnit(UnitKind::kHalfTimeSecond, c, C)),
-            ErrorKind::kInternal, "synthesizer: a half-time unit without its second half");
-    const int s = pool.segments[c];
-    const storage::SegmentRecord& seg = index.segments[s];
-    const storage::SegmentRecord& last_seg = index.segments[pool.segments[last]];
-    const auto source = tracks.Motion(seg.track);
-    const int source_length = last_seg.last_frame - seg.first_frame;
-    const int length = beats[i + span] - beats[i];
-    const bool continues = i > 0 && pool.predecessor[c] == previous_last && previous_last >= 0;
-    previous_last = last;
-    if (i == 0) {
-      if (initial) {
-        placement[0] = motion::AlignPoses(ToDouble(initial->joints.data()).data(),
-                                          ToDouble(index.SegmentFirstJoints(s)).data())
-                           .transform;
-      }
-    } else if (continues) {
-      placement[i] = placement[i - 1];
-    } else {
-      // Start where the previous segment ended: map this segment's first pose onto the pose
-      // now at the junction frame.
-      placement[i] = motion::AlignPoses(WorldJoints(out.motion, beats[i]).data(),
-                                        ToDouble(index.SegmentFirstJoints(s)).data())
-                         .transform;
-      junctions.push_back(beats[i]);
-    }
-    if (span == 2) placement[i + 1] = placement[i];
-    const motion::Motion warped =
-        motion::ResampleSegment(*source, seg.first_frame, source_length + 1, length + 1);
-    for (int k = 0; k <= length; ++k) CopyFrame(warped, k, &out.motion, beats[i] + k);
-    motion::ApplyTransform(placement[i], &out.motion, beats[i], beats[i + span] + 1);
-
-    PlacedSegment p;
-    p.candidate = c;
-    p.segment = s;
-    p.track = seg.track;
-    p.stretch = double(length) / source_length;
-    p.song_beats = span;
-    p.source_beats = last == c ? 1 : 2;
-    if (last != c) p.inner_source_beat = seg.last_frame;
-    for (int part = 0; part < span; ++part) {
-      p.part = part;
-      p.start_frame = beats[i + part];
-      p.end_frame = beats[i + part + 1];
-      // The source frames this song interval plays (its share of a half-time source beat).
-      p.source_first_frame =
-          seg.first_frame + int(std::lround((p.start_frame - beats[i]) / p.stretch));
-      p.source_last_frame =
-          seg.first_frame + int(std::lround((p.end_frame - beats[i]) / p.stretch));
-      out.segments.push_back(p);
-    }
-  }
-
-  // Before the first beat: the first segment's own lead-in in its source. From an initial pose,
-  // the paper's blend bridges that pose to the first segment's first pose with a spline (both
-  // feet glide); with inertialized seams the lead-in plays and eases in from the pose.
+  a.placement.resize(M);
+  a.PlaceUnits();
+  // From an initial pose with inertialized seams, the lead-in eases in from the pose.
   const bool ease_in = initial && settings.blend && settings.seam == SeamKind::kInertialize;
-  if (beats.front() > 0) {
-    const storage::SegmentRecord& seg =
-        index.segments[pool.segments[DecodeUnit(path.front(), C).candidate]];
-    const auto source = tracks.Motion(seg.track);
-    const int b0 = beats.front();
-    if (initial && !ease_in) {
-      motion::Motion ends;
-      ends.fps = song.fps;
-      ends.Resize(2);
-      ends.root_positions[0] = initial->root;
-      std::copy(initial->rotations.begin(), initial->rotations.end(), ends.local_rotations.begin());
-      CopyFrame(out.motion, b0, &ends, 1);
-      const motion::Motion bridge = motion::ResampleSegment(ends, 0, 2, b0 + 1);
-      for (int f = 0; f < b0; ++f) CopyFrame(bridge, f, &out.motion, f);
-      PlacedSegment p;
-      p.start_frame = 0;
-      p.end_frame = b0 - 1;
-      p.stretch = double(b0);
-      out.fills.push_back(p);
-    } else {
-      FillAtOwnSpeed(*source, seg.first_frame - b0, placement.front(), &out.motion, 0, b0 - 1);
-      out.fills.push_back(Fill(seg, 0, b0 - 1, seg.first_frame - b0, *source));
-    }
-  }
-  // After the last beat: the last segment's source goes on at its own speed.
-  if (beats.back() < F - 1) {
-    const storage::SegmentRecord& seg = index.segments[pool.segments[previous_last]];
-    const auto source = tracks.Motion(seg.track);
-    FillAtOwnSpeed(*source, seg.last_frame + 1, placement.back(), &out.motion, beats.back() + 1,
-                   F - 1);
-    out.fills.push_back(Fill(seg, beats.back() + 1, F - 1, seg.last_frame + 1, *source));
-  }
-
-  // From an initial pose, the spline bridge meets the first segment at the first beat.
-  if (initial && !ease_in && beats.front() > 1) junctions.insert(junctions.begin(), beats.front());
-  const bool moves_body = settings.blend || settings.floor_radius > 0.0;
-  const motion::Motion assembled =
-      settings.foot_lock.enabled && moves_body ? out.motion : motion::Motion{};
-  if (ease_in) {
-    // Mostly converged by the first beat (8 % left after three half-lives), never faster than a
-    // seam.
-    const double half_life = std::max(settings.half_life_seconds * song.fps, beats.front() / 3.0);
-    EaseInFromPose(*initial, junctions.empty() ? F : junctions.front(), half_life, &out.motion);
-  }
-  if (settings.blend) SmoothSeams(settings, junctions, &out);
-  if (settings.floor_radius > 0.0) KeepOnTheFloor(settings, &out.motion);
-  if (settings.foot_lock.enabled && moves_body)
-    LockFeet(assembled, settings.foot_lock, &out.motion);
-  return out;
+  if (song.beats.front() > 0) a.LeadIn(ease_in);
+  if (song.beats.back() < song.frame_count - 1) a.FillAfterLastBeat();
+  a.Finish(settings, ease_in);
+  return std::move(a.out);
 }
 
 }  // namespace choreo::search

@@ -278,6 +278,225 @@ Choreography Choreograph(const DanceSpec& spec, const Dancer& dancer, int beats_
   return c;
 }
 
+// One frame's targets: the pose keyed at its beat, where the feet are and the ankles should be.
+struct FrameTargets {
+  Pose pose;
+  double drop = 0.0;  // how far the pelvis sinks, groove included
+  double hop = 0.0;
+  FootState feet[2];
+  Eigen::Quaterniond pelvis;
+  double deepest_knee_deg = kDeepestKneeDeg;  // the knee bend limit, deeper in a squat
+  Eigen::Quaterniond foot_rotation[2];
+  Eigen::Vector3d ankle[2];
+};
+
+// The tracks at `beat` (time `t`), with slow breathing and head sway on top.
+FrameTargets TargetsAt(const DanceTracks& tracks, double beat, double t, double breath_phase,
+                       double sway_phase, double floor) {
+  FrameTargets targets;
+  PoseChannels channels;
+  for (int i = 0; i < kPoseChannels; ++i) channels[i] = tracks.pose[i].At(beat);
+  Pose pose = FromChannels(channels);
+  pose.spine_bend += 0.8 * std::sin(2.0 * M_PI * 0.27 * t + breath_phase);
+  pose.neck_twist += 1.5 * std::sin(2.0 * M_PI * 0.19 * t + sway_phase);
+  const double heading = pose.heading;
+  targets.pose = Clamped(pose);
+  targets.pose.heading = heading;
+  targets.drop = targets.pose.drop + tracks.groove.At(beat);
+  targets.hop = std::max(0.0, tracks.hop.At(beat));
+  targets.feet[0] = tracks.feet[0].At(beat);
+  targets.feet[1] = tracks.feet[1].At(beat);
+  const FootState* feet = targets.feet;
+
+  targets.pelvis = PelvisRotation(targets.pose);
+  // In a deep squat the heels come up (about the balls of the feet, which stay where they
+  // are), so the knees can bend further than a flat foot's ankle would let them; a lifted
+  // foot points its toes as much.
+  // (Not while kicking: the squat and the kick together would fold the hip too far.)
+  const double kicking =
+      std::clamp(std::max(feet[0].Height(), feet[1].Height()) / kLiftedKneeHeight, 0.0, 1.0);
+  const double squat =
+      (1.0 - kicking) * std::clamp((targets.drop - kSquatFrom) / kSquatRange, 0.0, 1.0);
+  targets.deepest_knee_deg = kDeepestKneeDeg + squat * kSquatExtraKneeDeg;
+  for (int s = 0; s < 2; ++s) {
+    // (A foot swivelling on its heel keeps it down.)
+    const bool on_ball = feet[s].contact == FootContact::kBall;
+    const double pitch = feet[s].pitch + (on_ball ? squat * kSquatHeelRaise : 0.0);
+    targets.foot_rotation[s] = Eigen::AngleAxisd(feet[s].yaw, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX());
+    Eigen::Vector3d toe = feet[s].toe;
+    toe.y() += floor;
+    targets.ankle[s] = toe - ToeFromAnkle(static_cast<Side>(s), targets.foot_rotation[s]);
+  }
+  return targets;
+}
+
+// Pelvis over the feet, towards the one carrying the weight.
+Eigen::Vector3d PlacePelvis(const FrameTargets& targets, double floor) {
+  const FootState* feet = targets.feet;
+  // A foot high in the air (a kick, a knee lift) pulls the pelvis less: the other leg is
+  // holding it up.
+  Eigen::Vector3d support[2] = {feet[0].toe, feet[1].toe};
+  for (int s = 0; s < 2; ++s) {
+    const double lifted = std::clamp(feet[s].Height() / kLiftedKneeHeight, 0.0, 1.0);
+    support[s] += 0.5 * lifted * (feet[1 - s].toe - feet[s].toe);
+  }
+  const double blend = 0.2 + 0.6 * targets.pose.weight;
+  const Eigen::Vector3d toes = support[0] + blend * (support[1] - support[0]);
+  const Eigen::Vector2d offset =
+      RotateHeading(Eigen::Vector2d(targets.pose.shift_x,
+                                    targets.pose.shift_z - kToeForward - kSitBack * targets.drop),
+                    targets.pose.heading * kDegrees);
+  return Eigen::Vector3d(toes.x() + offset.x(), floor + kStandHeight - targets.drop,
+                         toes.z() + offset.y());
+}
+
+// No lower than the knees bend (a deeper bounce would push a foot through the floor and lift
+// the other), then no higher than the legs reach to the feet on (or near) the floor: a foot
+// that cannot be reached would slide.
+void LimitRootHeight(const FrameTargets& targets, const LegIkSettings& ik, Eigen::Vector3d* root) {
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    const Eigen::Vector3d hip = HipPosition(side, *root, targets.pelvis);
+    const double dh = std::hypot(hip.x() - targets.ankle[s].x(), hip.z() - targets.ankle[s].z());
+    // A lifted foot bends its knee freely (a knee lift, a kick's chamber): the limit eases
+    // off over the first kLiftedKneeHeight of the lift, so the pelvis does not rise with it.
+    const double lifted = std::clamp(targets.feet[s].Height() / kLiftedKneeHeight, 0.0, 1.0);
+    const double knee =
+        targets.deepest_knee_deg + lifted * (ik.max_knee_deg - targets.deepest_knee_deg);
+    const double folded = 1.001 * LegLength(side, knee);
+    if (dh < folded) {
+      const double min_hip_y = targets.ankle[s].y() + std::sqrt(folded * folded - dh * dh);
+      root->y() = std::max(root->y(), min_hip_y - (hip.y() - root->y()));
+    }
+  }
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    const double reach = 0.999 * LegLength(side, ik.min_knee_deg);
+    const Eigen::Vector3d hip = HipPosition(side, *root, targets.pelvis);
+    const double dh = std::hypot(hip.x() - targets.ankle[s].x(), hip.z() - targets.ankle[s].z());
+    if (dh < reach) {
+      // A foot in the air need not be reached exactly: the bound eases off as it rises
+      // (continuously, so the pelvis does not jump when a foot leaves or lands).
+      const double slack = kReachSlack * std::max(0.0, targets.feet[s].Height() - 0.03);
+      const double max_hip_y = targets.ankle[s].y() + std::sqrt(reach * reach - dh * dh) + slack;
+      root->y() = std::min(root->y(), max_hip_y - (hip.y() - root->y()));
+    }
+  }
+}
+
+// The hip, knee and ankle rotations of leg `s` (into `r`) that put its ankle on its target.
+void SolveLeg(const FrameTargets& targets, int s, const Eigen::Vector3d& root,
+              const LegIkSettings& ik, Eigen::Quaterniond* r) {
+  const FootState& foot = targets.feet[s];
+  LegIkInput in;
+  in.side = static_cast<Side>(s);
+  in.pelvis_position = root;
+  in.pelvis_rotation = targets.pelvis;
+  in.ankle_target = targets.ankle[s];
+  // A planted knee points over its toes; a lifted one turns halfway back towards where the
+  // pelvis faces and up (a kick's chamber), so that neither a turned-out leg nor a foot
+  // kicked out in front twists the hip beyond its range.
+  const double lifted = std::clamp(foot.Height() / kLiftedKneeHeight, 0.0, 1.0);
+  const double facing = (targets.pose.heading + targets.pose.pelvis_yaw) * kDegrees;
+  double knee_yaw = foot.yaw + 0.5 * lifted * std::remainder(facing - foot.yaw, 2.0 * M_PI);
+  // A foot turned far out (turnout and a swivel) turns the knee only as far as the hip
+  // rotates; the ankle turns the rest.
+  knee_yaw = facing + std::clamp(std::remainder(knee_yaw - facing, 2.0 * M_PI), -kWidestKneeTurn,
+                                 kWidestKneeTurn);
+  in.knee_direction =
+      (Eigen::AngleAxisd(knee_yaw, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitZ() +
+       lifted * Eigen::Vector3d::UnitY())
+          .normalized();
+  in.foot_rotation = targets.foot_rotation[s];
+  LegIkResult leg = SolveLegIk(in, ik);
+  // An ankle that cannot turn as far as asked turns the foot about the ankle, which would
+  // move the point it stands on: move the ankle instead, so that this point stays put.
+  if (foot.planted) {
+    const Side side = static_cast<Side>(s);
+    const bool on_heel = foot.contact == FootContact::kHeel;
+    const auto from_ankle = [&](const Eigen::Quaterniond& rotation) {
+      return on_heel ? HeelFromAnkle(side, rotation) : ToeFromAnkle(side, rotation);
+    };
+    const Eigen::Vector3d point = targets.ankle[s] + from_ankle(targets.foot_rotation[s]);
+    for (int i = 0; i < kContactIterations; ++i) {
+      const Eigen::Vector3d target =
+          point - from_ankle(targets.pelvis * leg.hip * leg.knee * leg.ankle);
+      if ((target - in.ankle_target).norm() < 1e-6) break;
+      in.ankle_target = target;
+      leg = SolveLegIk(in, ik);
+    }
+  }
+  r[s == 0 ? motion::kLeftHip : motion::kRightHip] = leg.hip;
+  r[s == 0 ? motion::kLeftKnee : motion::kRightKnee] = leg.knee;
+  r[s == 0 ? motion::kLeftAnkle : motion::kRightAnkle] = leg.ankle;
+}
+
+// The lowest point of foot `s` (of the pose `r`, with joint positions `xyz`): its ball (the toe
+// joint) or its heel.
+double LowestOf(const Eigen::Quaterniond* r, const double* xyz, int s) {
+  using namespace motion;
+  const int ankle_joint = s == 0 ? kLeftAnkle : kRightAnkle;
+  const Eigen::Quaterniond foot = r[kRoot] * r[s == 0 ? kLeftHip : kRightHip] *
+                                  r[s == 0 ? kLeftKnee : kRightKnee] * r[ankle_joint];
+  const double heel = xyz[3 * ankle_joint + 1] + HeelFromAnkle(static_cast<Side>(s), foot).y();
+  return std::min(heel, xyz[3 * (s == 0 ? kLeftToes : kRightToes) + 1]);
+}
+
+// A foot in the air whose ankle could not turn as far as asked (a deep bend, a long step)
+// hangs lower than its path: lift it back onto the path, so that it neither dips under the
+// floor nor, being the lowest joint, lifts the planted foot off it.
+void LiftDippingFoot(const Eigen::Vector3d& root, const LegIkSettings& ik, FrameTargets* targets,
+                     Eigen::Quaterniond* r, double* xyz) {
+  for (int s = 0; s < 2; ++s) {
+    if (targets->feet[s].planted || !targets->feet[1 - s].planted) continue;
+    const double dip = (LowestOf(r, xyz, 1 - s) + targets->feet[s].Height()) - LowestOf(r, xyz, s);
+    if (dip <= 0.0) continue;
+    targets->ankle[s].y() += dip;
+    SolveLeg(*targets, s, root, ik, r);
+    motion::ForwardKinematicsPose(root, r, xyz);
+  }
+}
+
+// Both feet planted but one a little higher (its ankle could not tilt as far as the stance
+// asks): lower it onto the floor.
+void LowerHighPlantedFoot(const Eigen::Vector3d& root, const LegIkSettings& ik,
+                          FrameTargets* targets, Eigen::Quaterniond* r, double* xyz) {
+  if (!targets->feet[0].planted || !targets->feet[1].planted) return;
+  const int high = LowestOf(r, xyz, 0) > LowestOf(r, xyz, 1) ? 0 : 1;
+  const double above = LowestOf(r, xyz, high) - LowestOf(r, xyz, 1 - high);
+  if (above > 0.0) {
+    targets->ankle[high].y() -= above;
+    SolveLeg(*targets, high, root, ik, r);
+    motion::ForwardKinematicsPose(root, r, xyz);
+  }
+}
+
+// The rotations of a frame (into `r`) that reach `targets` (whose ankles it may move); returns
+// the root position.
+Eigen::Vector3d PoseFrame(const DanceSettings& settings, FrameTargets* targets,
+                          Eigen::Quaterniond* r) {
+  const double floor = settings.floor_height;
+  Eigen::Vector3d root = PlacePelvis(*targets, floor);
+  LimitRootHeight(*targets, settings.ik, &root);
+
+  r[motion::kRoot] = targets->pelvis;
+  SolveLeg(*targets, 0, root, settings.ik, r);
+  SolveLeg(*targets, 1, root, settings.ik, r);
+  PoseRotations(targets->pose, r);
+
+  double xyz[motion::kJointCount * 3];
+  motion::ForwardKinematicsPose(root, r, xyz);
+  LiftDippingFoot(root, settings.ik, targets, r, xyz);
+  LowerHighPlantedFoot(root, settings.ik, targets, r, xyz);
+  // Feet on the floor: put the lowest foot joint where the lowest foot should be.
+  const double lowest = std::min(LowestOf(r, xyz, 0), LowestOf(r, xyz, 1));
+  const double target =
+      floor + std::min(targets->feet[0].Height(), targets->feet[1].Height()) + targets->hop;
+  root.y() += target - lowest;
+  return root;
+}
+
 }  // namespace
 
 double BeatPosition(const std::vector<double>& beats, double t) {
@@ -319,177 +538,15 @@ Dance SynthesizeDance(const DanceSpec& spec, const DanceSettings& settings) {
   m.Resize(frames);
   dance.left_contact.assign(frames, 0);
   dance.right_contact.assign(frames, 0);
-  const double floor = settings.floor_height;
   for (int f = 0; f < frames; ++f) {
     const double t = f / settings.fps;
     const double beat = BeatPosition(spec.beat_times, t);
-    PoseChannels channels;
-    for (int i = 0; i < kPoseChannels; ++i) channels[i] = tracks.pose[i].At(beat);
-    Pose pose = FromChannels(channels);
-    pose.spine_bend += 0.8 * std::sin(2.0 * M_PI * 0.27 * t + breath_phase);
-    pose.neck_twist += 1.5 * std::sin(2.0 * M_PI * 0.19 * t + sway_phase);
-    const double heading = pose.heading;
-    pose = Clamped(pose);
-    pose.heading = heading;
-    const double drop = pose.drop + tracks.groove.At(beat);
-    const double hop = std::max(0.0, tracks.hop.At(beat));
-    const FootState feet[2] = {tracks.feet[0].At(beat), tracks.feet[1].At(beat)};
-
-    const Eigen::Quaterniond pelvis = PelvisRotation(pose);
-    // In a deep squat the heels come up (about the balls of the feet, which stay where they
-    // are), so the knees can bend further than a flat foot's ankle would let them; a lifted
-    // foot points its toes as much.
-    // (Not while kicking: the squat and the kick together would fold the hip too far.)
-    const double kicking =
-        std::clamp(std::max(feet[0].Height(), feet[1].Height()) / kLiftedKneeHeight, 0.0, 1.0);
-    const double squat = (1.0 - kicking) * std::clamp((drop - kSquatFrom) / kSquatRange, 0.0, 1.0);
-    const double deepest_knee_deg = kDeepestKneeDeg + squat * kSquatExtraKneeDeg;
-    Eigen::Quaterniond foot_rotation[2];
-    Eigen::Vector3d ankle[2];
-    for (int s = 0; s < 2; ++s) {
-      // (A foot swivelling on its heel keeps it down.)
-      const bool on_ball = feet[s].contact == FootContact::kBall;
-      const double pitch = feet[s].pitch + (on_ball ? squat * kSquatHeelRaise : 0.0);
-      foot_rotation[s] = Eigen::AngleAxisd(feet[s].yaw, Eigen::Vector3d::UnitY()) *
-                         Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX());
-      Eigen::Vector3d toe = feet[s].toe;
-      toe.y() += floor;
-      ankle[s] = toe - ToeFromAnkle(static_cast<Side>(s), foot_rotation[s]);
-    }
-    // Pelvis over the feet, towards the one carrying the weight.
-    // A foot high in the air (a kick, a knee lift) pulls the pelvis less: the other leg is
-    // holding it up.
-    Eigen::Vector3d support[2] = {feet[0].toe, feet[1].toe};
-    for (int s = 0; s < 2; ++s) {
-      const double lifted = std::clamp(feet[s].Height() / kLiftedKneeHeight, 0.0, 1.0);
-      support[s] += 0.5 * lifted * (feet[1 - s].toe - feet[s].toe);
-    }
-    const double blend = 0.2 + 0.6 * pose.weight;
-    const Eigen::Vector3d toes = support[0] + blend * (support[1] - support[0]);
-    const Eigen::Vector2d offset =
-        RotateHeading(Eigen::Vector2d(pose.shift_x, pose.shift_z - kToeForward - kSitBack * drop),
-                      heading * kDegrees);
-    Eigen::Vector3d root(toes.x() + offset.x(), floor + kStandHeight - drop, toes.z() + offset.y());
-    // No lower than the knees bend (a deeper bounce would push a foot through the floor and lift
-    // the other), then no higher than the legs reach to the feet on (or near) the floor: a foot
-    // that cannot be reached would slide.
-    for (int s = 0; s < 2; ++s) {
-      const Side side = static_cast<Side>(s);
-      const Eigen::Vector3d hip = HipPosition(side, root, pelvis);
-      const double dh = std::hypot(hip.x() - ankle[s].x(), hip.z() - ankle[s].z());
-      // A lifted foot bends its knee freely (a knee lift, a kick's chamber): the limit eases
-      // off over the first kLiftedKneeHeight of the lift, so the pelvis does not rise with it.
-      const double lifted = std::clamp(feet[s].Height() / kLiftedKneeHeight, 0.0, 1.0);
-      const double knee = deepest_knee_deg + lifted * (settings.ik.max_knee_deg - deepest_knee_deg);
-      const double folded = 1.001 * LegLength(side, knee);
-      if (dh < folded) {
-        const double min_hip_y = ankle[s].y() + std::sqrt(folded * folded - dh * dh);
-        root.y() = std::max(root.y(), min_hip_y - (hip.y() - root.y()));
-      }
-    }
-    for (int s = 0; s < 2; ++s) {
-      const Side side = static_cast<Side>(s);
-      const double reach = 0.999 * LegLength(side, settings.ik.min_knee_deg);
-      const Eigen::Vector3d hip = HipPosition(side, root, pelvis);
-      const double dh = std::hypot(hip.x() - ankle[s].x(), hip.z() - ankle[s].z());
-      if (dh < reach) {
-        // A foot in the air need not be reached exactly: the bound eases off as it rises
-        // (continuously, so the pelvis does not jump when a foot leaves or lands).
-        const double slack = kReachSlack * std::max(0.0, feet[s].Height() - 0.03);
-        const double max_hip_y = ankle[s].y() + std::sqrt(reach * reach - dh * dh) + slack;
-        root.y() = std::min(root.y(), max_hip_y - (hip.y() - root.y()));
-      }
-    }
-
-    Eigen::Quaterniond* r = &m.local_rotations[std::size_t(f) * kJointCount];
-    r[kRoot] = pelvis;
-    auto solve_leg = [&](int s) {
-      LegIkInput in;
-      in.side = static_cast<Side>(s);
-      in.pelvis_position = root;
-      in.pelvis_rotation = pelvis;
-      in.ankle_target = ankle[s];
-      // A planted knee points over its toes; a lifted one turns halfway back towards where the
-      // pelvis faces and up (a kick's chamber), so that neither a turned-out leg nor a foot
-      // kicked out in front twists the hip beyond its range.
-      const double lifted = std::clamp(feet[s].Height() / kLiftedKneeHeight, 0.0, 1.0);
-      const double facing = (heading + pose.pelvis_yaw) * kDegrees;
-      double knee_yaw =
-          feet[s].yaw + 0.5 * lifted * std::remainder(facing - feet[s].yaw, 2.0 * M_PI);
-      // A foot turned far out (turnout and a swivel) turns the knee only as far as the hip
-      // rotates; the ankle turns the rest.
-      knee_yaw = facing + std::clamp(std::remainder(knee_yaw - facing, 2.0 * M_PI),
-                                     -kWidestKneeTurn, kWidestKneeTurn);
-      in.knee_direction =
-          (Eigen::AngleAxisd(knee_yaw, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitZ() +
-           lifted * Eigen::Vector3d::UnitY())
-              .normalized();
-      in.foot_rotation = foot_rotation[s];
-      LegIkResult leg = SolveLegIk(in, settings.ik);
-      // An ankle that cannot turn as far as asked turns the foot about the ankle, which would
-      // move the point it stands on: move the ankle instead, so that this point stays put.
-      if (feet[s].planted) {
-        const Side side = static_cast<Side>(s);
-        const bool on_heel = feet[s].contact == FootContact::kHeel;
-        const auto from_ankle = [&](const Eigen::Quaterniond& foot) {
-          return on_heel ? HeelFromAnkle(side, foot) : ToeFromAnkle(side, foot);
-        };
-        const Eigen::Vector3d point = ankle[s] + from_ankle(foot_rotation[s]);
-        for (int i = 0; i < kContactIterations; ++i) {
-          const Eigen::Vector3d target =
-              point - from_ankle(pelvis * leg.hip * leg.knee * leg.ankle);
-          if ((target - in.ankle_target).norm() < 1e-6) break;
-          in.ankle_target = target;
-          leg = SolveLegIk(in, settings.ik);
-        }
-      }
-      r[s == 0 ? kLeftHip : kRightHip] = leg.hip;
-      r[s == 0 ? kLeftKnee : kRightKnee] = leg.knee;
-      r[s == 0 ? kLeftAnkle : kRightAnkle] = leg.ankle;
-    };
-    solve_leg(0);
-    solve_leg(1);
-    PoseRotations(pose, r);
-
-    double xyz[kJointCount * 3];
-    ForwardKinematicsPose(root, r, xyz);
-    // The lowest point of a foot: its ball (the toe joint) or its heel.
-    const auto lowest_of = [&](int s) {
-      const int ankle_joint = s == 0 ? kLeftAnkle : kRightAnkle;
-      const Eigen::Quaterniond foot = r[kRoot] * r[s == 0 ? kLeftHip : kRightHip] *
-                                      r[s == 0 ? kLeftKnee : kRightKnee] * r[ankle_joint];
-      const double heel = xyz[3 * ankle_joint + 1] + HeelFromAnkle(static_cast<Side>(s), foot).y();
-      return std::min(heel, xyz[3 * (s == 0 ? kLeftToes : kRightToes) + 1]);
-    };
-    // A foot in the air whose ankle could not turn as far as asked (a deep bend, a long step)
-    // hangs lower than its path: lift it back onto the path, so that it neither dips under the
-    // floor nor, being the lowest joint, lifts the planted foot off it.
-    for (int s = 0; s < 2; ++s) {
-      if (feet[s].planted || !feet[1 - s].planted) continue;
-      const double dip = (lowest_of(1 - s) + feet[s].Height()) - lowest_of(s);
-      if (dip <= 0.0) continue;
-      ankle[s].y() += dip;
-      solve_leg(s);
-      ForwardKinematicsPose(root, r, xyz);
-    }
-    // Both feet planted but one a little higher (its ankle could not tilt as far as the stance
-    // asks): lower it onto the floor.
-    if (feet[0].planted && feet[1].planted) {
-      const int high = lowest_of(0) > lowest_of(1) ? 0 : 1;
-      const double above = lowest_of(high) - lowest_of(1 - high);
-      if (above > 0.0) {
-        ankle[high].y() -= above;
-        solve_leg(high);
-        ForwardKinematicsPose(root, r, xyz);
-      }
-    }
-    // Feet on the floor: put the lowest foot joint where the lowest foot should be.
-    const double lowest = std::min(lowest_of(0), lowest_of(1));
-    const double target = floor + std::min(feet[0].Height(), feet[1].Height()) + hop;
-    root.y() += target - lowest;
-    m.root_positions[f] = root;
-    dance.left_contact[f] = feet[0].planted && hop <= 0.0;
-    dance.right_contact[f] = feet[1].planted && hop <= 0.0;
+    FrameTargets targets =
+        TargetsAt(tracks, beat, t, breath_phase, sway_phase, settings.floor_height);
+    m.root_positions[f] =
+        PoseFrame(settings, &targets, &m.local_rotations[std::size_t(f) * kJointCount]);
+    dance.left_contact[f] = targets.feet[0].planted && targets.hop <= 0.0;
+    dance.right_contact[f] = targets.feet[1].planted && targets.hop <= 0.0;
   }
   return dance;
 }

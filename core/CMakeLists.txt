@@ -3,7 +3,7 @@ target_link_libraries(choreo_core ${CHOREO_LIBRARY_SCOPE} Eigen3::Eigen TBB::tbb
                                          PkgConfig::SOXR)  # soxr: the CQT's octave halving
 # sqrt/log without errno, so the audio kernels' loops vectorize (results are unchanged); no
 # contraction into FMA even on FMA targets, so every build rounds each product as librosa's
-# float32 code does, the AVX2 and baseline clones agree (core/audio/simd.h), and an element's
+# float32 code does, the AVX2 and baseline clones agree (core/util/simd.h), and an element's
 # value does not depend on whether alignment peeling put it in a scalar or a vector lane.
 target_compile_options(choreo_core PRIVATE -fno-math-errno -ffp-contract=off)
 # The pose-distance kernel is compiled once per instruction set and chosen at run time

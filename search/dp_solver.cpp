@@ -10,9 +10,9 @@
 #include <limits>
 #include <string>
 
-#include "core/audio/simd.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "core/util/simd.h"
 #include "search/pdf_math.h"
 
 namespace choreo::search {

@@ -1,5 +1,5 @@
 #include "core/audio/cqt_full_rate.h"
-#include "core/audio/simd.h"
+#include "core/util/simd.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 #include "core/audio/tempo.h"
-#include "core/audio/simd.h"
+#include "core/util/simd.h"
 
 #include <algorithm>
 #include <cmath>

@@ -29,9 +29,10 @@ struct Prepared {
 
 // Per-joint mean height over both sides. D_pose is unchanged by one shift of y per joint applied
 // to every pose, and the smaller values lose less to cancellation in the float products.
-std::array<double, kJointCount> MeanHeights(Span<const float> from, Span<const float> to) {
+std::array<double, kJointCount> MeanHeights(util::Span<const float> from,
+                                            util::Span<const float> to) {
   std::array<double, kJointCount> mean{};
-  for (const Span<const float>* side : {&from, &to}) {
+  for (const util::Span<const float>* side : {&from, &to}) {
     for (std::size_t p = 0; p < side->size; p += kPoseFloats) {
       for (int j = 0; j < kJointCount; ++j) mean[j] += (*side)[p + 3 * j + 1];
     }
@@ -41,7 +42,7 @@ std::array<double, kJointCount> MeanHeights(Span<const float> from, Span<const f
   return mean;
 }
 
-Prepared Prepare(Span<const float> poses, const std::array<double, kJointCount>& mean_y,
+Prepared Prepare(util::Span<const float> poses, const std::array<double, kJointCount>& mean_y,
                  bool with_zx) {
   const std::size_t count = poses.size / kPoseFloats;
   Prepared out;
@@ -78,7 +79,7 @@ std::array<double, kPoseFloats> ToDouble(const float* pose) {
   return out;
 }
 
-bool AllFinite(Span<const float> values) {
+bool AllFinite(util::Span<const float> values) {
   return std::all_of(values.begin(), values.end(), [](float v) { return std::isfinite(v); });
 }
 

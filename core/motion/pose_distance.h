@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "core/motion/motion.h"
-#include "core/motion/span.h"
+#include "core/util/span.h"
 
 namespace choreo::motion {
 
@@ -30,9 +30,10 @@ bool PoseKernelAvailable(PoseKernel kernel);
 const char* PoseKernelName(PoseKernel kernel);
 
 struct PoseDistanceJob {
-  Span<const float> from;  // from_count x 24 x 3 joint positions (metres, y up)
-  Span<const float> to;    // to_count x 24 x 3
-  Span<float> distances;   // from_count x to_count, row-major: [i * to_count + j] = D(from_i, to_j)
+  util::Span<const float> from;  // from_count x 24 x 3 joint positions (metres, y up)
+  util::Span<const float> to;    // to_count x 24 x 3
+  // from_count x to_count, row-major: [i * to_count + j] = D(from_i, to_j)
+  util::Span<float> distances;
   PoseKernel kernel = PoseKernel::kAuto;
 
   std::size_t FromCount() const { return from.size / kPoseFloats; }

@@ -98,7 +98,7 @@ TEST(MotionPoseDistance, ByteIdenticalAtAnyThreadCountAndBufferAlignment) {
   EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)), 0);
   // An output that starts 1 float past an aligned address: the same bytes.
   std::vector<float> shifted(one.size() + 1);
-  PoseDistanceJob{from, to, Span<float>(shifted.data() + 1, one.size())}.Run();
+  PoseDistanceJob{from, to, util::Span<float>(shifted.data() + 1, one.size())}.Run();
   EXPECT_EQ(std::memcmp(one.data(), shifted.data() + 1, one.size() * sizeof(float)), 0);
 }
 
@@ -108,8 +108,9 @@ TEST(MotionPoseDistance, ValidateRejectsBadSpans) {
   EXPECT_TRUE((PoseDistanceJob{from, to, out}.Validate()));
   std::vector<float> small(5);
   EXPECT_FALSE((PoseDistanceJob{from, to, small}.Validate()));
-  EXPECT_FALSE((PoseDistanceJob{Span<const float>(from.data(), 71), to, out}.Validate()));
-  EXPECT_FALSE((PoseDistanceJob{from, to, Span<float>(from.data(), 6)}.Validate()));  // aliasing
+  EXPECT_FALSE((PoseDistanceJob{util::Span<const float>(from.data(), 71), to, out}.Validate()));
+  EXPECT_FALSE(
+      (PoseDistanceJob{from, to, util::Span<float>(from.data(), 6)}.Validate()));  // aliasing
   to[5] = std::nanf("");
   EXPECT_FALSE((PoseDistanceJob{from, to, out}.Validate()));
   EXPECT_THROW((PoseDistanceJob{from, to, out}.Run()), Error);

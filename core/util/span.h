@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace choreo::motion {
+namespace choreo::util {
 
 template <typename T>
 struct Span {
@@ -25,4 +25,4 @@ struct Span {
   bool empty() const { return size == 0; }
 };
 
-}  // namespace choreo::motion
+}  // namespace choreo::util

@@ -587,6 +587,131 @@ std::vector<double> CumulativePathCosts(const DpProblem& p, const DpSettings& se
   return out;
 }
 
+void WarnRelaxedSteps(const DpSettings& settings, const std::vector<int>& relaxed_steps) {
+  if (relaxed_steps.empty()) return;
+  log::Warn("dp: " + std::to_string(relaxed_steps.size()) +
+            " input segment(s) fit no candidate within stretch [" +
+            std::to_string(settings.min_stretch) + ", " + std::to_string(settings.max_stretch) +
+            "]; using the least-stretched candidates there");
+}
+
+// What every step of one solve reads.
+struct SolveInputs {
+  const DpProblem& p;
+  const DpSettings& settings;
+  const Units& units;
+  const SparseHistograms& hist;
+  const BeamTransitions& beam_transitions;
+};
+
+// Step 0 follows a virtual state: empty histogram, zero cost, D = the initial-pose term.
+Layer InitialLayer(int bins, float eps) {
+  Layer layer;
+  layer.ids = {-1};
+  layer.last = {-1};
+  layer.followable = {1};
+  layer.cost = {0.0};
+  layer.counts.assign(bins, eps);
+  return layer;
+}
+
+// Stores state s (unit `id`) of step i, reached from `best`: its cost, what a successor reads of
+// it, its back pointer, and its cumulative counts (its predecessor's plus its own histogram).
+void RecordState(const SolveInputs& in, const StepContext& step, int i, int s, int id,
+                 const Choice& best, Layer* next, std::vector<int>* back) {
+  const Units& units = in.units;
+  const Layer& prev = step.prev;
+  const int K = in.p.bins, n_prev = prev.size(), n_next = next->size();
+  next->cost[s] = best.cost + StretchCost(in.settings, UnitStretch(in.p, units, id, i));
+  next->last[s] = units.Last(id);
+  next->followable[s] = units.Followable(id);
+  (*back)[std::size_t(i) * units.count + id] = prev.ids[best.k];
+  for (int b = 0; b < K; ++b) {
+    next->counts[std::size_t(b) * n_next + s] = prev.counts[std::size_t(b) * n_prev + best.k];
+  }
+  const int row = units.HistogramRow(id);
+  for (int e = in.hist.offsets[row]; e < in.hist.offsets[row + 1]; ++e) {
+    next->counts[std::size_t(in.hist.bins[e]) * n_next + s] += in.hist.fractions[e] * step.length;
+  }
+}
+
+// The layer of step i (states `next_ids`) from the layer before it: each state's best
+// predecessor, exact or by the beam. total_length: input frames up to and including step i.
+Layer NextLayer(const SolveInputs& in, const Layer& prev, const std::vector<int>& next_ids, int i,
+                double total_length, std::vector<int>* back, std::atomic<std::int64_t>* evaluated) {
+  const DpProblem& p = in.p;
+  const DpSettings& settings = in.settings;
+  const int K = p.bins, U = in.units.count;
+  const int n_prev = prev.size();
+  const int n_next = static_cast<int>(next_ids.size());
+  const bool music = settings.lambda > 0.0;
+  StepContext step{p,
+                   in.units,
+                   prev,
+                   in.hist,
+                   MakeMusicTerm(p, settings, i, total_length),
+                   {},
+                   static_cast<float>(p.input_lengths[i]),
+                   music,
+                   static_cast<float>(settings.lambda)};
+  if (music) step.terms = MakeLayerTerms(prev, step.m, K, settings.grain);
+  // Step 0 has the one virtual predecessor; a beam as wide as the layer is the exact mode.
+  const bool exact = settings.beam == 0 || settings.beam >= n_prev || prev.ids[0] < 0;
+  const BeamLayer beam_layer =
+      exact ? BeamLayer{}
+            : MakeBeamLayer(prev, step.terms, music, step.lambda, U, K, settings.beam);
+  // States ending in one candidate: the candidate, and with multiples two more (ChooseBeam).
+  const int endings = U > p.candidates ? 3 : 1;
+
+  Layer next;
+  next.ids = next_ids;
+  next.last.resize(n_next);
+  next.followable.resize(n_next);
+  next.cost.assign(n_next, kInfinity);
+  next.counts.assign(std::size_t(K) * n_next, 0.0f);
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, n_next, settings.grain),
+      [&](const tbb::blocked_range<int>& range) {
+        std::vector<float> scratch(exact ? n_prev : 0);
+        BeamScratch beam_scratch(exact ? 0 : settings.beam, in.beam_transitions.width * endings);
+        std::int64_t local_evaluated = 0;
+        for (int s = range.begin(); s < range.end(); ++s) {
+          const int id = next_ids[s];
+          Choice best;
+          if (in.units.Kind(id) == UnitKind::kHalfTimeSecond) {
+            best = ChooseSecondHalf(step, id);
+          } else if (exact) {
+            best = ChooseExact(step, id, &scratch, &local_evaluated);
+          } else {
+            best = ChooseBeam(step, id, beam_layer, in.beam_transitions, &beam_scratch,
+                              &local_evaluated);
+          }
+          RecordState(in, step, i, s, id, best, &next, back);
+        }
+        *evaluated += local_evaluated;
+      },
+      tbb::simple_partitioner());
+  return next;
+}
+
+// The cheapest final state of `last` (lowest unit on ties; no first half can end), then the back
+// pointers from it: the solution's cost and path.
+void Backtrack(const Layer& last, const std::vector<int>& back, int steps, int units,
+               DpSolution* solution) {
+  int best_state = -1;
+  for (int s = 0; s < last.size(); ++s) {
+    if (!last.followable[s]) continue;
+    if (best_state < 0 || last.cost[s] < last.cost[best_state]) best_state = s;
+  }
+  solution->cost = last.cost[best_state];
+  solution->path.assign(steps, -1);
+  int id = last.ids[best_state];
+  for (int i = steps - 1; i >= 0; --i) {
+    solution->path[i] = id;
+    id = back[std::size_t(i) * units + id];
+  }
+}
+
 }  // namespace
 
 void DpSettings::Validate() const {
@@ -650,121 +775,32 @@ void DpProblem::Validate() const {
 DpSolution SolveDp(const DpProblem& p, const DpSettings& settings) {
   settings.Validate();
   p.Validate();
-  const int C = p.candidates, K = p.bins;
-  const float eps = static_cast<float>(settings.pdf_epsilon);
-  const bool music = settings.lambda > 0.0;
   const Units units = MakeUnits(p, settings);
-  const int U = units.count;
   const SparseHistograms hist = MakeSparse(p, units);
 
   DpSolution solution;
   const std::vector<std::vector<int>> allowed =
       AllowedStates(p, settings, units, &solution.relaxed_steps);
-  if (!solution.relaxed_steps.empty()) {
-    log::Warn("dp: " + std::to_string(solution.relaxed_steps.size()) +
-              " input segment(s) fit no candidate within stretch [" +
-              std::to_string(settings.min_stretch) + ", " + std::to_string(settings.max_stretch) +
-              "]; using the least-stretched candidates there");
-  }
+  WarnRelaxedSteps(settings, solution.relaxed_steps);
 
   const int nearest =
       settings.nearest >= 0 ? settings.nearest : std::max(4, settings.beam / kNearestDivisor);
-  const BeamTransitions beam_transitions = settings.beam > 0 && settings.beam < U
+  const BeamTransitions beam_transitions = settings.beam > 0 && settings.beam < units.count
                                                ? MakeBeamTransitions(p, nearest, settings.grain)
                                                : BeamTransitions{};
-  // States ending in one candidate: the candidate, and with multiples two more (ChooseBeam).
-  const int endings = U > C ? 3 : 1;
+  const SolveInputs in{p, settings, units, hist, beam_transitions};
 
   // back[i * U + id]: the state before `id` on its best path at step i.
-  std::vector<int> back(std::size_t(p.steps) * U, -1);
+  std::vector<int> back(std::size_t(p.steps) * units.count, -1);
   std::atomic<std::int64_t> evaluated{0};
-
-  // Step 0 follows a virtual state: empty histogram, zero cost, D = the initial-pose term.
-  Layer prev;
-  prev.ids = {-1};
-  prev.last = {-1};
-  prev.followable = {1};
-  prev.cost = {0.0};
-  prev.counts.assign(K, eps);
+  Layer prev = InitialLayer(p.bins, static_cast<float>(settings.pdf_epsilon));
   double total_length = 0.0;
-
   for (int i = 0; i < p.steps; ++i) {
-    const int n_prev = prev.size();
-    const std::vector<int>& next_ids = allowed[i];
-    const int n_next = static_cast<int>(next_ids.size());
-    StepContext step{p,
-                     units,
-                     prev,
-                     hist,
-                     MakeMusicTerm(p, settings, i, total_length += p.input_lengths[i]),
-                     {},
-                     static_cast<float>(p.input_lengths[i]),
-                     music,
-                     static_cast<float>(settings.lambda)};
-    if (music) step.terms = MakeLayerTerms(prev, step.m, K, settings.grain);
-    // Step 0 has the one virtual predecessor; a beam as wide as the layer is the exact mode.
-    const bool exact = settings.beam == 0 || settings.beam >= n_prev || prev.ids[0] < 0;
-    const BeamLayer beam_layer =
-        exact ? BeamLayer{}
-              : MakeBeamLayer(prev, step.terms, music, step.lambda, U, K, settings.beam);
-
-    Layer next;
-    next.ids = next_ids;
-    next.last.resize(n_next);
-    next.followable.resize(n_next);
-    next.cost.assign(n_next, kInfinity);
-    next.counts.assign(std::size_t(K) * n_next, 0.0f);
-    tbb::parallel_for(
-        tbb::blocked_range<int>(0, n_next, settings.grain),
-        [&](const tbb::blocked_range<int>& range) {
-          std::vector<float> scratch(exact ? n_prev : 0);
-          BeamScratch beam_scratch(exact ? 0 : settings.beam, beam_transitions.width * endings);
-          std::int64_t local_evaluated = 0;
-          for (int s = range.begin(); s < range.end(); ++s) {
-            const int id = next_ids[s];
-            Choice best;
-            if (units.Kind(id) == UnitKind::kHalfTimeSecond) {
-              best = ChooseSecondHalf(step, id);
-            } else if (exact) {
-              best = ChooseExact(step, id, &scratch, &local_evaluated);
-            } else {
-              best = ChooseBeam(step, id, beam_layer, beam_transitions, &beam_scratch,
-                                &local_evaluated);
-            }
-            next.cost[s] = best.cost + StretchCost(settings, UnitStretch(p, units, id, i));
-            next.last[s] = units.Last(id);
-            next.followable[s] = units.Followable(id);
-            back[std::size_t(i) * U + id] = prev.ids[best.k];
-            for (int b = 0; b < K; ++b) {
-              next.counts[std::size_t(b) * n_next + s] =
-                  prev.counts[std::size_t(b) * n_prev + best.k];
-            }
-            const int row = units.HistogramRow(id);
-            for (int e = hist.offsets[row]; e < hist.offsets[row + 1]; ++e) {
-              next.counts[std::size_t(hist.bins[e]) * n_next + s] +=
-                  hist.fractions[e] * step.length;
-            }
-          }
-          evaluated += local_evaluated;
-        },
-        tbb::simple_partitioner());
-    prev = std::move(next);
+    total_length += p.input_lengths[i];
+    prev = NextLayer(in, prev, allowed[i], i, total_length, &back, &evaluated);
   }
 
-  // The cheapest final state (lowest unit on ties; no first half can end), then follow the back
-  // pointers.
-  int best_state = -1;
-  for (int s = 0; s < prev.size(); ++s) {
-    if (!prev.followable[s]) continue;
-    if (best_state < 0 || prev.cost[s] < prev.cost[best_state]) best_state = s;
-  }
-  solution.cost = prev.cost[best_state];
-  solution.path.assign(p.steps, -1);
-  int id = prev.ids[best_state];
-  for (int i = p.steps - 1; i >= 0; --i) {
-    solution.path[i] = id;
-    id = back[std::size_t(i) * U + id];
-  }
+  Backtrack(prev, back, p.steps, units.count, &solution);
   solution.evaluated = evaluated.load();
   solution.step_costs = CumulativePathCosts(p, settings, units, solution.path);
   return solution;

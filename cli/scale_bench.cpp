@@ -83,84 +83,94 @@ std::string Launcher(const Config& c, const std::string& self) {
          std::to_string(c.ranks) + " '" + self + "'";
 }
 
-}  // namespace
+// The synthetic corpus every configuration runs on.
+struct ScaleCorpus {
+  int songs, dances, seconds;
+  fs::path dir;
+};
 
-void RunScaleBench(const ScaleBenchOptions& o) {
-  const fs::path work = o.workdir;
-  fs::create_directories(work);
-  const std::string self = fs::read_symlink("/proc/self/exe").string();
-  Require(std::system("command -v mpirun >/dev/null 2>&1") == 0, ErrorKind::kNotFound,
-          "bench --scale: mpirun not found (install openmpi-bin; scripts/setup-debian.sh)");
+ScaleCorpus SynthesiseCorpus(bool quick, const fs::path& work, const std::string& self) {
   // Large enough that mpirun's fixed start-up and MPI_Init/MPI_Finalize (about 0.35 s a job
   // here) are a small part of each run, small enough that the whole bench takes 1-2 minutes.
-  const int songs = o.quick ? 6 : 48, dances = o.quick ? 3 : 8, seconds = o.quick ? 12 : 40;
-  const fs::path corpus = work / "scale-corpus";
-  fs::remove_all(corpus);
-  Run("'" + self + "' synth -q -o '" + corpus.string() + "' --songs " + std::to_string(songs) +
-          " --dances-per-song " + std::to_string(dances) + " --seconds " + std::to_string(seconds) +
-          " --seed 11",
+  const ScaleCorpus c{quick ? 6 : 48, quick ? 3 : 8, quick ? 12 : 40, work / "scale-corpus"};
+  fs::remove_all(c.dir);
+  Run("'" + self + "' synth -q -o '" + c.dir.string() + "' --songs " + std::to_string(c.songs) +
+          " --dances-per-song " + std::to_string(c.dances) + " --seconds " +
+          std::to_string(c.seconds) + " --seed 11",
       work / "synth.log");
-  const std::vector<Config> configs = {
-      {"1 process -j 2", 0, 2}, {"mpirun -n 1 -j 1", 1, 1}, {"mpirun -n 2 -j 1", 2, 1}};
-  // mpirun's own cost: start-up, MPI_Init and MPI_Finalize of a job that does nothing.
-  std::vector<double> startup_runs;
-  for (int run = 0; run < o.runs; ++run) {
-    startup_runs.push_back(
-        Run(Launcher(configs[2], self) + " --version", work / "startup.log").wall);
-  }
-  const double startup = Median(startup_runs);
-  nlohmann::json figures = nlohmann::json::array();
+  return c;
+}
+
+// The median walls (and batch peak RSS) of each configuration, and the output of the first
+// single-rank index run, which the model reads.
+struct Timings {
   std::vector<double> index_wall, batch_wall, batch_rss;
   std::string index_r1_out;
+};
+
+Timings MeasureConfigs(const std::vector<Config>& configs, const ScaleCorpus& corpus,
+                       const fs::path& work, const std::string& self, int runs) {
+  Timings t;
   for (const Config& c : configs) {
     std::vector<double> index_runs, batch_runs, rss;
-    for (int run = 0; run < o.runs; ++run) {
+    for (int run = 0; run < runs; ++run) {
       const fs::path db = work / "scale-db";
       fs::remove_all(db);
       const Measured index =
-          Run(Launcher(c, self) + " index '" + corpus.string() + "' -o '" + db.string() +
+          Run(Launcher(c, self) + " index '" + corpus.dir.string() + "' -o '" + db.string() +
                   "' --split all --no-cache --shard-frames 20000 -j " + std::to_string(c.threads),
               work / "index.log");
-      if (c.ranks == 1 && run == 0) index_r1_out = index.out;
+      if (c.ranks == 1 && run == 0) t.index_r1_out = index.out;
       index_runs.push_back(index.wall);
       const Measured batch =
           Run(Launcher(c, self) + " batch -q --force '" + db.string() + "' '" +
-                  (corpus / "music").string() + "' -o '" + (work / "scale-out").string() + "' -j " +
-                  std::to_string(c.threads),
+                  (corpus.dir / "music").string() + "' -o '" + (work / "scale-out").string() +
+                  "' -j " + std::to_string(c.threads),
               work / "batch.log");
       batch_runs.push_back(batch.wall);
       rss.push_back(batch.peak_rss_mb);
     }
-    index_wall.push_back(Median(index_runs));
-    batch_wall.push_back(Median(batch_runs));
-    batch_rss.push_back(Median(rss));
+    t.index_wall.push_back(Median(index_runs));
+    t.batch_wall.push_back(Median(batch_runs));
+    t.batch_rss.push_back(Median(rss));
   }
+  return t;
+}
 
+// The measured table; returns its figures for the JSON report.
+nlohmann::json PrintMeasured(const std::vector<Config>& configs, const ScaleCorpus& corpus,
+                             const Timings& t, int runs, double startup) {
+  nlohmann::json figures = nlohmann::json::array();
   std::printf("\nchoreo bench --scale: %d songs x %d dances x %d s, median of %d run%s each\n",
-              songs, dances, seconds, o.runs, o.runs == 1 ? "" : "s");
+              corpus.songs, corpus.dances, corpus.seconds, runs, runs == 1 ? "" : "s");
   std::printf("%-20s %12s %12s %12s %14s\n", "configuration", "index (s)", "vs -j 2", "batch (s)",
               "batch RSS/rank");
   for (std::size_t i = 0; i < configs.size(); ++i) {
-    std::printf("%-20s %12.2f %11.2fx %12.2f %11.0f MB\n", configs[i].name.c_str(), index_wall[i],
-                index_wall[i] / index_wall[0], batch_wall[i], batch_rss[i]);
+    std::printf("%-20s %12.2f %11.2fx %12.2f %11.0f MB\n", configs[i].name.c_str(), t.index_wall[i],
+                t.index_wall[i] / t.index_wall[0], t.batch_wall[i], t.batch_rss[i]);
     figures.push_back({{"configuration", configs[i].name},
-                       {"index_seconds", index_wall[i]},
-                       {"batch_seconds", batch_wall[i]},
-                       {"batch_peak_rss_mb_per_rank", batch_rss[i]}});
+                       {"index_seconds", t.index_wall[i]},
+                       {"batch_seconds", t.batch_wall[i]},
+                       {"batch_peak_rss_mb_per_rank", t.batch_rss[i]}});
   }
   std::printf("batch at 2 ranks: %.2fx one rank; index at 2 ranks: %.2fx the wall of -j 2\n",
-              batch_wall[1] / batch_wall[2], index_wall[2] / index_wall[0]);
+              t.batch_wall[1] / t.batch_wall[2], t.index_wall[2] / t.index_wall[0]);
   std::printf("mpirun -n 2 choreo --version (start-up, MPI_Init, MPI_Finalize): %.2f s\n", startup);
+  return figures;
+}
 
-  // The model, from the single-rank parts (docs/scale.md, "Model").
-  const int files = songs + songs * dances;
-  const double pass1 = Phase(index_r1_out, "pass 1"), codebook = Phase(index_r1_out, "codebook"),
-               pass2 = Phase(index_r1_out, "pass 2");
-  const int iterations = std::max(1, Number(index_r1_out, R"(([0-9]+) Lloyd iterations)"));
-  const int shards = std::max(1, Number(index_r1_out, R"(([0-9]+) shards,)"));
-  const double music_frames = double(songs) * seconds * 60.0;
+// The model, from the single-rank parts (docs/scale.md, "Model").
+void PrintModel(const ScaleCorpus& corpus, const Timings& t) {
+  const int songs = corpus.songs;
+  const int files = songs + songs * corpus.dances;
+  const double pass1 = Phase(t.index_r1_out, "pass 1"),
+               codebook = Phase(t.index_r1_out, "codebook"),
+               pass2 = Phase(t.index_r1_out, "pass 2");
+  const int iterations = std::max(1, Number(t.index_r1_out, R"(([0-9]+) Lloyd iterations)"));
+  const int shards = std::max(1, Number(t.index_r1_out, R"(([0-9]+) shards,)"));
+  const double music_frames = double(songs) * corpus.seconds * 60.0;
   const double per_file = pass1 / files, per_frame_iteration = codebook / iterations / music_frames;
-  const double per_shard = pass2 / shards, per_song = batch_wall[1] / songs;
+  const double per_shard = pass2 / shards, per_song = t.batch_wall[1] / songs;
   // 100x AIST++: 140 800 motion files and 6 000 music pieces of ~90 s (500 h of motion).
   const double big_files = 140800 + 6000, big_frames = 6000 * 90.0 * 60.0;
   const double big_shards = 500.0 * 3600 * 60 / 262144.0;
@@ -193,6 +203,30 @@ void RunScaleBench(const ScaleBenchOptions& o) {
       "cache, songs), rank start-up under the scheduler, and memory: every rank holds all "
       "music features (%.1f GB at 100x AIST++)\n",
       big_frames * 34 * 4 / 1e9);
+}
+
+}  // namespace
+
+void RunScaleBench(const ScaleBenchOptions& o) {
+  const fs::path work = o.workdir;
+  fs::create_directories(work);
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  Require(std::system("command -v mpirun >/dev/null 2>&1") == 0, ErrorKind::kNotFound,
+          "bench --scale: mpirun not found (install openmpi-bin; scripts/setup-debian.sh)");
+  const ScaleCorpus corpus = SynthesiseCorpus(o.quick, work, self);
+  const std::vector<Config> configs = {
+      {"1 process -j 2", 0, 2}, {"mpirun -n 1 -j 1", 1, 1}, {"mpirun -n 2 -j 1", 2, 1}};
+  // mpirun's own cost: start-up, MPI_Init and MPI_Finalize of a job that does nothing.
+  std::vector<double> startup_runs;
+  for (int run = 0; run < o.runs; ++run) {
+    startup_runs.push_back(
+        Run(Launcher(configs[2], self) + " --version", work / "startup.log").wall);
+  }
+  const double startup = Median(startup_runs);
+  const Timings timings = MeasureConfigs(configs, corpus, work, self, o.runs);
+
+  const nlohmann::json figures = PrintMeasured(configs, corpus, timings, o.runs, startup);
+  PrintModel(corpus, timings);
   if (!o.json.empty()) {
     storage::WriteFileAtomically(
         o.json,

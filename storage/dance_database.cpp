@@ -65,8 +65,10 @@ nlohmann::json ReadManifestJson(const std::string& path) {
   Require(!j.is_discarded(), ErrorKind::kFormat, path + ": not valid JSON");
   Require(j.is_object(), ErrorKind::kFormat,
           path + ": the manifest must be a JSON object, not " + std::string(j.type_name()));
-  Require(j.value("format", std::string()) == schema::kManifestFormat, ErrorKind::kFormat,
-          path + ": not a choreo dance-database manifest");
+  // (Checked as a string first: `value()` throws on a "format" of another type.)
+  Require(j.contains("format") && j["format"].is_string() &&
+              j["format"].get<std::string>() == schema::kManifestFormat,
+          ErrorKind::kFormat, path + ": not a choreo dance-database manifest");
   Require(j.contains("schema_version") && j["schema_version"].is_number_integer(),
           ErrorKind::kFormat, path + ": no schema_version");
   const int version = j["schema_version"].get<int>();

@@ -163,6 +163,13 @@ TEST(DanceDatabase, AManifestMustBeOneJsonObjectWithNothingAfterIt) {
   WriteFileAtomically(manifest, good + " garbage");
   ExpectError([&] { ReadDatabaseIndex(db); }, ErrorKind::kFormat, "not valid JSON");
   nlohmann::json j = nlohmann::json::parse(good);
+  // The database-manifest fuzzer's finding: a "format" that is not a string threw nlohmann's
+  // type_error, not choreo's error naming the file.
+  j["format"] = nlohmann::json::object();
+  WriteFileAtomically(manifest, j.dump());
+  ExpectError([&] { ReadDatabaseIndex(db); }, ErrorKind::kFormat,
+              "not a choreo dance-database manifest");
+  j = nlohmann::json::parse(good);
   j["settings"]["fps"] = 0;
   WriteFileAtomically(manifest, j.dump());
   ExpectError([&] { ReadDatabaseIndex(db); }, ErrorKind::kFormat, "settings.fps");

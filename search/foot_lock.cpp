@@ -15,7 +15,6 @@ namespace {
 using Eigen::Quaterniond;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
-using motion::kJointCount;
 
 struct Leg {
   int hip, knee, ankle, toe;
@@ -24,29 +23,15 @@ constexpr Leg kLegs[2] = {
     {motion::kLeftHip, motion::kLeftKnee, motion::kLeftAnkle, motion::kLeftToes},
     {motion::kRightHip, motion::kRightKnee, motion::kRightAnkle, motion::kRightToes}};
 
-// World joint positions, frame-major (frame * kJointCount + joint).
-std::vector<Vector3d> JointPositions(const motion::Motion& m) {
-  std::vector<Vector3d> out(std::size_t(m.FrameCount()) * kJointCount);
-  double xyz[kJointCount * 3];
-  for (int f = 0; f < m.FrameCount(); ++f) {
-    motion::ForwardKinematicsPose(m.root_positions[f], &m.Rotation(f, 0), xyz);
-    for (int j = 0; j < kJointCount; ++j)
-      out[std::size_t(f) * kJointCount + j] = Vector3d(xyz[3 * j], xyz[3 * j + 1], xyz[3 * j + 2]);
-  }
-  return out;
-}
-
 double HorizontalStep(const Vector3d& a, const Vector3d& b) {
   return std::hypot(a.x() - b.x(), a.z() - b.z());
 }
 
 // Per frame, the joint of `leg` the foot stands on in the motion with positions `p` (its ball, or
 // its ankle when it stands on the heel), or -1 when it is not planted.
-std::vector<int> ContactJoints(const std::vector<Vector3d>& p, int frames, double fps,
+std::vector<int> ContactJoints(const motion::JointPositions& p, int frames, double fps,
                                const Leg& leg, const FootLockSettings& s) {
-  const auto at = [&](int f, int j) -> const Vector3d& {
-    return p[std::size_t(f) * kJointCount + j];
-  };
+  const auto at = [&](int f, int j) { return p.At(f, j); };
   std::vector<double> lowest(frames);
   for (int f = 0; f < frames; ++f) {
     lowest[f] = std::numeric_limits<double>::infinity();
@@ -75,11 +60,11 @@ std::vector<int> ContactJoints(const std::vector<Vector3d>& p, int frames, doubl
 // The horizontal offset each frame's leg needs: while the foot is planted, its contact point
 // moves as it does in the assembled dance (there: still, or the capture's jitter), whatever the
 // output does around it; after it lifts, that offset fades out smoothly.
-std::vector<Vector2d> PinOffsets(const std::vector<Vector3d>& assembled,
-                                 const std::vector<Vector3d>& output,
+std::vector<Vector2d> PinOffsets(const motion::JointPositions& assembled,
+                                 const motion::JointPositions& output,
                                  const std::vector<int>& contact, int release) {
-  const auto xz = [](const std::vector<Vector3d>& p, int f, int joint) {
-    const Vector3d& v = p[std::size_t(f) * kJointCount + joint];
+  const auto xz = [](const motion::JointPositions& p, int f, int joint) {
+    const Vector3d v = p.At(f, joint);
     return Vector2d(v.x(), v.z());
   };
   std::vector<Vector2d> offsets(contact.size(), Vector2d::Zero());
@@ -104,12 +89,12 @@ std::vector<Vector2d> PinOffsets(const std::vector<Vector3d>& assembled,
 
 // Two-bone IK: turns the hip and bends the knee of `leg` at frame `f` so the ankle reaches
 // `target` (or as near as the leg reaches), the foot keeping its global rotation.
-void ReachWithLeg(const Leg& leg, const Vector3d& target, const Vector3d* p, motion::Motion* m,
-                  int f) {
+void ReachWithLeg(const Leg& leg, const Vector3d& target, const motion::JointPositions& joints,
+                  motion::Motion* m, int f) {
   Quaterniond* r = &m->Rotation(f, 0);
   const Quaterniond pelvis = r[motion::kRoot];
   const Quaterniond hip = pelvis * r[leg.hip], knee = hip * r[leg.knee], foot = knee * r[leg.ankle];
-  const Vector3d a = p[leg.hip], b = p[leg.knee], c = p[leg.ankle];
+  const Vector3d a = joints.At(f, leg.hip), b = joints.At(f, leg.knee), c = joints.At(f, leg.ankle);
   const double lab = (b - a).norm(), lcb = (c - b).norm();
   const double lat = std::clamp((target - a).norm(), 1e-6, lab + lcb - 1e-6);
   const auto angle = [](const Vector3d& u, const Vector3d& v) {
@@ -153,8 +138,8 @@ void LockFeet(const motion::Motion& assembled, const FootLockSettings& settings,
   Require(assembled.FrameCount() == frames, ErrorKind::kInternal,
           "foot lock: the assembled dance and the output differ in length");
   if (!settings.enabled || frames < 2) return;
-  const std::vector<Vector3d> before = JointPositions(assembled);
-  const std::vector<Vector3d> output = JointPositions(*motion);
+  const motion::JointPositions before = motion::ForwardKinematics(assembled);
+  const motion::JointPositions output = motion::ForwardKinematics(*motion);
   for (const Leg& leg : kLegs) {
     const std::vector<int> contact = ContactJoints(before, frames, motion->fps, leg, settings);
     const std::vector<Vector2d> offsets =
@@ -162,9 +147,9 @@ void LockFeet(const motion::Motion& assembled, const FootLockSettings& settings,
     for (int f = 0; f < frames; ++f) {
       if (offsets[f].squaredNorm() < 1e-14) continue;  // untouched frames keep their exact values
       // This leg's joints are not moved by the other leg's IK, so `output` still holds them.
-      const Vector3d* p = &output[std::size_t(f) * kJointCount];
-      const Vector3d target = p[leg.ankle] + Vector3d(offsets[f].x(), 0.0, offsets[f].y());
-      ReachWithLeg(leg, target, p, motion, f);
+      const Vector3d target =
+          output.At(f, leg.ankle) + Vector3d(offsets[f].x(), 0.0, offsets[f].y());
+      ReachWithLeg(leg, target, output, motion, f);
     }
   }
 }

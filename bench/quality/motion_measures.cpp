@@ -19,11 +19,14 @@ MotionMeasures MeasureMotion(const motion::JointPositions& joints, double fps) {
   static const int kHands[2] = {JointIndex("lhand"), JointIndex("rhand")};
   MotionMeasures m;
   for (int t = 0; t + 1 < joints.frames; ++t) {
+    double step_sum = 0.0;
     for (int j = 0; j < motion::kJointCount; ++j) {
       const double speed = (joints.At(t + 1, j) - joints.At(t, j)).norm() * fps;
-      m.joint_speed_sum += speed;
+      step_sum += speed;
       if (j == kHands[0] || j == kHands[1]) m.hand_speeds.push_back(float(speed));
     }
+    m.joint_speed_sum += step_sum;
+    m.step_speeds.push_back(float(step_sum / motion::kJointCount));
   }
   m.joint_speed_count = (long long)std::max(0, joints.frames - 1) * motion::kJointCount;
   for (int t = 0; t < joints.frames; ++t) {
@@ -31,6 +34,23 @@ MotionMeasures MeasureMotion(const motion::JointPositions& joints, double fps) {
     m.pelvis_max_distance = std::max(m.pelvis_max_distance, std::hypot(step.x(), step.z()));
   }
   return m;
+}
+
+double SourceSpeed(const std::vector<SourceSpan>& spans,
+                   const std::vector<MotionMeasures>& database) {
+  double weighted = 0.0, weights = 0.0;
+  for (const SourceSpan& span : spans) {
+    if (span.track < 0 || std::size_t(span.track) >= database.size()) continue;
+    const std::vector<float>& steps = database[std::size_t(span.track)].step_speeds;
+    const int first = std::max(0, span.first);
+    const int last = std::min(span.last, int(steps.size()));  // steps first .. last - 1
+    if (last <= first || span.output_frames <= 0) continue;
+    double sum = 0.0;
+    for (int t = first; t < last; ++t) sum += steps[std::size_t(t)];
+    weighted += sum / (last - first) * span.output_frames;
+    weights += span.output_frames;
+  }
+  return weights > 0.0 ? weighted / weights : 0.0;
 }
 
 double PercentileOf(std::vector<double> values, double p) {

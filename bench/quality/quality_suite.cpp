@@ -116,7 +116,8 @@ struct DanceSet {
   std::vector<EvaluationMotion> motions;
   std::vector<double> stretches;  // every beat interval's (generated sets)
   double seconds = 0.0;
-  std::vector<int> first_music;  // generated sets: each song's first retrieved piece (-1: none)
+  std::vector<int> first_music;     // generated sets: each song's first retrieved piece (-1: none)
+  std::vector<SourceSpan> sources;  // generated sets: what every beat interval plays
 };
 
 EvaluationMotion FromGeneration(const search::Generation& g, const storage::DatabaseIndex& db,
@@ -142,6 +143,7 @@ DanceSet GenerateSet(const search::Generator& generator, const std::string& name
   const std::size_t jobs = songs.size() * std::size_t(per_song);
   std::vector<EvaluationMotion> motions(jobs);
   std::vector<std::vector<double>> stretches(jobs);
+  std::vector<std::vector<SourceSpan>> sources(jobs);
   std::vector<int> first_music(songs.size(), -1);
   std::atomic<std::size_t> done{0};
   progress.Begin("generate " + name + " (" + method + ")", jobs);
@@ -155,14 +157,20 @@ DanceSet GenerateSet(const search::Generator& generator, const std::string& name
     const search::Generation g = generator.GenerateForFile(song, s, &initial);
     motions[job] = FromGeneration(g, generator.index(),
                                   fs::path(song).stem().string() + " seed " + std::to_string(seed));
-    for (const search::PlacedSegment& p : g.synthesis.segments) stretches[job].push_back(p.stretch);
+    for (const search::PlacedSegment& p : g.synthesis.segments) {
+      stretches[job].push_back(p.stretch);
+      sources[job].push_back(
+          {p.track, p.source_first_frame, p.source_last_frame, p.end_frame - p.start_frame});
+    }
     if (seed == 1 && !g.music.empty()) first_music[job / std::size_t(per_song)] = g.music[0].index;
     progress.Advance(++done);
   });
   progress.End();
-  DanceSet set{name, method, int(songs.size()), std::move(motions), {}, Since(start), first_music};
-  for (const std::vector<double>& s : stretches) {
-    set.stretches.insert(set.stretches.end(), s.begin(), s.end());
+  DanceSet set{name, method,       int(songs.size()), std::move(motions),
+               {},   Since(start), first_music,       {}};
+  for (std::size_t job = 0; job < jobs; ++job) {
+    set.stretches.insert(set.stretches.end(), stretches[job].begin(), stretches[job].end());
+    set.sources.insert(set.sources.end(), sources[job].begin(), sources[job].end());
   }
   return set;
 }
@@ -180,7 +188,7 @@ DanceSet HeldOutSet(const indexer::Corpus& split, const std::vector<indexer::Tra
   const eval::EntrySource source(std::move(entries), {}, eval::BeatsOfSongs(songs, progress));
   DanceSet set{"held-out", "(floor)", int(std::set<std::string>(songs.begin(), songs.end()).size()),
                {},         {},        0.0,
-               {}};
+               {},         {}};
   for (int i = 0; i < source.size(); ++i) set.motions.push_back(source.Load(i));
   return set;
 }
@@ -205,7 +213,7 @@ DanceSet MatchedSet(const DanceSet& generated, const std::string& db_folder, int
     chosen.insert(chosen.end(), spread.begin(), spread.end());
   }
   const eval::EntrySource source(std::move(chosen), {}, {});
-  DanceSet set{generated.name, "(matched)", generated.songs, {}, {}, 0.0, {}};
+  DanceSet set{generated.name, "(matched)", generated.songs, {}, {}, 0.0, {}, {}};
   for (int i = 0; i < source.size(); ++i) set.motions.push_back(source.Load(i));
   return set;
 }
@@ -213,7 +221,7 @@ DanceSet MatchedSet(const DanceSet& generated, const std::string& db_folder, int
 // The floor's dances cut into half-second blocks in a seeded random order: every metric must
 // score them worse than the floor, and nearly every seam above the sources' p99.
 DanceSet ShuffledControl(const DanceSet& floor) {
-  DanceSet set{"shuffled", "(control)", floor.songs, {}, {}, 0.0, {}};
+  DanceSet set{"shuffled", "(control)", floor.songs, {}, {}, 0.0, {}, {}};
   for (std::size_t d = 0; d < floor.motions.size(); ++d) {
     const EvaluationMotion& source = floor.motions[d];
     const int blocks = (source.joints.frames + kControlBlockFrames - 1) / kControlBlockFrames;
@@ -248,6 +256,7 @@ DanceSet ShuffledControl(const DanceSet& floor) {
 // Scores.
 
 struct DatabaseMeasures {
+  std::vector<MotionMeasures> dances;  // by track
   MotionSummary motion;
   metrics::SeamReference seams;
 };
@@ -266,6 +275,7 @@ DatabaseMeasures MeasureDatabase(const eval::EntrySource& db, ProgressSink& prog
   progress.End();
   DatabaseMeasures out;
   out.motion = SummarizeMotions(measures);
+  out.dances = std::move(measures);
   for (const metrics::FrameMeasures& f : frames) out.seams.Add(f);
   out.seams.Finish();
   return out;
@@ -320,6 +330,11 @@ QualityColumn ScoreSet(const DanceSet& set, const eval::EntrySource& db,
   const MotionSummary motion = SummarizeMotions(measures);
   c.speed_ratio = motion.mean_joint_speed / reference.motion.mean_joint_speed;
   c.hand_p99_ratio = motion.hand_p99_speed / reference.motion.hand_p99_speed;
+  const double source_speed = SourceSpeed(set.sources, reference.dances);
+  if (source_speed > 0.0) {
+    c.source_speed_ratio = source_speed / reference.motion.mean_joint_speed;
+    c.speed_over_sources = motion.mean_joint_speed / source_speed;
+  }
   c.pelvis_max_distance = motion.pelvis_max_distance;
   c.pelvis_median_distance = motion.pelvis_median_distance;
   if (!set.stretches.empty()) {

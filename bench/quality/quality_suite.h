@@ -46,6 +46,9 @@ struct QualityColumn {
   std::optional<double> beat_align;
   double pfc = 0.0;
   double speed_ratio = 0.0, hand_p99_ratio = 0.0;  // over the database's
+  // Generated sets: speed_ratio in two factors, which dances were chosen (their segments' speed
+  // as danced, over the database's) and how they were played (the dance's speed over that).
+  std::optional<double> source_speed_ratio, speed_over_sources;
   double pelvis_max_distance = 0.0, pelvis_median_distance = 0.0;
   // Generated sets only (from the synthesis, not re-parsed files):
   std::optional<double> stretch_in_range, median_stretch;  // stretch = output / source frames

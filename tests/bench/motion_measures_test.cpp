@@ -55,6 +55,24 @@ TEST(MotionMeasures, ASetPoolsFramesAndTakesTheFarthestDance) {
   EXPECT_EQ(SummarizeMotions({}).dances, 0);
 }
 
+TEST(MotionMeasures, SourceSpeedWeightsEachSpanByItsOutputFrames) {
+  // Track 0 moves 0.6 m/s on every step, track 1 1.2 m/s on steps 0-9 and 3.0 m/s after.
+  motion::JointPositions fast = Sliding(21, 0.02, 0.0);
+  for (int t = 11; t < 21; ++t) {
+    for (int j = 0; j < motion::kJointCount; ++j) fast.Frame(t)[j * 3] = 0.2 + 0.05 * (t - 10);
+  }
+  const std::vector<MotionMeasures> db = {MeasureMotion(Sliding(11, 0.01, 0.0), 60.0),
+                                          MeasureMotion(fast, 60.0)};
+  ASSERT_EQ(db[1].step_speeds.size(), 20u);
+  EXPECT_NEAR(db[1].step_speeds[15], 3.0, 1e-5);
+  EXPECT_NEAR(SourceSpeed({{0, 2, 6, 30}}, db), 0.6, 1e-6);
+  // Steps 5-14 of track 1: half at 1.2, half at 3.0 -> 2.1, weighted 3 to track 0's 1.
+  EXPECT_NEAR(SourceSpeed({{0, 0, 10, 10}, {1, 5, 15, 30}}, db), (0.6 * 10 + 2.1 * 30) / 40, 1e-6);
+  // Spans past the end are cut to the track; empty spans and unknown tracks are left out.
+  EXPECT_NEAR(SourceSpeed({{1, 10, 99, 5}, {0, 4, 4, 50}, {7, 0, 5, 50}}, db), 3.0, 1e-5);
+  EXPECT_EQ(SourceSpeed({}, db), 0.0);
+}
+
 TEST(MotionMeasures, PercentileInterpolatesLikeNumpy) {
   EXPECT_DOUBLE_EQ(PercentileOf({4, 1, 3, 2}, 50.0), 2.5);
   EXPECT_DOUBLE_EQ(PercentileOf({4, 1, 3, 2}, 100.0), 4.0);

@@ -105,6 +105,11 @@ TEST(BenchQuality, QuickSuiteScoresEverySetAndMethodWithSaneFigures) {
       EXPECT_GT(Number(set, "median_stretch"), 0.4);
       EXPECT_LT(Number(set, "median_stretch"), 2.5);
       EXPECT_GT(set["junctions"].get<int>(), 0);
+      // The speed ratio in its two factors: what was chosen, and how fast it was played.
+      EXPECT_NEAR(Number(set, "source_speed_ratio") * Number(set, "speed_over_sources"),
+                  Number(set, "speed_ratio"), 1e-9);
+      EXPECT_GT(Number(set, "speed_over_sources"), 0.5);
+      EXPECT_LT(Number(set, "speed_over_sources"), 2.0);
     }
   }
   EXPECT_EQ(Find(sets, "real songs", "default")["songs"], 2);  // the click track left out

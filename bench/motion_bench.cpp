@@ -1,4 +1,5 @@
-// bench_motion: forward kinematics, the batched D_pose kernel and the motion writers. Prints a
+// bench_motion: forward kinematics, the batched D_pose kernel, the time-warp and the motion
+// writers. Prints a
 // table of medians over several runs: wall time, process CPU time, items per wall second and per
 // CPU second (per core), and the per-core ratio to a baseline measured in the same run.
 //   bench_motion [--runs N] [--quick]
@@ -20,6 +21,7 @@
 #include "core/motion/forward_kinematics.h"
 #include "core/motion/pose_alignment.h"
 #include "core/motion/pose_distance.h"
+#include "core/motion/resample.h"
 #include "core/parallel.h"
 #include "core/util/median.h"
 #include "core/util/timing.h"
@@ -113,6 +115,55 @@ void Row(const std::string& what, const std::string& size, int threads, const Ti
               per_core, unit, per_core / baseline_per_core);
 }
 
+// ---- the time-warp (Sec. III-F): beat segments of a 5-minute dance resampled as generation
+// resamples them, 30 source frames played over 27 (stretch 0.9, every frame interpolated).
+// Baseline: SamplePose one frame at a time, which computes every tangent and Hermite term per
+// sample. Returns the largest |difference| between the two (0: bit for bit).
+double TimeWarpRows(int runs, bool quick) {
+  const int source_frames = quick ? 3600 : 18000, segment = 30, played = 27;
+  const Motion dance = RandomMotion(source_frames, 4);
+  const int segments = (source_frames - 1) / segment;
+  const double out_frames = double(segments) * played;
+  const std::string size = std::to_string(int(out_frames)) + "f";
+  Motion by_sample;
+  by_sample.Resize(segments * played);
+  const Timing base = Time(runs, 1, [&] {
+    for (int s = 0; s < segments; ++s) {
+      for (int k = 0; k < played; ++k) {
+        const double time = s * segment + double(k * (segment - 1)) / (played - 1);
+        const int f = s * played + k;
+        SamplePose(dance, time, &by_sample.root_positions[f], &by_sample.Rotation(f, 0));
+      }
+    }
+  });
+  const double per_core = out_frames / base.cpu;
+  Row("time-warp baseline: SamplePose per frame", size, 1, base, out_frames, "frames/s", per_core);
+  std::vector<Motion> warped(static_cast<std::size_t>(segments));
+  Row("time-warp: ResampleSegment per beat", size, 1,
+      Time(runs, 1,
+           [&] {
+             for (int s = 0; s < segments; ++s) {
+               warped[std::size_t(s)] = ResampleSegment(dance, s * segment, segment, played);
+             }
+           }),
+      out_frames, "frames/s", per_core);
+  double worst = 0.0;
+  for (int s = 0; s < segments; ++s) {
+    for (int k = 0; k < played; ++k) {
+      const int f = s * played + k;
+      const Motion& w = warped[std::size_t(s)];
+      worst = std::max(worst,
+                       (w.root_positions[k] - by_sample.root_positions[f]).cwiseAbs().maxCoeff());
+      for (int j = 0; j < kJointCount; ++j) {
+        worst = std::max(
+            worst,
+            (w.Rotation(k, j).coeffs() - by_sample.Rotation(f, j).coeffs()).cwiseAbs().maxCoeff());
+      }
+    }
+  }
+  return worst;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -192,6 +243,7 @@ int main(int argc, char** argv) {
       }
     }
   }
+  const double warp_bits = TimeWarpRows(runs, quick);
   // ---- motion writers: a 5-minute dance at 60 fps, one thread ----
   const int dance_frames = 18000;
   const Motion five_minutes = RandomMotion(dance_frames, 3);
@@ -215,6 +267,8 @@ int main(int argc, char** argv) {
   std::remove(glb_path.c_str());
   std::printf("FK quaternion chain vs rotation matrices: max |difference| %.3g m; checksum %.6g\n",
               worst, sink);
+  std::printf("time-warp, cached splines vs one sample at a time: %s\n",
+              warp_bits == 0.0 ? "bit for bit the same" : "DIFFERENT");
   std::printf("5-minute dance files: .glb %.2f MB (target < 8 MB), .gltf %.2f MB, .bvh %.2f MB\n",
               glb_bytes / 1e6, gltf_bytes / 1e6, bvh_bytes / 1e6);
   return 0;

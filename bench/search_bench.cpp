@@ -419,7 +419,7 @@ void ThroughputWriting(const Options& o, const search::Generator& generator,
   std::printf(
       "\n== throughput: writing a %d-frame dance, 1 thread, thread CPU ms (median of %d); raw "
       "= the same bytes written atomically, the floor ==\n",
-      g.synthesis.motion.FrameCount(), o.runs);
+      g.dance.motion.FrameCount(), o.runs);
   std::printf("%-14s %9s %9s %9s %10s\n", "format", "write", "raw", "ratio", "bytes");
   json rows = json::array();
   for (const char* format : {"bvh", "pkl", "npz", "h5", "h5 compress", "gltf", "glb"}) {
@@ -431,7 +431,7 @@ void ThroughputWriting(const Options& o, const search::Generator& generator,
     std::string bytes;
     for (int r = 0; r < o.runs; ++r) {
       double start = ThreadCpu();  // CPU, not wall: the machine may be shared
-      storage::WriteMotion(path, g.synthesis.motion, options);
+      storage::WriteMotion(path, g.dance.motion, options);
       write.push_back(ThreadCpu() - start);
       bytes = storage::ReadFile(path);
       start = ThreadCpu();

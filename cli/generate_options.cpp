@@ -61,7 +61,7 @@ std::shared_ptr<GenerateSettingsOptions> AddGenerateSettings(CLI::App* command, 
       command, p, "--max-stretch", [](GenerateSettings& s) -> double& { return s.dp.max_stretch; },
       "Largest beat length / segment length");
   AddSettingFlag(
-      command, p, "--no-blend", [](GenerateSettings& s) -> bool& { return s.synthesis.blend; },
+      command, p, "--no-blend", [](GenerateSettings& s) -> bool& { return s.assembly.blend; },
       false, "Do not smooth transitions at seams");
   AddSetting(
       command, p, "--tempo-weight", [](GenerateSettings& s) -> double& { return s.tempo_weight; },
@@ -94,37 +94,37 @@ std::shared_ptr<GenerateSettingsOptions> AddGenerateSettings(CLI::App* command, 
   CLI::Option* seam = command->get_option("--seam");
   o->overrides.push_back([seam](const GenerateSettingsOptions& given, GenerateSettings* out) {
     if (seam->count() > 0) {
-      out->synthesis.seam =
+      out->assembly.seam =
           given.seam == "blend" ? search::SeamKind::kBlend : search::SeamKind::kInertialize;
     }
   });
   AddSetting(
       command, p, "--seam-half-life",
-      [](GenerateSettings& s) -> double& { return s.synthesis.half_life_seconds; },
+      [](GenerateSettings& s) -> double& { return s.assembly.half_life_seconds; },
       "Seconds the inertialized offset takes to halve");
   AddSetting(
       command, p, "--floor-radius",
-      [](GenerateSettings& s) -> double& { return s.synthesis.floor_radius; },
+      [](GenerateSettings& s) -> double& { return s.assembly.floor_radius; },
       "Metres the pelvis may wander from its start before it is drawn back (0: off)");
   AddSetting(
       command, p, "--floor-pull",
-      [](GenerateSettings& s) -> double& { return s.synthesis.floor_pull; },
+      [](GenerateSettings& s) -> double& { return s.assembly.floor_pull; },
       "Fastest draw back towards the start, metres per second");
   AddSettingFlag(
       command, p, "--no-foot-lock",
-      [](GenerateSettings& s) -> bool& { return s.synthesis.foot_lock.enabled; }, false,
+      [](GenerateSettings& s) -> bool& { return s.assembly.foot_lock.enabled; }, false,
       "Let seams and the floor leash move planted feet (no foot locking)");
   AddSetting(
       command, p, "--foot-lock-speed",
-      [](GenerateSettings& s) -> double& { return s.synthesis.foot_lock.max_speed; },
+      [](GenerateSettings& s) -> double& { return s.assembly.foot_lock.max_speed; },
       "A foot slower than this (m/s, ankle or ball) near the floor counts as planted");
   AddSetting(
       command, p, "--foot-lock-height",
-      [](GenerateSettings& s) -> double& { return s.synthesis.foot_lock.max_height; },
+      [](GenerateSettings& s) -> double& { return s.assembly.foot_lock.max_height; },
       "Metres above the lowest foot joint within which a still foot counts as planted");
   AddSetting(
       command, p, "--foot-lock-release",
-      [](GenerateSettings& s) -> int& { return s.synthesis.foot_lock.release_frames; },
+      [](GenerateSettings& s) -> int& { return s.assembly.foot_lock.release_frames; },
       "Frames over which a lifted foot's pin fades out");
   if (paper_flag) {
     command->add_flag("--paper", o->paper,

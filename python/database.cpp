@@ -63,7 +63,7 @@ const std::map<std::string, Setter<GenerateSettings>>& GenerateKeywords() {
       {"seed", Field<S, std::uint64_t>([](S& s) -> std::uint64_t& { return s.seed; })},
       {"min_stretch", Field<S, double>([](S& s) -> double& { return s.dp.min_stretch; })},
       {"max_stretch", Field<S, double>([](S& s) -> double& { return s.dp.max_stretch; })},
-      {"blend", Field<S, bool>([](S& s) -> bool& { return s.synthesis.blend; })},
+      {"blend", Field<S, bool>([](S& s) -> bool& { return s.assembly.blend; })},
       {"tempo_weight", Field<S, double>([](S& s) -> double& { return s.tempo_weight; })},
       {"fitting_candidates", Field<S, int>([](S& s) -> int& { return s.fitting_candidates; })},
       {"max_music", Field<S, int>([](S& s) -> int& { return s.max_music; })},
@@ -71,22 +71,22 @@ const std::map<std::string, Setter<GenerateSettings>>& GenerateKeywords() {
       {"beat_multiples", Field<S, bool>([](S& s) -> bool& { return s.dp.beat_multiples; })},
       {"half_time", Field<S, bool>([](S& s) -> bool& { return s.dp.half_time; })},
       {"seam_half_life",
-       Field<S, double>([](S& s) -> double& { return s.synthesis.half_life_seconds; })},
-      {"floor_radius", Field<S, double>([](S& s) -> double& { return s.synthesis.floor_radius; })},
-      {"floor_pull", Field<S, double>([](S& s) -> double& { return s.synthesis.floor_pull; })},
-      {"foot_lock", Field<S, bool>([](S& s) -> bool& { return s.synthesis.foot_lock.enabled; })},
+       Field<S, double>([](S& s) -> double& { return s.assembly.half_life_seconds; })},
+      {"floor_radius", Field<S, double>([](S& s) -> double& { return s.assembly.floor_radius; })},
+      {"floor_pull", Field<S, double>([](S& s) -> double& { return s.assembly.floor_pull; })},
+      {"foot_lock", Field<S, bool>([](S& s) -> bool& { return s.assembly.foot_lock.enabled; })},
       {"foot_lock_speed",
-       Field<S, double>([](S& s) -> double& { return s.synthesis.foot_lock.max_speed; })},
+       Field<S, double>([](S& s) -> double& { return s.assembly.foot_lock.max_speed; })},
       {"foot_lock_height",
-       Field<S, double>([](S& s) -> double& { return s.synthesis.foot_lock.max_height; })},
+       Field<S, double>([](S& s) -> double& { return s.assembly.foot_lock.max_height; })},
       {"foot_lock_release",
-       Field<S, int>([](S& s) -> int& { return s.synthesis.foot_lock.release_frames; })},
+       Field<S, int>([](S& s) -> int& { return s.assembly.foot_lock.release_frames; })},
       {"seam",
        [](const py::handle& value, S* s) {
          const std::string seam = value.cast<std::string>();
          Require(seam == "inertialize" || seam == "blend", ErrorKind::kUsage,
                  "seam must be 'inertialize' or 'blend', got '" + seam + "'");
-         s->synthesis.seam =
+         s->assembly.seam =
              seam == "blend" ? search::SeamKind::kBlend : search::SeamKind::kInertialize;
        }},
   };
@@ -230,7 +230,7 @@ class Database {
       search::Generation g = generator.GenerateForFile(song_path, settings, initial.get());
       if (!out.empty()) search::WriteGeneration(out, song_path, settings, &g, generator);
       provenance = search::ProvenanceJson(g, generator, settings, song_path, out).dump();
-      dance = std::move(g.synthesis.motion);
+      dance = std::move(g.dance.motion);
     }
     return py::make_tuple(py::cast(std::move(dance)), JsonToPython(provenance));
   }

@@ -115,8 +115,8 @@ BatchSummary RunBatch(const Generator& generator, const std::vector<BatchJob>& j
           RecordPreviewFile(ProvenancePath(job.output), PreviewPathFor(job.output));
         }
         out.status = SongOutcome::Status::kGenerated;
-        out.frames = g.synthesis.motion.FrameCount();
-        out.beat_intervals = static_cast<int>(g.synthesis.segments.size());
+        out.frames = g.dance.motion.FrameCount();
+        out.beat_intervals = static_cast<int>(g.dance.segments.size());
         out.timings = g.timings;
       }
     } catch (const std::exception& e) {

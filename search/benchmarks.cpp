@@ -66,8 +66,8 @@ LatencyMeasurement MeasureLatency(const Generator& generator, const std::string&
     after.push_back(t.Total() - t.analysis);
     cpu_after.push_back(c.Total() - c.analysis);
     m.candidates = g.pool.size();
-    m.beat_intervals = static_cast<int>(g.synthesis.segments.size());
-    m.frames = g.synthesis.motion.FrameCount();
+    m.beat_intervals = static_cast<int>(g.dance.segments.size());
+    m.frames = g.dance.motion.FrameCount();
   }
   m.median = {Median(phases[0]), Median(phases[1]), Median(phases[2]),
               Median(phases[3]), Median(phases[4]), Median(phases[5])};

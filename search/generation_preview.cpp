@@ -19,7 +19,7 @@ storage::PreviewSummary WriteGenerationPreview(const std::string& html_path,
   std::vector<double> beats;
   for (const int frame : generation.song.beats) beats.push_back(frame / generation.song.fps);
   options.beat_seconds = beats;
-  return storage::WritePreview(html_path, generation.synthesis.motion, options);
+  return storage::WritePreview(html_path, generation.dance.motion, options);
 }
 
 std::string PreviewPathFor(const std::string& motion_output) {

@@ -98,7 +98,7 @@ void GenerateSettings::Validate() const {
   Require(fitting_candidates >= 0, ErrorKind::kUsage, "--fitting-candidates must be >= 0");
   Require(max_music >= n_music, ErrorKind::kUsage, "--max-music must be >= --n-music");
   dp.Validate();
-  synthesis.Validate();
+  assembly.Validate();
 }
 
 GenerateSettings PaperSettings() {
@@ -110,9 +110,9 @@ GenerateSettings PaperSettings() {
   s.dp.lambda = DpSettings{}.lambda;  // the paper's 1.0
   s.dp.beat_multiples = false;
   s.dp.stretch_weight = 0.0;
-  s.synthesis.seam = SeamKind::kBlend;
-  s.synthesis.floor_radius = 0.0;
-  s.synthesis.foot_lock.enabled = false;
+  s.assembly.seam = SeamKind::kBlend;
+  s.assembly.floor_radius = 0.0;
+  s.assembly.foot_lock.enabled = false;
   return s;
 }
 
@@ -245,8 +245,8 @@ Generation Generator::Generate(const audio::MusicFeatures& features,
   }
   clock.Stop(&g.timings.dp, &g.cpu_timings.dp);
 
-  g.synthesis = Synthesize(index, *tracks_, g.song, g.pool, g.solution.path, initial,
-                           settings.synthesis, fallback);
+  g.dance = AssembleDance(index, *tracks_, g.song, g.pool, g.solution.path, initial,
+                          settings.assembly, fallback);
   clock.Stop(&g.timings.synthesis, &g.cpu_timings.synthesis);
   for (const std::string& w : g.warnings) log::Warn(w);
   return g;
@@ -308,7 +308,7 @@ void WriteGeneration(const std::string& output, const std::string& song_path,
   const nlohmann::json provenance =
       ProvenanceJson(*generation, generator, settings, song_path, output);
   options.provenance_json = provenance.dump();
-  storage::WriteMotion(output, generation->synthesis.motion, options);
+  storage::WriteMotion(output, generation->dance.motion, options);
   WriteProvenance(ProvenancePath(output), provenance, output);
   clock.Stop(&generation->timings.writing, &generation->cpu_timings.writing);
 }

@@ -12,11 +12,11 @@
 #include <vector>
 
 #include "core/audio/music_features.h"
+#include "search/assembly.h"
 #include "search/candidate_pool.h"
 #include "search/dp_solver.h"
 #include "search/retriever.h"
 #include "search/song_analysis.h"
-#include "search/synthesizer.h"
 #include "storage/dance_database.h"
 
 namespace choreo::search {
@@ -51,7 +51,7 @@ struct GenerateSettings {
   int max_music = kDefaultMaxMusic;  // >= n_music
   // lambda, beam, stretch limits and cost, multiples (pdf_epsilon: the database's)
   DpSettings dp = DefaultDpSettings();
-  SynthesisSettings synthesis;
+  AssemblySettings assembly;
   std::uint64_t seed = 0;  // the retriever's index and a random initial pose
   std::string init_pose;   // as the user gave it (FILE[:FRAME] or "random"); for the provenance
 
@@ -84,7 +84,7 @@ struct Generation {
   std::vector<double> music_tempo_terms;  // d_t of each retrieved piece (0 without the term)
   CandidatePool pool;
   DpSolution solution;  // empty path when the song has fewer than two beats
-  Synthesis synthesis;
+  AssembledDance dance;
   PhaseTimings timings;               // wall-clock seconds
   PhaseTimings cpu_timings;           // CPU seconds of the process (all threads) in each phase
   std::vector<std::string> warnings;  // e.g. "no beats", relaxed stretch limits

@@ -42,16 +42,16 @@ json SettingsJson(const Generator& generator, const GenerateSettings& settings) 
             {"max_stretch", dp.max_stretch},
             {"pdf_epsilon", generator.pdf_epsilon()},
             {"retriever", generator.retriever().Name()},
-            {"blend", settings.synthesis.blend},
-            {"blend_frames", settings.synthesis.transition.blend_frames},
-            {"seam", settings.synthesis.seam == SeamKind::kBlend ? "blend" : "inertialize"},
-            {"seam_half_life", settings.synthesis.half_life_seconds},
-            {"floor_radius", settings.synthesis.floor_radius},
-            {"floor_pull", settings.synthesis.floor_pull},
-            {"foot_lock", settings.synthesis.foot_lock.enabled},
-            {"foot_lock_speed", settings.synthesis.foot_lock.max_speed},
-            {"foot_lock_height", settings.synthesis.foot_lock.max_height},
-            {"foot_lock_release", settings.synthesis.foot_lock.release_frames},
+            {"blend", settings.assembly.blend},
+            {"blend_frames", settings.assembly.transition.blend_frames},
+            {"seam", settings.assembly.seam == SeamKind::kBlend ? "blend" : "inertialize"},
+            {"seam_half_life", settings.assembly.half_life_seconds},
+            {"floor_radius", settings.assembly.floor_radius},
+            {"floor_pull", settings.assembly.floor_pull},
+            {"foot_lock", settings.assembly.foot_lock.enabled},
+            {"foot_lock_speed", settings.assembly.foot_lock.max_speed},
+            {"foot_lock_height", settings.assembly.foot_lock.max_height},
+            {"foot_lock_release", settings.assembly.foot_lock.release_frames},
             {"tempo_weight", settings.tempo_weight},
             {"fitting_candidates", settings.fitting_candidates},
             {"max_music", settings.max_music},
@@ -68,10 +68,9 @@ json ProvenanceJson(const Generation& g, const Generator& generator,
                     const std::string& output) {
   const storage::DatabaseIndex& index = generator.index();
   storage::Provenance record;
-  for (const PlacedSegment& p : g.synthesis.segments)
+  for (const PlacedSegment& p : g.dance.segments)
     record.segments.push_back(ProvenancePieceOf(p, index));
-  for (const PlacedSegment& p : g.synthesis.fills)
-    record.fills.push_back(ProvenancePieceOf(p, index));
+  for (const PlacedSegment& p : g.dance.fills) record.fills.push_back(ProvenancePieceOf(p, index));
   json music = json::array();
   for (std::size_t r = 0; r < g.music.size(); ++r) {
     const storage::MusicRecord& m = index.music[g.music[r].index];
@@ -83,7 +82,7 @@ json ProvenanceJson(const Generation& g, const Generator& generator,
   }
   record.output = output;
   record.fps = g.song.fps;
-  record.frames = g.synthesis.motion.FrameCount();
+  record.frames = g.dance.motion.FrameCount();
   record.song = song_path;
   record.beat_frames = g.song.beats;
   record.settings = SettingsJson(generator, settings);

@@ -38,7 +38,7 @@ struct ProvenancePiece {
   double stretch = 0.0;        // output / source frames; 0: not stated
   int transition = -1;  // 1: a transition was blended (or inertialized) at start_frame; 0: not;
                         // -1: not stated
-  // Beat multiples (search/synthesizer.h, PlacedSegment): written by choreo, read back as given.
+  // Beat multiples (search/assembly.h, PlacedSegment): written by choreo, read back as given.
   int song_beats = 1, source_beats = 1, part = 0;
   int inner_source_beat = -1;  // -1: none
   std::string music;           // the music id of the track; "": none
@@ -50,7 +50,7 @@ struct ProvenancePiece {
 // a transition was made there; otherwise it is one when the file says enough to know: both
 // name their track and the tracks differ, or both name the same track and their source frames
 // and `previous`' end frame, and the source does not advance as the output does. The
-// synthesizer (search/synthesizer.cpp) joins consecutive source segments on their shared
+// assembly (search/assembly.cpp) joins consecutive source segments on their shared
 // boundary frame (the output shares it too: a step of 0 in both) and its fills one frame on
 // (a step of 1 in both), so the source steps from `previous.source_last_frame` to
 // `next.source_first_frame` exactly as the output steps from `previous.end_frame` to

@@ -124,11 +124,11 @@ EvaluationMotion FromGeneration(const search::Generation& g, const storage::Data
                                 std::string name) {
   EvaluationMotion m;
   m.name = std::move(name);
-  m.fps = g.synthesis.motion.fps;
-  m.joints = motion::ForwardKinematics(g.synthesis.motion);
+  m.fps = g.dance.motion.fps;
+  m.joints = motion::ForwardKinematics(g.dance.motion);
   m.music_beats = g.song.beats;
   std::vector<storage::ProvenancePiece> pieces;
-  for (const auto* list : {&g.synthesis.segments, &g.synthesis.fills}) {
+  for (const auto* list : {&g.dance.segments, &g.dance.fills}) {
     for (const search::PlacedSegment& p : *list) pieces.push_back(search::ProvenancePieceOf(p, db));
   }
   m.junctions = eval::JunctionsOf(std::move(pieces));
@@ -157,7 +157,7 @@ DanceSet GenerateSet(const search::Generator& generator, const std::string& name
     const search::Generation g = generator.GenerateForFile(song, s, &initial);
     motions[job] = FromGeneration(g, generator.index(),
                                   fs::path(song).stem().string() + " seed " + std::to_string(seed));
-    for (const search::PlacedSegment& p : g.synthesis.segments) {
+    for (const search::PlacedSegment& p : g.dance.segments) {
       stretches[job].push_back(p.stretch);
       sources[job].push_back(
           {p.track, p.source_first_frame, p.source_last_frame, p.end_frame - p.start_frame});

@@ -100,7 +100,7 @@ void GenerateStep(DemoContext& c) {
   search::WriteGeneration(dance, c.song, settings, &g, generator);
   const search::PhaseTimings& t = g.timings;
   Say(c, "      %.1f s of dance, %d beat intervals, from the dances to %s, in %.0f ms\n",
-      g.synthesis.motion.DurationSeconds(), static_cast<int>(g.synthesis.segments.size()),
+      g.dance.motion.DurationSeconds(), static_cast<int>(g.dance.segments.size()),
       g.music.empty() ? "?" : index->music[g.music.front().index].id.c_str(), 1e3 * t.Total());
   c.outputs.push_back("dance (BVH, opens in Blender): " + dance);
   c.outputs.push_back("where each beat's dance comes from: " + search::ProvenancePath(dance));
@@ -110,7 +110,7 @@ void GenerateStep(DemoContext& c) {
   const std::string sheet = (c.workdir / "dance.png").string();
   storage::ContactSheetOptions sheet_options;
   sheet_options.title = fs::path(c.song).filename().string();
-  storage::WriteContactSheet(sheet, g.synthesis.motion, sheet_options, dance);
+  storage::WriteContactSheet(sheet, g.dance.motion, sheet_options, dance);
   c.outputs.push_back("contact sheet: " + sheet);
   c.outputs.push_back("open in a browser to watch the dance with its song: " + c.preview.string());
 }

@@ -31,7 +31,7 @@ void PrintSummary(const std::string& output, const search::Generation& g,
                   const storage::DatabaseIndex& index) {
   const int transitions = [&] {
     int n = 0;
-    for (const search::PlacedSegment& p : g.synthesis.segments) n += p.transition;
+    for (const search::PlacedSegment& p : g.dance.segments) n += p.transition;
     return n;
   }();
   std::string music;
@@ -41,9 +41,9 @@ void PrintSummary(const std::string& output, const search::Generation& g,
   std::printf(
       "%s: %d frames (%.2f s at %g fps), %d beat intervals, %d transitions, from %d "
       "candidates of %s\n",
-      output.c_str(), g.synthesis.motion.FrameCount(), g.synthesis.motion.DurationSeconds(),
-      g.synthesis.motion.fps, static_cast<int>(g.synthesis.segments.size()), transitions,
-      g.pool.size(), music.c_str());
+      output.c_str(), g.dance.motion.FrameCount(), g.dance.motion.DurationSeconds(),
+      g.dance.motion.fps, static_cast<int>(g.dance.segments.size()), transitions, g.pool.size(),
+      music.c_str());
   std::printf("provenance: %s\n", search::ProvenancePath(output).c_str());
   const search::PhaseTimings& t = g.timings;
   std::printf(

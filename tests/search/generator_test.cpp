@@ -79,13 +79,13 @@ TEST(Generator, DanceIsAsLongAsTheSongAndIntervalsSitOnTheBeats) {
   const std::string song = SharedDatabase().held_out.front();
   const Generation g = generator.GenerateForFile(song, GenerateSettings{});
   const audio::MusicFeatures features = storage::AnalyzeAudioFile(song);
-  EXPECT_EQ(g.synthesis.motion.FrameCount(), std::lround(features.duration_seconds * 60.0));
-  EXPECT_EQ(g.synthesis.motion.fps, 60.0);
+  EXPECT_EQ(g.dance.motion.FrameCount(), std::lround(features.duration_seconds * 60.0));
+  EXPECT_EQ(g.dance.motion.fps, 60.0);
   ASSERT_GE(g.song.beats.size(), 8u);
-  ASSERT_EQ(g.synthesis.segments.size(), g.song.beats.size() - 1);
+  ASSERT_EQ(g.dance.segments.size(), g.song.beats.size() - 1);
   const storage::DatabaseIndex& index = generator.index();
-  for (std::size_t i = 0; i < g.synthesis.segments.size(); ++i) {
-    const PlacedSegment& p = g.synthesis.segments[i];
+  for (std::size_t i = 0; i < g.dance.segments.size(); ++i) {
+    const PlacedSegment& p = g.dance.segments[i];
     EXPECT_EQ(p.start_frame, g.song.beats[i]);
     EXPECT_EQ(p.end_frame, g.song.beats[i + 1]);
     // The source segment runs beat to beat in its own dance.
@@ -100,11 +100,11 @@ TEST(Generator, DanceIsAsLongAsTheSongAndIntervalsSitOnTheBeats) {
     EXPECT_GE(p.stretch, 0.5);
     EXPECT_LE(p.stretch, 2.0);
     // Where no transition was blended, the beat frame shows the source's beat pose.
-    if (!p.transition && (i == 0 || !g.synthesis.segments[i - 1].transition)) {
+    if (!p.transition && (i == 0 || !g.dance.segments[i - 1].transition)) {
       std::vector<double> out(72);
       motion::ForwardKinematicsPose(
-          g.synthesis.motion.root_positions[p.start_frame],
-          g.synthesis.motion.local_rotations.data() + std::size_t(p.start_frame) * 24, out.data());
+          g.dance.motion.root_positions[p.start_frame],
+          g.dance.motion.local_rotations.data() + std::size_t(p.start_frame) * 24, out.data());
       const float* source = index.SegmentFirstJoints(p.segment);
       const std::vector<double> src(source, source + 72);
       EXPECT_LT(motion::PoseDistance(out.data(), src.data()), 1e-3) << "interval " << i;
@@ -112,9 +112,9 @@ TEST(Generator, DanceIsAsLongAsTheSongAndIntervalsSitOnTheBeats) {
   }
   // Fills cover the rest, and nothing overlaps or is left out.
   int covered = 0;
-  for (const PlacedSegment& f : g.synthesis.fills) covered += f.end_frame - f.start_frame + 1;
+  for (const PlacedSegment& f : g.dance.fills) covered += f.end_frame - f.start_frame + 1;
   covered += g.song.beats.back() - g.song.beats.front() + 1;
-  EXPECT_EQ(covered, g.synthesis.motion.FrameCount());
+  EXPECT_EQ(covered, g.dance.motion.FrameCount());
 }
 
 TEST(Generator, SeamsJumpNoFurtherThanTheSourceDances) {
@@ -124,8 +124,8 @@ TEST(Generator, SeamsJumpNoFurtherThanTheSourceDances) {
   for (std::size_t s = 0; s < 3; ++s) {
     const Generation g =
         generator.GenerateForFile(SharedDatabase().held_out[s], GenerateSettings{});
-    const motion::JointPositions joints = motion::ForwardKinematics(g.synthesis.motion);
-    for (const PlacedSegment& p : g.synthesis.segments) {
+    const motion::JointPositions joints = motion::ForwardKinematics(g.dance.motion);
+    for (const PlacedSegment& p : g.dance.segments) {
       if (!p.transition) continue;
       ++seams;
       for (int f = std::max(0, p.start_frame - 4);
@@ -158,7 +158,7 @@ TEST(Generator, BeatAlignIsAtLeastThatOfTheSourceDances) {
   const std::vector<std::string>& songs = SharedDatabase().held_out;
   for (const std::string& song : songs) {
     const Generation g = generator.GenerateForFile(song, GenerateSettings{});
-    generated += BeatAlign(g.synthesis.motion, g.song.beats);
+    generated += BeatAlign(g.dance.motion, g.song.beats);
   }
   generated /= double(songs.size());
   RecordProperty("beat_align_source", std::to_string(source));
@@ -197,9 +197,9 @@ TEST(Generator, ProvenanceHasTheKeysThePreviewReads) {
       nlohmann::json::parse(storage::ReadFile(dir + "/dance.pkl.provenance.json"));
   EXPECT_EQ(p["song"], song);
   EXPECT_EQ(p["fps"], 60.0);
-  EXPECT_EQ(p["frames"], g.synthesis.motion.FrameCount());
+  EXPECT_EQ(p["frames"], g.dance.motion.FrameCount());
   ASSERT_TRUE(p["segments"].is_array());
-  ASSERT_EQ(p["segments"].size(), g.synthesis.segments.size());
+  ASSERT_EQ(p["segments"].size(), g.dance.segments.size());
   for (const auto& s : p["segments"]) {
     for (const char* key : {"start_frame", "end_frame", "track", "source_first_frame",
                             "source_last_frame", "stretch", "transition"}) {
@@ -231,19 +231,19 @@ TEST(Generator, InitialPoseStartsTheDance) {
       generator.GenerateForFile(SharedDatabase().held_out[0], GenerateSettings{}, &pose);
   ASSERT_GT(g.song.beats.front(), 0);
   std::vector<double> first(72);
-  motion::ForwardKinematicsPose(g.synthesis.motion.root_positions[0],
-                                g.synthesis.motion.local_rotations.data(), first.data());
+  motion::ForwardKinematicsPose(g.dance.motion.root_positions[0],
+                                g.dance.motion.local_rotations.data(), first.data());
   for (int k = 0; k < 72; ++k) EXPECT_NEAR(first[k], pose.joints[k], 1e-5);
   // It eases in from the pose through the first segment's own lead-in, so the first beat is no
   // seam; the paper's method bridges to the first beat with a spline (a fill of no track).
-  ASSERT_FALSE(g.synthesis.fills.empty());
-  EXPECT_EQ(g.synthesis.fills.front().start_frame, 0);
-  EXPECT_EQ(g.synthesis.fills.front().track, g.synthesis.segments.front().track);
-  EXPECT_FALSE(g.synthesis.segments.front().transition);
+  ASSERT_FALSE(g.dance.fills.empty());
+  EXPECT_EQ(g.dance.fills.front().start_frame, 0);
+  EXPECT_EQ(g.dance.fills.front().track, g.dance.segments.front().track);
+  EXPECT_FALSE(g.dance.segments.front().transition);
   const Generation paper =
       generator.GenerateForFile(SharedDatabase().held_out[0], PaperSettings(), &pose);
-  EXPECT_EQ(paper.synthesis.fills.front().track, -1);
-  EXPECT_TRUE(paper.synthesis.segments.front().transition);
+  EXPECT_EQ(paper.dance.fills.front().track, -1);
+  EXPECT_TRUE(paper.dance.segments.front().transition);
   // The same seed gives the same pose; another seed (very likely) another.
   const InitialPose again = generator.LoadInitialPose("random", 3);
   EXPECT_EQ(again.joints, pose.joints);
@@ -256,10 +256,10 @@ TEST(Generator, SongsWithoutBeatsGetADanceOfTheirLength) {
     // Silence: no beats at all. A song shorter than one beat: one beat at most.
     features.beat_frames.resize(silent ? 0 : 1);
     const Generation g = generator.Generate(features, GenerateSettings{});
-    EXPECT_EQ(g.synthesis.motion.FrameCount(), std::lround(features.duration_seconds * 60.0));
-    EXPECT_TRUE(g.synthesis.segments.empty());
+    EXPECT_EQ(g.dance.motion.FrameCount(), std::lround(features.duration_seconds * 60.0));
+    EXPECT_TRUE(g.dance.segments.empty());
     ASSERT_FALSE(g.warnings.empty());
-    EXPECT_NO_THROW(g.synthesis.motion.Validate("generated"));
+    EXPECT_NO_THROW(g.dance.motion.Validate("generated"));
   }
 }
 
@@ -296,7 +296,7 @@ TEST(Generator, ExactAndBeamModesBothGiveValidDances) {
   const std::string song = SharedDatabase().held_out[3];
   const Generation a = generator.GenerateForFile(song, exact);
   const Generation b = generator.GenerateForFile(song, GenerateSettings{});
-  EXPECT_EQ(a.synthesis.motion.FrameCount(), b.synthesis.motion.FrameCount());
+  EXPECT_EQ(a.dance.motion.FrameCount(), b.dance.motion.FrameCount());
   EXPECT_LE(b.solution.cost, a.solution.cost * 1.01);
 }
 
@@ -304,11 +304,11 @@ TEST(Generator, ExactAndBeamModesBothGiveValidDances) {
 // interval's provenance.
 std::string GenerationDigest(const Generation& g) {
   storage::Xxh64 h;
-  const motion::Motion& m = g.synthesis.motion;
+  const motion::Motion& m = g.dance.motion;
   for (const Eigen::Vector3d& p : m.root_positions) h.Update(p.data(), 3 * sizeof(double));
   for (const Eigen::Quaterniond& q : m.local_rotations)
     h.Update(q.coeffs().data(), 4 * sizeof(double));
-  for (const PlacedSegment& p : g.synthesis.segments) {
+  for (const PlacedSegment& p : g.dance.segments) {
     const int ints[] = {p.start_frame,        p.end_frame,         p.segment,
                         p.source_first_frame, p.source_last_frame, int(p.transition)};
     h.Update(ints, sizeof ints);
@@ -335,7 +335,7 @@ TEST(Generator, PaperSettingsReproduceThePaperMethodExactly) {
   const Generation posed = generator.GenerateForFile(song, paper, &pose);
   paper.dp.beam = 0;
   const Generation exact = generator.GenerateForFile(song, paper, &pose);
-  ASSERT_GE(plain.synthesis.segments.size(), 10u);
+  ASSERT_GE(plain.dance.segments.size(), 10u);
   // Recorded with the code of commit e924ede (GenerateSettings{} then), before the tempo-aware
   // defaults.
   EXPECT_EQ(GenerationDigest(plain), "a83b76919c6db7db") << "plain";

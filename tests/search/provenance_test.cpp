@@ -37,10 +37,10 @@ TEST(Provenance, RecordsEveryBeatIntervalAsTheSynthesisPlacedIt) {
   const json& p = g.provenance;
   EXPECT_EQ(p["format"], "choreo-provenance");
   EXPECT_EQ(p["version"], kProvenanceVersion);
-  EXPECT_EQ(p["frames"], g.generation.synthesis.motion.FrameCount());
+  EXPECT_EQ(p["frames"], g.generation.dance.motion.FrameCount());
   EXPECT_EQ(p["beat_frames"].get<std::vector<int>>(), g.generation.song.beats);
   const storage::DatabaseIndex& index = SharedGenerator().index();
-  const std::vector<PlacedSegment>& placed = g.generation.synthesis.segments;
+  const std::vector<PlacedSegment>& placed = g.generation.dance.segments;
   ASSERT_EQ(p["segments"].size(), placed.size());
   ASSERT_GT(placed.size(), 4u);
   for (std::size_t i = 0; i < placed.size(); ++i) {

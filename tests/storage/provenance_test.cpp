@@ -29,7 +29,7 @@ ProvenancePiece Piece(int start, int end, std::string track, int first, int last
 }
 
 TEST(ProvenanceSeam, ConsecutiveBeatIntervalsShareTheirBoundaryFrameInOutputAndSource) {
-  // search/synthesizer.cpp: a continuation in the source shares the boundary frame.
+  // search/assembly.cpp: a continuation in the source shares the boundary frame.
   EXPECT_FALSE(IsSeam(Piece(0, 30, "a", 100, 130), Piece(30, 60, "a", 130, 160)));
   // One source frame on over a shared output frame skips a frame of the source.
   EXPECT_TRUE(IsSeam(Piece(0, 30, "a", 100, 130), Piece(30, 60, "a", 131, 160)));

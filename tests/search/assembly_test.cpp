@@ -1,8 +1,8 @@
-// Synthesis with beat multiples, the floor and inertialized seams, end to end through the
+// Dance assembly with beat multiples, the floor and inertialized seams, end to end through the
 // generator on a database of click-track songs that all share one tempo (no dance synthesizer):
 // songs at double and at half that tempo play their segments near their own speed, with the
 // song's beats on unit boundaries or on the units' inner beats, and the pelvis stays on its floor.
-#include "search/synthesizer.h"
+#include "search/assembly.h"
 
 #include <gtest/gtest.h>
 
@@ -46,7 +46,7 @@ struct TempoFixture {
   }
 };
 
-double FittingShare(const Synthesis& s) {
+double FittingShare(const AssembledDance& s) {
   int fit = 0;
   for (const PlacedSegment& p : s.segments) fit += p.stretch >= kFitLow && p.stretch <= kFitHigh;
   return s.segments.empty() ? 0.0 : double(fit) / s.segments.size();
@@ -63,12 +63,12 @@ TEST(Synthesizer, SongsAtDoubleAndHalfTheTempoPlaySegmentsNearTheirOwnSpeed) {
     const audio::MusicFeatures features = f.SongAt(bpm, 20.0);
     const Generation g = f.generator->Generate(features, GenerateSettings{});
     const Generation paper = f.generator->Generate(features, PaperSettings());
-    ASSERT_EQ(g.synthesis.segments.size(), g.song.beats.size() - 1);
-    RecordProperty("share_" + std::to_string(int(bpm)), std::to_string(FittingShare(g.synthesis)));
-    EXPECT_GE(FittingShare(g.synthesis), 0.85) << bpm << " BPM";
-    EXPECT_LT(FittingShare(paper.synthesis), 0.5) << bpm << " BPM, the paper's method";
-    for (std::size_t i = 0; i < g.synthesis.segments.size(); ++i) {
-      const PlacedSegment& p = g.synthesis.segments[i];
+    ASSERT_EQ(g.dance.segments.size(), g.song.beats.size() - 1);
+    RecordProperty("share_" + std::to_string(int(bpm)), std::to_string(FittingShare(g.dance)));
+    EXPECT_GE(FittingShare(g.dance), 0.85) << bpm << " BPM";
+    EXPECT_LT(FittingShare(paper.dance), 0.5) << bpm << " BPM, the paper's method";
+    for (std::size_t i = 0; i < g.dance.segments.size(); ++i) {
+      const PlacedSegment& p = g.dance.segments[i];
       const storage::TrackRecord& track = index.tracks[p.track];
       // Each song beat starts an interval; a unit's first song beat plays a source beat.
       EXPECT_EQ(p.start_frame, g.song.beats[i]);
@@ -80,9 +80,9 @@ TEST(Synthesizer, SongsAtDoubleAndHalfTheTempoPlaySegmentsNearTheirOwnSpeed) {
       if (p.song_beats == 2) {
         EXPECT_EQ(bpm, 2.0 * kPieceBpm);
         const int first =
-            p.part == 0 ? p.source_first_frame : g.synthesis.segments[i - 1].source_first_frame;
+            p.part == 0 ? p.source_first_frame : g.dance.segments[i - 1].source_first_frame;
         const int last =
-            p.part == 0 ? g.synthesis.segments[i + 1].source_last_frame : p.source_last_frame;
+            p.part == 0 ? g.dance.segments[i + 1].source_last_frame : p.source_last_frame;
         EXPECT_TRUE(IsBeat(track, last));
         EXPECT_NEAR(p.part == 0 ? p.source_last_frame : p.source_first_frame, 0.5 * (first + last),
                     1.0);
@@ -116,16 +116,16 @@ TEST(Synthesizer, TheDanceStaysOnItsFloorAtAnySongLength) {
   const audio::MusicFeatures features = f.SongAt(kPieceBpm * 1.07, 60.0);
   const Generation g = f.generator->Generate(features, GenerateSettings{});
   GenerateSettings no_floor;
-  no_floor.synthesis.floor_radius = 0.0;
+  no_floor.assembly.floor_radius = 0.0;
   const Generation free = f.generator->Generate(features, no_floor);
-  RecordProperty("wander", std::to_string(Wander(g.synthesis.motion)));
-  RecordProperty("wander_without_floor", std::to_string(Wander(free.synthesis.motion)));
-  EXPECT_GT(Wander(free.synthesis.motion), 2.0 * kDefaultFloorRadius);
-  EXPECT_LE(Wander(g.synthesis.motion), kDefaultFloorRadius + 0.25);
+  RecordProperty("wander", std::to_string(Wander(g.dance.motion)));
+  RecordProperty("wander_without_floor", std::to_string(Wander(free.dance.motion)));
+  EXPECT_GT(Wander(free.dance.motion), 2.0 * kDefaultFloorRadius);
+  EXPECT_LE(Wander(g.dance.motion), kDefaultFloorRadius + 0.25);
 }
 
 TEST(Synthesizer, BadSettingsNameTheirOption) {
-  const auto message = [](const SynthesisSettings& s) {
+  const auto message = [](const AssemblySettings& s) {
     try {
       s.Validate();
     } catch (const Error& e) {
@@ -134,13 +134,13 @@ TEST(Synthesizer, BadSettingsNameTheirOption) {
     }
     return std::string("no error");
   };
-  SynthesisSettings s;
+  AssemblySettings s;
   s.half_life_seconds = 0.0;
   EXPECT_NE(message(s).find("--seam-half-life"), std::string::npos) << message(s);
-  s = SynthesisSettings{};
+  s = AssemblySettings{};
   s.floor_radius = -1.0;
   EXPECT_NE(message(s).find("--floor-radius"), std::string::npos) << message(s);
-  s = SynthesisSettings{};
+  s = AssemblySettings{};
   s.floor_pull = 0.0;
   EXPECT_NE(message(s).find("--floor-pull"), std::string::npos) << message(s);
 }

@@ -1,4 +1,5 @@
-// Synthesizer (docs/architecture.md, Generation step 4): the chosen segments time-warped onto the
+// Dance assembly, the paper's synthesis (Sec. III-F; docs/architecture.md, Generation step 4; its
+// phase is still called "synthesis" in timings): the chosen segments time-warped onto the
 // song's beat intervals with the motion splines (ResampleSegment), each segment that does not
 // continue the previous one in its source turned about the vertical axis and moved so that it
 // starts where the previous one ended (the T of Eq. 3, from AlignPoses), the junction blended
@@ -55,7 +56,7 @@ inline constexpr double kDefaultSeamHalfLife = 0.05;  // seconds
 inline constexpr double kDefaultFloorRadius = 1.0;  // metres
 inline constexpr double kDefaultFloorPull = 0.2;    // metres per second
 
-struct SynthesisSettings {
+struct AssemblySettings {
   motion::TransitionSettings transition;  // the paper's 5 + 5 -> 3 frames
   bool blend = true;                      // smooth non-consecutive junctions
   SeamKind seam = SeamKind::kInertialize;
@@ -93,7 +94,7 @@ struct PlacedSegment {
   int inner_source_beat = -1;  // source frame of the inner source beat in double time, or -1
 };
 
-struct Synthesis {
+struct AssembledDance {
   motion::Motion motion;                // song.frame_count frames at song.fps
   std::vector<PlacedSegment> segments;  // one per beat interval
   std::vector<PlacedSegment> fills;     // before the first beat, after the last (if any)
@@ -109,9 +110,9 @@ struct InitialPose {
 // `path` holds one DP state per input segment of `song` (a unit id of DecodeUnit over the
 // pool's candidates; without beat multiples the candidate), empty when the song has fewer than
 // two beats: then `fallback` names the candidate whose dance plays at its own speed.
-Synthesis Synthesize(const storage::DatabaseIndex& index, TrackCache& tracks,
-                     const SongAnalysis& song, const CandidatePool& pool,
-                     const std::vector<int>& path, const InitialPose* initial,
-                     const SynthesisSettings& settings, int fallback = 0);
+AssembledDance AssembleDance(const storage::DatabaseIndex& index, TrackCache& tracks,
+                             const SongAnalysis& song, const CandidatePool& pool,
+                             const std::vector<int>& path, const InitialPose* initial,
+                             const AssemblySettings& settings, int fallback = 0);
 
 }  // namespace choreo::search

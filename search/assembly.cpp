@@ -1,4 +1,4 @@
-#include "search/synthesizer.h"
+#include "search/assembly.h"
 
 #include <algorithm>
 #include <cmath>
@@ -73,8 +73,8 @@ void EaseInFromPose(const InitialPose& pose, int end, double half_life, motion::
 }
 
 // Smooths every junction (output frames, ascending) and marks the beat interval starting there.
-void SmoothSeams(const SynthesisSettings& settings, const std::vector<int>& junctions,
-                 Synthesis* out) {
+void SmoothSeams(const AssemblySettings& settings, const std::vector<int>& junctions,
+                 AssembledDance* out) {
   const int frames = out->motion.FrameCount();
   for (std::size_t n = 0; n < junctions.size(); ++n) {
     const int junction = junctions[n];
@@ -91,11 +91,11 @@ void SmoothSeams(const SynthesisSettings& settings, const std::vector<int>& junc
   }
 }
 
-// The soft leash of SynthesisSettings::floor_radius: a horizontal offset, carried from frame to
+// The soft leash of AssemblySettings::floor_radius: a horizontal offset, carried from frame to
 // frame, that moves the body towards its first position while it is outside the radius, at a
 // speed growing with how far outside it is (4 / s times the excess, at most floor_pull), so the
 // velocity it adds changes smoothly.
-void KeepOnTheFloor(const SynthesisSettings& settings, motion::Motion* m) {
+void KeepOnTheFloor(const AssemblySettings& settings, motion::Motion* m) {
   const int frames = m->FrameCount();
   if (frames == 0) return;
   constexpr double kGain = 4.0;  // 1 / s
@@ -123,7 +123,7 @@ struct Assembly {
   const CandidatePool& pool;
   const std::vector<int>& path;
   const InitialPose* initial;
-  Synthesis out;
+  AssembledDance out;
   std::vector<HorizontalTransform> placement;  // per beat interval
   std::vector<int> junctions;                  // output frames
   int previous_last = -1;                      // the candidate the last placed unit ended with
@@ -142,7 +142,7 @@ struct Assembly {
   void RecordUnit(int i, int span, int c, int last, int length, int source_length);
   void LeadIn(bool ease_in);
   void FillAfterLastBeat();
-  void Finish(const SynthesisSettings& settings, bool ease_in);
+  void Finish(const AssemblySettings& settings, bool ease_in);
 };
 
 // Fewer than two beats: one dance at its own speed for the whole song.
@@ -183,9 +183,9 @@ void Assembly::PlaceUnit(int i, const Unit& unit) {
   const int c = unit.candidate;
   const int last = unit.kind == UnitKind::kDoubleTime ? c + 1 : c;
   Require(last < C && (last == c || pool.predecessor[last] == c), ErrorKind::kInternal,
-          "synthesizer: a double-time unit without its continuation");
+          "assembly: a double-time unit without its continuation");
   Require(span == 1 || (i + 1 < M && path[i + 1] == EncodeUnit(UnitKind::kHalfTimeSecond, c, C)),
-          ErrorKind::kInternal, "synthesizer: a half-time unit without its second half");
+          ErrorKind::kInternal, "assembly: a half-time unit without its second half");
   const int s = pool.segments[c];
   const storage::SegmentRecord& seg = index.segments[s];
   const storage::SegmentRecord& last_seg = index.segments[pool.segments[last]];
@@ -282,7 +282,7 @@ void Assembly::FillAfterLastBeat() {
 }
 
 // Seams, the ease-in from the initial pose, the floor's leash and the foot lock.
-void Assembly::Finish(const SynthesisSettings& settings, bool ease_in) {
+void Assembly::Finish(const AssemblySettings& settings, bool ease_in) {
   const int F = song.frame_count;
   const std::vector<int>& beats = song.beats;
   // From an initial pose, the spline bridge meets the first segment at the first beat.
@@ -304,7 +304,7 @@ void Assembly::Finish(const SynthesisSettings& settings, bool ease_in) {
 
 }  // namespace
 
-void SynthesisSettings::Validate() const {
+void AssemblySettings::Validate() const {
   Require(half_life_seconds > 0 && std::isfinite(half_life_seconds), ErrorKind::kUsage,
           "--seam-half-life must be > 0 seconds");
   Require(floor_radius >= 0 && std::isfinite(floor_radius), ErrorKind::kUsage,
@@ -338,18 +338,18 @@ std::shared_ptr<const motion::Motion> TrackCache::Motion(int track) {
   return loaded;
 }
 
-Synthesis Synthesize(const storage::DatabaseIndex& index, TrackCache& tracks,
-                     const SongAnalysis& song, const CandidatePool& pool,
-                     const std::vector<int>& path, const InitialPose* initial,
-                     const SynthesisSettings& settings, int fallback) {
+AssembledDance AssembleDance(const storage::DatabaseIndex& index, TrackCache& tracks,
+                             const SongAnalysis& song, const CandidatePool& pool,
+                             const std::vector<int>& path, const InitialPose* initial,
+                             const AssemblySettings& settings, int fallback) {
   const double db_fps = index.typed_settings.fps;
   Require(std::abs(db_fps - song.fps) < 1e-9, ErrorKind::kInvalidInput,
           index.folder + ": the database is at " + std::to_string(db_fps) +
               " fps, the song was analysed at " + std::to_string(song.fps) + " fps");
   const int M = song.segments();
   Require(static_cast<int>(path.size()) == M, ErrorKind::kInternal,
-          "synthesizer: the path does not have one candidate per beat interval");
-  Require(pool.size() > 0, ErrorKind::kInternal, "synthesizer: empty candidate pool");
+          "assembly: the path does not have one candidate per beat interval");
+  Require(pool.size() > 0, ErrorKind::kInternal, "assembly: empty candidate pool");
   Assembly a(index, tracks, song, pool, path, initial);
   if (M == 0) {  // fewer than two beats
     a.DanceWholeSong(fallback);

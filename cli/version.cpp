@@ -6,6 +6,7 @@
 #include <omp.h>
 #include <sndfile.h>
 #include <soxr.h>
+#include <zip.h>
 
 #include <flann/config.h>
 #include <tbb/version.h>
@@ -31,6 +32,7 @@ std::string VersionText() {
       << "  " << sf_version_string() << "\n"
       << "  " << fftwf_version << "\n"
       << "  " << soxr_version() << "\n"
+      << "  libzip " << zip_libzip_version() << "\n"
       << "  cairo " << cairo_version_string() << "\n"
       << "  nlohmann-json " << NLOHMANN_JSON_VERSION_MAJOR << "." << NLOHMANN_JSON_VERSION_MINOR
       << "." << NLOHMANN_JSON_VERSION_PATCH << "\n";

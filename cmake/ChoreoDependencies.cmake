@@ -16,7 +16,8 @@ pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # Cairo draws text through fontconfig; the contact sheet frees its caches at exit (LeakSanitizer).
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
-pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)  # NPZ (deflated members)
+pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)  # the static HDF5 archive's deflate filter
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)  # the NPZ container (storage/npz)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # the database's checksums (XXH64)
 # The serial HDF5 build: Debian's plain "hdf5" pkg-config name may point at the MPI build.
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)

@@ -19,7 +19,7 @@ find_package(PkgConfig REQUIRED)
 find_package(TBB REQUIRED CONFIG)
 find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(nlohmann_json 3.9 REQUIRED CONFIG)
-pkg_check_modules(LIBS REQUIRED IMPORTED_TARGET sndfile libmpg123 soxr fftw3f zlib libxxhash hdf5-serial)
+pkg_check_modules(LIBS REQUIRED IMPORTED_TARGET sndfile libmpg123 soxr fftw3f libzip zlib libxxhash hdf5-serial)
 
 set(sanitize -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 # The uninstrumented rest of choreo, in dependency order.

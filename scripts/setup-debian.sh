@@ -8,7 +8,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libtbb-dev libeigen3-dev libflann-dev liblz4-dev
-  libhdf5-dev hdf5-tools libsndfile1-dev libmpg123-dev libsoxr-dev libfftw3-dev zlib1g-dev libxxhash-dev
+  libhdf5-dev hdf5-tools libsndfile1-dev libmpg123-dev libsoxr-dev libfftw3-dev zlib1g-dev libzip-dev libxxhash-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libcairo2-dev
   clang-format
   clang libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer (libclang_rt.fuzzer) with ASan + UBSan

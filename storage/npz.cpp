@@ -1,10 +1,11 @@
 #include "storage/npz.h"
 
-#include <zlib.h>
+#include <zip.h>
 
 #include <algorithm>
 #include <cctype>
 #include <limits>
+#include <memory>
 
 #include "core/error.h"
 #include "storage/file_util.h"
@@ -12,179 +13,126 @@
 namespace choreo::storage {
 namespace {
 
-constexpr std::uint32_t kLocalHeader = 0x04034b50;
-constexpr std::uint32_t kCentralHeader = 0x02014b50;
-constexpr std::uint32_t kEndOfDirectory = 0x06054b50;
-constexpr std::uint32_t kZip64End = 0x06064b50;
-constexpr std::uint32_t kZip64Locator = 0x07064b50;
-// Deflate cannot expand data by more than ~1032:1; a larger claim is corrupt or hostile.
+// Deflate cannot expand data by more than ~1032:1; a larger claim is corrupt or hostile. libzip
+// trusts a member's declared size, and the reader allocates it before inflating: these bound it.
 constexpr std::uint64_t kMaxDeflateRatio = 1032;
-constexpr std::uint64_t kMaxMemberBytes = 0xffffffffu;  // zlib counts in 32 bits
+constexpr std::uint64_t kMaxMemberBytes = 0xffffffffu;  // far beyond any motion
 constexpr std::uint64_t kMaxNpzBytes = std::uint64_t{8} << 30;
 
-// Bounds-checked little-endian reads at absolute offsets of the archive.
-class Bytes {
- public:
-  Bytes(std::string_view data, const std::string& name) : data_(data), name_(name) {}
+[[noreturn]] void FailArchive(const std::string& name, const std::string& what) {
+  throw Error(ErrorKind::kFormat, name + ": not a readable NPZ (zip) archive: " + what);
+}
 
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw Error(ErrorKind::kFormat, name_ + ": not a readable NPZ (zip) archive: " + what);
-  }
-  std::string_view Slice(std::uint64_t offset, std::uint64_t size, const char* what) const {
-    if (offset > data_.size() || size > data_.size() - offset) {
-      Fail(std::string(what) + " at byte " + std::to_string(offset) + " (" + std::to_string(size) +
-           " bytes) runs past the end of the file (" + std::to_string(data_.size()) + " bytes)");
-    }
-    return data_.substr(offset, size);
-  }
-  std::uint64_t Unsigned(std::uint64_t offset, int size) const {
-    const std::string_view b = Slice(offset, size, "a record");
-    std::uint64_t v = 0;
-    for (int i = 0; i < size; ++i) v |= std::uint64_t{static_cast<unsigned char>(b[i])} << (8 * i);
-    return v;
-  }
-  std::size_t size() const { return data_.size(); }
-  const std::string& name() const { return name_; }
-
- private:
-  std::string_view data_;
-  const std::string& name_;
+struct ArchiveDiscard {
+  void operator()(zip_t* archive) const { zip_discard(archive); }
 };
-
-struct Member {
-  std::string file_name;
-  int method = 0;
-  std::uint32_t crc = 0;
-  std::uint64_t compressed = 0;
-  std::uint64_t uncompressed = 0;
-  std::uint64_t local_offset = 0;
+struct FileClose {
+  void operator()(zip_file_t* file) const { zip_fclose(file); }
 };
+struct SourceFree {
+  void operator()(zip_source_t* source) const { zip_source_free(source); }
+};
+using Archive = std::unique_ptr<zip_t, ArchiveDiscard>;
+using MemberFile = std::unique_ptr<zip_file_t, FileClose>;
+using Source = std::unique_ptr<zip_source_t, SourceFree>;
 
-// Applies a zip64 extended-information extra field (id 1) to the fields that overflowed.
-void ApplyZip64(const Bytes& z, std::uint64_t extra, std::uint64_t extra_size, Member* m,
-                bool uncompressed_overflow, bool compressed_overflow, bool offset_overflow) {
-  std::uint64_t pos = extra;
-  const std::uint64_t end = extra + extra_size;
-  while (pos + 4 <= end) {
-    const auto id = z.Unsigned(pos, 2), size = z.Unsigned(pos + 2, 2);
-    if (pos + 4 + size > end) z.Fail("extra field longer than its record");
-    if (id == 1) {
-      std::uint64_t field = pos + 4;
-      const auto take = [&](std::uint64_t* value) {
-        if (field + 8 > pos + 4 + size) z.Fail("zip64 field too short");
-        *value = z.Unsigned(field, 8);
-        field += 8;
-      };
-      if (uncompressed_overflow) take(&m->uncompressed);
-      if (compressed_overflow) take(&m->compressed);
-      if (offset_overflow) take(&m->local_offset);
-      return;
+// libzip's message for `error`, which it then releases.
+std::string TakeMessage(zip_error_t* error) {
+  std::string message = zip_error_strerror(error);
+  zip_error_fini(error);
+  return message;
+}
+
+// Why libzip refused to open an archive, in words about the file where its own are terse (its
+// NOENT, "No such file", means a missing extra field: at open, a zip64 one).
+const char* OpenReason(int code) {
+  switch (code) {
+    case ZIP_ER_NOZIP:
+      return "no valid end-of-central-directory record (not a zip file, or truncated)";
+    case ZIP_ER_INCONS:
+      return "its records contradict each other or run past the end of the file (corrupt data)";
+    case ZIP_ER_NOENT: return "a member's sizes or offset point to a zip64 record it lacks";
+    default: return nullptr;
+  }
+}
+
+std::string OpenFailure(zip_error_t* error) {
+  const char* reason = OpenReason(zip_error_code_zip(error));
+  const std::string libzip = TakeMessage(error);
+  return reason ? std::string(reason) + " (libzip: " + libzip + ")" : libzip;
+}
+
+// The archive over `bytes`, which must outlive it. ZIP_CHECKCONS: every local header must agree
+// with its central directory entry (numpy's and choreo's archives do).
+Archive OpenArchive(std::string_view bytes, const std::string& name) {
+  // libzip opens an empty file as an empty archive; numpy refuses it, and so does choreo.
+  if (bytes.empty()) FailArchive(name, "the file is empty");
+  zip_error_t error;
+  zip_error_init(&error);
+  zip_source_t* source = zip_source_buffer_create(bytes.data(), bytes.size(), 0, &error);
+  zip_t* archive =
+      source ? zip_open_from_source(source, ZIP_RDONLY | ZIP_CHECKCONS, &error) : nullptr;
+  if (!archive) {
+    zip_source_free(source);  // not taken by a failed open; null is ignored
+    FailArchive(name, OpenFailure(&error));
+  }
+  zip_error_fini(&error);
+  return Archive(archive);
+}
+
+// What the reader takes: what numpy writes (stored or deflated, unencrypted), of a size the
+// archive can hold.
+void CheckMember(const zip_stat_t& st, std::size_t archive_bytes, const std::string& name) {
+  const std::string member = std::string("member '") + st.name + "'";
+  if (st.encryption_method != ZIP_EM_NONE) FailArchive(name, member + " is encrypted");
+  if (st.comp_method != ZIP_CM_STORE && st.comp_method != ZIP_CM_DEFLATE) {
+    FailArchive(name, member + " uses compression method " + std::to_string(st.comp_method) +
+                          " (stored and deflate are supported)");
+  }
+  if (st.comp_size > archive_bytes || st.size > kMaxMemberBytes ||
+      st.size > kMaxDeflateRatio * std::max<std::uint64_t>(st.comp_size, 1)) {
+    FailArchive(name, member + " claims " + std::to_string(st.size) + " bytes from " +
+                          std::to_string(st.comp_size) + " compressed bytes in a file of " +
+                          std::to_string(archive_bytes));
+  }
+}
+
+[[noreturn]] void FailRead(zip_file_t* file, const std::string& member, const std::string& name) {
+  zip_error_t* error = zip_file_get_error(file);
+  if (zip_error_code_zip(error) == ZIP_ER_CRC) {
+    FailArchive(name, member + " fails its CRC-32 check (corrupt data)");
+  }
+  FailArchive(name, member + ": " + zip_error_strerror(error));
+}
+
+// The member's bytes, exactly its declared size; libzip inflates and checks the CRC-32.
+std::string ReadMember(zip_t* archive, const zip_stat_t& st, const std::string& name) {
+  const std::string member = std::string("member '") + st.name + "'";
+  const MemberFile file(zip_fopen_index(archive, st.index, 0));
+  if (!file) FailArchive(name, member + ": " + zip_strerror(archive));
+  std::string out(st.size, '\0');
+  for (std::uint64_t done = 0; done < out.size();) {
+    const zip_int64_t n = zip_fread(file.get(), out.data() + done, out.size() - done);
+    if (n < 0) FailRead(file.get(), member, name);
+    if (n == 0) {
+      FailArchive(name, member + " ends before its declared " + std::to_string(st.size) +
+                            " bytes (corrupt data)");
     }
-    pos += 4 + size;
+    done += static_cast<std::uint64_t>(n);
   }
-  if (uncompressed_overflow || compressed_overflow || offset_overflow) {
-    z.Fail("member '" + m->file_name + "' lacks its zip64 sizes");
+  char more = 0;  // libzip checks the size and CRC-32 when a read reaches the end
+  const zip_int64_t n = zip_fread(file.get(), &more, 1);
+  if (n < 0) FailRead(file.get(), member, name);
+  if (n > 0) {
+    FailArchive(name, member + " holds more than its declared " + std::to_string(st.size) +
+                          " bytes (corrupt data)");
   }
-}
-
-std::vector<Member> CentralDirectory(const Bytes& z) {
-  // The end-of-directory record is in the last 22 + 65535 bytes (a comment may follow it).
-  if (z.size() < 22) z.Fail("too short (" + std::to_string(z.size()) + " bytes)");
-  std::uint64_t eocd = z.size() - 22;
-  const std::uint64_t lowest = z.size() > 22 + 65535 ? z.size() - 22 - 65535 : 0;
-  while (z.Unsigned(eocd, 4) != kEndOfDirectory) {
-    if (eocd == lowest) z.Fail("no end-of-central-directory record (not a zip file?)");
-    --eocd;
-  }
-  std::uint64_t entries = z.Unsigned(eocd + 10, 2);
-  std::uint64_t directory_size = z.Unsigned(eocd + 12, 4);
-  std::uint64_t directory_offset = z.Unsigned(eocd + 16, 4);
-  if (eocd >= 20 && z.Unsigned(eocd - 20, 4) == kZip64Locator) {
-    const std::uint64_t record = z.Unsigned(eocd - 20 + 8, 8);
-    if (z.Unsigned(record, 4) != kZip64End) z.Fail("bad zip64 end-of-directory record");
-    entries = z.Unsigned(record + 32, 8);
-    directory_size = z.Unsigned(record + 40, 8);
-    directory_offset = z.Unsigned(record + 48, 8);
-  }
-  z.Slice(directory_offset, directory_size, "the central directory");
-  // Each entry takes at least 46 bytes, which bounds the count by the bytes present.
-  if (entries > directory_size / 46) z.Fail("central directory claims too many members");
-  std::vector<Member> members;
-  std::uint64_t pos = directory_offset;
-  for (std::uint64_t i = 0; i < entries; ++i) {
-    if (z.Unsigned(pos, 4) != kCentralHeader) z.Fail("corrupt central directory entry");
-    Member m;
-    const auto flags = z.Unsigned(pos + 8, 2);
-    m.method = static_cast<int>(z.Unsigned(pos + 10, 2));
-    m.crc = static_cast<std::uint32_t>(z.Unsigned(pos + 16, 4));
-    m.compressed = z.Unsigned(pos + 20, 4);
-    m.uncompressed = z.Unsigned(pos + 24, 4);
-    const auto name_size = z.Unsigned(pos + 28, 2), extra_size = z.Unsigned(pos + 30, 2);
-    const auto comment_size = z.Unsigned(pos + 32, 2);
-    m.local_offset = z.Unsigned(pos + 42, 4);
-    m.file_name = std::string(z.Slice(pos + 46, name_size, "a member name"));
-    z.Slice(pos + 46 + name_size, extra_size + comment_size, "a member's extra fields");
-    ApplyZip64(z, pos + 46 + name_size, extra_size, &m, m.uncompressed == 0xffffffffu,
-               m.compressed == 0xffffffffu, m.local_offset == 0xffffffffu);
-    if (flags & 1) z.Fail("member '" + m.file_name + "' is encrypted");
-    members.push_back(std::move(m));
-    pos += 46 + name_size + extra_size + comment_size;
-  }
-  return members;
-}
-
-std::string Inflate(const Bytes& z, std::string_view compressed, const Member& m) {
-  if (m.uncompressed > kMaxMemberBytes ||
-      m.uncompressed > kMaxDeflateRatio * std::max<std::uint64_t>(m.compressed, 1)) {
-    z.Fail("member '" + m.file_name + "' claims " + std::to_string(m.uncompressed) +
-           " bytes from " + std::to_string(m.compressed) + " compressed bytes");
-  }
-  std::string out(m.uncompressed, '\0');
-  z_stream stream{};
-  if (inflateInit2(&stream, -MAX_WBITS) != Z_OK) z.Fail("zlib cannot start");
-  stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(compressed.data()));
-  stream.avail_in = static_cast<uInt>(compressed.size());
-  stream.next_out = reinterpret_cast<Bytef*>(out.data());
-  stream.avail_out = static_cast<uInt>(out.size());
-  const int status = inflate(&stream, Z_FINISH);
-  const std::uint64_t produced = stream.total_out;
-  inflateEnd(&stream);
-  if (status != Z_STREAM_END || produced != m.uncompressed) {
-    z.Fail("member '" + m.file_name + "' does not inflate to its declared " +
-           std::to_string(m.uncompressed) + " bytes (corrupt data)");
-  }
-  return out;
-}
-
-std::string MemberData(const Bytes& z, const Member& m) {
-  if (z.Unsigned(m.local_offset, 4) != kLocalHeader) {
-    z.Fail("member '" + m.file_name + "' has no local header");
-  }
-  const std::uint64_t data =
-      m.local_offset + 30 + z.Unsigned(m.local_offset + 26, 2) + z.Unsigned(m.local_offset + 28, 2);
-  const std::string_view raw = z.Slice(data, m.compressed, "member data");
-  if (m.compressed > kMaxMemberBytes) z.Fail("member '" + m.file_name + "' is larger than 4 GB");
-  std::string out;
-  if (m.method == 0) {
-    if (m.compressed != m.uncompressed) z.Fail("stored member '" + m.file_name + "' sizes differ");
-    out = std::string(raw);
-  } else if (m.method == 8) {
-    out = Inflate(z, raw, m);
-  } else {
-    z.Fail("member '" + m.file_name + "' uses compression method " + std::to_string(m.method) +
-           " (stored and deflate are supported)");
-  }
-  // zlib's crc32 takes a uInt length: feed it in pieces.
-  uLong crc = crc32(0L, Z_NULL, 0);
-  for (std::size_t at = 0; at < out.size(); at += 1u << 30) {
-    const std::size_t piece = std::min<std::size_t>(out.size() - at, 1u << 30);
-    crc = crc32(crc, reinterpret_cast<const Bytef*>(out.data() + at), static_cast<uInt>(piece));
-  }
-  if (crc != m.crc) z.Fail("member '" + m.file_name + "' fails its CRC-32 check (corrupt data)");
   return out;
 }
 
 // ---- .npy ----
+// Hand-written: Debian has no C++ .npy library (Boost.Python's NumPy needs an interpreter), and the
+// format is one dict-literal header before the raw array.
 
 // The header is a Python dict literal: {'descr': '<f4', 'fortran_order': False, 'shape': (3, 72), }
 class HeaderParser {
@@ -356,23 +304,63 @@ std::string NpyBytes(const NumpyArray& array) {
   return out + header + EncodeFloats(array.values, size);
 }
 
-void PutLe(std::string* out, std::uint64_t v, int size) {
-  for (int i = 0; i < size; ++i) *out += static_cast<char>(v >> (8 * i));
+[[noreturn]] void FailWrite(const std::string& what) {
+  throw Error(ErrorKind::kInternal, "NPZ writer: " + what);
+}
+
+// Adds `data` (which must live until zip_close) as a member the way numpy.savez writes one:
+// stored, dated 1980-01-01 00:00. A DOS time, not zip_file_set_mtime, which converts through
+// the local time zone: the bytes must not depend on when or where they are written.
+void AddStoredMember(zip_t* archive, const std::string& name, const std::string& data) {
+  zip_source_t* source = zip_source_buffer(archive, data.data(), data.size(), 0);
+  const zip_int64_t index = source ? zip_file_add(archive, name.c_str(), source, 0) : -1;
+  if (index < 0) {
+    zip_source_free(source);  // not taken by a failed add; null is ignored
+    FailWrite("member '" + name + "': " + zip_strerror(archive));
+  }
+  const auto at = static_cast<zip_uint64_t>(index);
+  if (zip_set_file_compression(archive, at, ZIP_CM_STORE, 0) != 0 ||
+      zip_file_set_dostime(archive, at, 0, 0x21, 0) != 0 ||
+      zip_file_set_external_attributes(archive, at, 0, ZIP_OPSYS_UNIX, 0100644u << 16) != 0) {
+    FailWrite("member '" + name + "': " + zip_strerror(archive));
+  }
+}
+
+// The bytes libzip wrote into an in-memory buffer source.
+std::string SourceBytes(zip_source_t* source) {
+  zip_stat_t st;
+  zip_stat_init(&st);
+  if (zip_source_stat(source, &st) != 0 || zip_source_open(source) != 0) {
+    FailWrite(zip_error_strerror(zip_source_error(source)));
+  }
+  std::string out(st.size, '\0');
+  const zip_int64_t n = zip_source_read(source, out.data(), out.size());
+  zip_source_close(source);
+  if (n != static_cast<zip_int64_t>(out.size())) FailWrite("short read of the archive buffer");
+  return out;
 }
 
 }  // namespace
 
 NumpyDict ParseNpz(std::string_view bytes, const std::string& name_for_errors) {
-  const Bytes z(bytes, name_for_errors);
+  const Archive archive = OpenArchive(bytes, name_for_errors);
   NumpyDict dict;
-  for (const Member& m : CentralDirectory(z)) {
-    const std::string& file = m.file_name;
+  const zip_int64_t count = zip_get_num_entries(archive.get(), 0);
+  for (zip_int64_t i = 0; i < count; ++i) {
+    zip_stat_t st;
+    zip_stat_init(&st);
+    if (zip_stat_index(archive.get(), static_cast<zip_uint64_t>(i), 0, &st) != 0) {
+      FailArchive(name_for_errors, zip_strerror(archive.get()));
+    }
+    const std::string file = st.name;
     if (file.size() < 4 || file.compare(file.size() - 4, 4, ".npy") != 0) {
       dict.other_keys.push_back(file);
       continue;
     }
+    CheckMember(st, bytes.size(), name_for_errors);
     const std::string key = file.substr(0, file.size() - 4);
-    ParseNpy(MemberData(z, m), key, name_for_errors + ": " + file, &dict);
+    ParseNpy(ReadMember(archive.get(), st, name_for_errors), key, name_for_errors + ": " + file,
+             &dict);
   }
   return dict;
 }
@@ -382,38 +370,27 @@ NumpyDict ReadNpz(const std::string& path) {
 }
 
 std::string SerializeNpz(const NpzMembers& members) {
-  std::string out, directory;
-  for (const auto& [key, array] : members) {
-    const std::string name = key + ".npy";
-    const std::string data = NpyBytes(array);
-    Require(data.size() < 0xffffffffu && out.size() < 0xffffffffu, ErrorKind::kInvalidInput,
-            "NPZ writer: member '" + name + "' is larger than 4 GB");
-    const auto crc =
-        crc32(0L, reinterpret_cast<const Bytef*>(data.data()), static_cast<uInt>(data.size()));
-    const std::uint64_t offset = out.size();
-    // Version 2.0, no flags, stored, time 00:00 date 1980-01-01 (what numpy writes).
-    const auto common = [&](std::string* record) {
-      PutLe(record, 20, 2), PutLe(record, 0, 2), PutLe(record, 0, 2), PutLe(record, 0, 2),
-          PutLe(record, 0x21, 2), PutLe(record, crc, 4), PutLe(record, data.size(), 4),
-          PutLe(record, data.size(), 4), PutLe(record, name.size(), 2), PutLe(record, 0, 2);
-    };
-    PutLe(&out, kLocalHeader, 4);
-    common(&out);
-    out += name + data;
-    PutLe(&directory, kCentralHeader, 4);
-    PutLe(&directory, 20, 2);  // made by
-    common(&directory);
-    PutLe(&directory, 0, 2), PutLe(&directory, 0, 2), PutLe(&directory, 0, 2);
-    PutLe(&directory, 0, 4), PutLe(&directory, offset, 4);
-    directory += name;
+  std::vector<std::string> npy;  // the members' bytes, read by zip_close
+  npy.reserve(members.size());
+  zip_error_t error;
+  zip_error_init(&error);
+  zip_source_t* buffer = zip_source_buffer_create(nullptr, 0, 0, &error);
+  zip_t* opened = buffer ? zip_open_from_source(buffer, ZIP_TRUNCATE, &error) : nullptr;
+  if (!opened) {
+    zip_source_free(buffer);
+    FailWrite(TakeMessage(&error));
   }
-  const std::uint64_t directory_offset = out.size();
-  out += directory;
-  PutLe(&out, kEndOfDirectory, 4);
-  PutLe(&out, 0, 2), PutLe(&out, 0, 2);
-  PutLe(&out, members.size(), 2), PutLe(&out, members.size(), 2);
-  PutLe(&out, directory.size(), 4), PutLe(&out, directory_offset, 4), PutLe(&out, 0, 2);
-  return out;
+  zip_error_fini(&error);
+  zip_source_keep(buffer);  // the bytes are read from it after zip_close frees the archive
+  const Source output(buffer);
+  Archive archive(opened);
+  for (const auto& [key, array] : members) {
+    npy.push_back(NpyBytes(array));
+    AddStoredMember(archive.get(), key + ".npy", npy.back());
+  }
+  if (zip_close(archive.get()) != 0) FailWrite(zip_strerror(archive.get()));
+  archive.release();  // zip_close freed it
+  return SourceBytes(output.get());
 }
 
 void WriteNpz(const std::string& path, const NpzMembers& members) {

@@ -1,8 +1,10 @@
 // NPZ archives (numpy.savez / savez_compressed): a zip file of .npy members, one per key.
-// The reader takes stored and deflated members (zlib), zip64 records and .npy versions 1-3, checks
-// every declared size against the bytes present and every member's CRC-32, and reports anything
-// else (encryption, other compression methods, malformed headers) as Error(kFormat) naming the
-// file. Members that are not numeric arrays (strings, objects) are listed, not decoded.
+// The zip container is libzip's, read from memory: stored and deflated members, zip64 records and
+// data descriptors, each member's CRC-32 checked, every local header checked against the central
+// directory. The reader adds .npy versions 1-3, bounds every declared size by the bytes present
+// (before allocating), and reports anything else (encryption, other compression methods,
+// malformed headers) as Error(kFormat) naming the file. Members that are not numeric arrays
+// (strings, objects) are listed, not decoded.
 // The writer writes what numpy.savez writes: stored members, .npy version 1.0, little-endian,
 // C order, with a fixed timestamp so the same arrays give the same bytes.
 #pragma once

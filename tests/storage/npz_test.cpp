@@ -1,7 +1,7 @@
 #include "storage/npz.h"
 
 #include <gtest/gtest.h>
-#include <zlib.h>
+#include <zip.h>
 
 #include "core/error.h"
 #include "storage/file_util.h"
@@ -36,19 +36,37 @@ std::string NpzErrorOf(const std::string& bytes) {
   return "no error";
 }
 
-TEST(Npz, ReadsWhatNumpyWritesStoredAndDeflated) {
+// numpy's stored and deflated archives, and two zip features numpy.load reads that choreo's writer
+// never uses: zip64 extra fields on stored members (Python's force_zip64) and data descriptors (an
+// archive written to a stream that cannot seek back).
+TEST(Npz, ReadsWhatNumpyAndZipfileWrite) {
   const std::string dir = testing::ScratchDir();
-  RunNumpy(dir,
-           "import numpy as np, sys\n"
-           "d = sys.argv[1]\n"
-           "a = (np.arange(5 * 72) * 0.01).reshape(5, 72)\n"
-           "kw = dict(smpl_poses=a.astype(np.float32), smpl_trans=np.asfortranarray(np.ones((5, "
-           "3)) * 2),\n"
-           "          smpl_scaling=np.array([2.0], np.float32), fps=np.float64(30), "
-           "gender=np.array('female'))\n"
-           "np.savez(d + '/stored.npz', **kw)\n"
-           "np.savez_compressed(d + '/deflated.npz', **kw)\n");
-  for (const std::string name : {"stored", "deflated"}) {
+  RunNumpy(
+      dir,
+      "import io, sys, zipfile, numpy as np\n"
+      "d = sys.argv[1]\n"
+      "a = (np.arange(5 * 72) * 0.01).reshape(5, 72)\n"
+      "kw = dict(smpl_poses=a.astype(np.float32), smpl_trans=np.asfortranarray(np.ones((5, "
+      "3)) * 2),\n"
+      "          smpl_scaling=np.array([2.0], np.float32), fps=np.float64(30), "
+      "gender=np.array('female'))\n"
+      "np.savez(d + '/stored.npz', **kw)\n"
+      "np.savez_compressed(d + '/deflated.npz', **kw)\n"
+      "def npy(a):\n"
+      "    b = io.BytesIO(); np.save(b, a); return b.getvalue()\n"
+      "with zipfile.ZipFile(d + '/zip64.npz', 'w', zipfile.ZIP_STORED) as z:\n"
+      "    for k, a in kw.items():\n"
+      "        with z.open(k + '.npy', 'w', force_zip64=True) as f: f.write(npy(a))\n"
+      "class Stream(io.RawIOBase):\n"
+      "    def __init__(self): self.b = bytearray()\n"
+      "    def writable(self): return True\n"
+      "    def write(self, x): self.b += x; return len(x)\n"
+      "s = Stream()\n"
+      "with zipfile.ZipFile(s, 'w', zipfile.ZIP_DEFLATED) as z:\n"
+      "    for k, a in kw.items(): z.writestr(k + '.npy', npy(a))\n"
+      "open(d + '/descriptor.npz', 'wb').write(bytes(s.b))\n"
+      "assert all(i.flag_bits & 8 for i in zipfile.ZipFile(d + '/descriptor.npz').infolist())\n");
+  for (const std::string name : {"stored", "deflated", "zip64", "descriptor"}) {
     SCOPED_TRACE(name);
     const NumpyDict dict = ReadNpz(dir + "/" + name + ".npz");
     ASSERT_EQ(dict.arrays.count("smpl_poses"), 1u);
@@ -76,8 +94,10 @@ TEST(Npz, WriterOutputLoadsInNumpyAndIsDeterministic) {
       "assert z['smpl_trans'].shape == (7, 3) and z['smpl_scaling'].shape == (1,)\n"
       "assert np.allclose(z['smpl_poses'].ravel(), 0.5 - 0.001 * np.arange(7 * 72), atol=1e-6)\n"
       "assert float(z['fps']) == 60.0 and float(z['smpl_loss']) == 0.25\n");
-  EXPECT_EQ(SerializeNpz({{"a", NumpyArray{{'f', 8, false}, {2}, {1.0, 2.0}}}}),
-            SerializeNpz({{"a", NumpyArray{{'f', 8, false}, {2}, {1.0, 2.0}}}}));
+  const std::string one = SerializeNpz({{"a", NumpyArray{{'f', 8, false}, {2}, {1.0, 2.0}}}});
+  EXPECT_EQ(one, SerializeNpz({{"a", NumpyArray{{'f', 8, false}, {2}, {1.0, 2.0}}}}));
+  // Stored, dated 1980-01-01 00:00 as numpy.savez dates members, not by the clock.
+  EXPECT_EQ(one.substr(8, 6), std::string("\0\0\0\0\x21\0", 6));
   const SmplPickle back = ReadSmplNpz(dir + "/m.npz");
   EXPECT_EQ(back.frames, 7);
   EXPECT_EQ(back.loss, 0.25);
@@ -97,72 +117,88 @@ std::string OneMember() {
   return SerializeNpz({{"x", NumpyArray{{'f', 4, false}, {3}, {1.0, 2.0, 3.0}}}});
 }
 
-void Put32(std::string* s, std::size_t at, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) (*s)[at + i] = static_cast<char>(v >> (8 * i));
+void PutLe(std::string* s, std::size_t at, std::uint32_t v, int bytes) {
+  for (int i = 0; i < bytes; ++i) (*s)[at + i] = static_cast<char>(v >> (8 * i));
+}
+
+// Sets a field of the one member's local header (offset `local_field` from its start) and the
+// same field of its central directory entry (2 bytes further on, after "version made by"), so the
+// archive stays self-consistent and reaches the reader's checks of the member itself.
+std::string WithMemberField(const std::string& zip, std::size_t local_field, std::uint32_t value,
+                            int bytes) {
+  const std::size_t directory = zip.size() - 22 - 46 - 5;  // central entry of "x.npy"
+  std::string out = zip;
+  PutLe(&out, local_field, value, bytes);
+  PutLe(&out, directory + local_field + 2, value, bytes);
+  return out;
 }
 
 TEST(Npz, CorruptAndHostileArchivesGiveClearErrors) {
   const std::string good = OneMember();
   ASSERT_EQ(ParseNpz(good, "good.npz").arrays.at("x").values, (std::vector<double>{1, 2, 3}));
-  const std::size_t directory = good.size() - 22 - 46 - 5;  // central entry of "x.npy"
+  const std::size_t directory = good.size() - 22 - 46 - 5;
   ASSERT_EQ(good.substr(directory, 4), std::string("PK\x01\x02", 4));
+  constexpr std::size_t kFlags = 6, kMethod = 8, kUncompressedSize = 22;
 
   std::string flipped = good;
   flipped[30 + 5 + 64 + 2] ^= 0x40;  // a data byte
-  EXPECT_NE(NpzErrorOf(flipped).find("CRC-32"), std::string::npos);
+  EXPECT_NE(NpzErrorOf(flipped).find("CRC-32"), std::string::npos) << NpzErrorOf(flipped);
 
-  std::string huge = good;  // deflated member claiming 2^32-1 bytes from a handful
-  huge[directory + 10] = 8;
-  Put32(&huge, directory + 24, 0xfffffff0u);
-  EXPECT_NE(NpzErrorOf(huge).find("claims"), std::string::npos) << NpzErrorOf(huge);
+  // A deflated member claiming 2^32-16 bytes from a handful: refused before allocating them.
+  const std::string huge =
+      WithMemberField(WithMemberField(good, kMethod, 8, 2), kUncompressedSize, 0xfffffff0u, 4);
+  EXPECT_NE(NpzErrorOf(huge).find("claims 4294967280 bytes"), std::string::npos)
+      << NpzErrorOf(huge);
 
-  std::string zip64 = good;  // sizes overflowed to the zip64 field that is not there
-  Put32(&zip64, directory + 24, 0xffffffffu);
-  EXPECT_NE(NpzErrorOf(zip64).find("zip64"), std::string::npos) << NpzErrorOf(zip64);
+  // Sizes overflowed to the zip64 field that is not there.
+  const std::string zip64 = WithMemberField(good, kUncompressedSize, 0xffffffffu, 4);
+  EXPECT_NE(NpzErrorOf(zip64).find("zip64 record it lacks"), std::string::npos)
+      << NpzErrorOf(zip64);
 
-  std::string encrypted = good;
-  encrypted[directory + 8] = 1;
-  EXPECT_NE(NpzErrorOf(encrypted).find("encrypted"), std::string::npos);
+  const std::string encrypted = WithMemberField(good, kFlags, 1, 2);
+  EXPECT_NE(NpzErrorOf(encrypted).find("'x.npy' is encrypted"), std::string::npos)
+      << NpzErrorOf(encrypted);
 
-  std::string bzip2 = good;
-  bzip2[directory + 10] = 12;
-  EXPECT_NE(NpzErrorOf(bzip2).find("compression method 12"), std::string::npos);
+  const std::string bzip2 = WithMemberField(good, kMethod, 12, 2);
+  EXPECT_NE(NpzErrorOf(bzip2).find("compression method 12"), std::string::npos)
+      << NpzErrorOf(bzip2);
+
+  std::string central_only = good;  // the central entry's size differs from the local header's
+  PutLe(&central_only, directory + 24, 13, 4);
+  EXPECT_NE(NpzErrorOf(central_only).find("contradict"), std::string::npos)
+      << NpzErrorOf(central_only);
 
   std::string far = good;  // central directory offset past the end
-  Put32(&far, good.size() - 6, 0x7fffffffu);
-  EXPECT_NE(NpzErrorOf(far).find("past the end"), std::string::npos);
+  PutLe(&far, good.size() - 6, 0x7fffffffu, 4);
+  EXPECT_NE(NpzErrorOf(far).find("past the end"), std::string::npos) << NpzErrorOf(far);
 
   std::string many = good;  // 65535 members in a directory of one
-  many[good.size() - 12] = static_cast<char>(0xff),
-                     many[good.size() - 11] = static_cast<char>(0xff);
-  EXPECT_NE(NpzErrorOf(many).find("too many"), std::string::npos);
+  PutLe(&many, good.size() - 12, 0xffff, 2);
+  EXPECT_NE(NpzErrorOf(many).find("end-of-central-directory"), std::string::npos)
+      << NpzErrorOf(many);
 
   EXPECT_NE(
       NpzErrorOf("PK\x03\x04 this is not really a zip archive").find("end-of-central-directory"),
       std::string::npos);
+  EXPECT_NE(NpzErrorOf("").find("empty"), std::string::npos);  // libzip alone opens it
 }
 
-// A one-member stored zip around a hand-made .npy, with a correct CRC.
+// A one-member stored zip around a hand-made .npy, written by libzip.
 std::string StoredZip(const std::string& npy) {
-  const auto le = [](std::string* s, std::uint64_t v, int n) {
-    for (int i = 0; i < n; ++i) *s += static_cast<char>(v >> (8 * i));
-  };
-  const auto crc =
-      crc32(0L, reinterpret_cast<const Bytef*>(npy.data()), static_cast<uInt>(npy.size()));
-  std::string fields, zip;
-  le(&fields, 20, 2), le(&fields, 0, 2), le(&fields, 0, 2), le(&fields, 0, 2), le(&fields, 0, 2);
-  le(&fields, crc, 4), le(&fields, npy.size(), 4), le(&fields, npy.size(), 4), le(&fields, 5, 2);
-  le(&fields, 0, 2);
-  le(&zip, 0x04034b50, 4);
-  zip += fields + "x.npy" + npy;
-  const std::size_t directory = zip.size();
-  le(&zip, 0x02014b50, 4), le(&zip, 20, 2);
-  zip += fields;
-  le(&zip, 0, 2), le(&zip, 0, 2), le(&zip, 0, 2), le(&zip, 0, 4), le(&zip, 0, 4);
-  zip += "x.npy";
-  const std::size_t directory_size = zip.size() - directory;
-  le(&zip, 0x06054b50, 4), le(&zip, 0, 4), le(&zip, 1, 2), le(&zip, 1, 2);
-  le(&zip, directory_size, 4), le(&zip, directory, 4), le(&zip, 0, 2);
+  zip_source_t* buffer = zip_source_buffer_create(nullptr, 0, 0, nullptr);
+  zip_t* archive = zip_open_from_source(buffer, ZIP_TRUNCATE, nullptr);
+  EXPECT_NE(archive, nullptr);
+  zip_source_keep(buffer);
+  zip_source_t* member = zip_source_buffer(archive, npy.data(), npy.size(), 0);
+  EXPECT_EQ(zip_file_add(archive, "x.npy", member, 0), 0);
+  EXPECT_EQ(zip_close(archive), 0);
+  zip_stat_t st;
+  EXPECT_EQ(zip_source_stat(buffer, &st), 0);
+  std::string zip(st.size, '\0');
+  EXPECT_EQ(zip_source_open(buffer), 0);
+  EXPECT_EQ(zip_source_read(buffer, zip.data(), zip.size()), static_cast<zip_int64_t>(st.size));
+  zip_source_close(buffer);
+  zip_source_free(buffer);
   return zip;
 }
 

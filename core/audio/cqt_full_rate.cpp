@@ -168,23 +168,6 @@ void FilterSpectrum(double omega, long long period, long long first_sample, long
   }
 }
 
-// Buffers kept per thread between calls (about 10 MB at most, since blocks are capped), so
-// analysing song after song does not fault fresh pages in for every one.
-struct Workspace {
-  AlignedVector<float> block;
-  AlignedVector<std::complex<float>> spectrum;
-  AlignedVector<std::complex<float>> folded;
-  AlignedVector<std::complex<float>> response;
-  std::vector<float> spectra;
-  std::vector<float> out;
-  std::vector<float> decimation;
-};
-
-Workspace& ThreadWorkspace() {
-  thread_local Workspace workspace;
-  return workspace;
-}
-
 }  // namespace
 
 FullRateCqt::FullRateCqt(double sample_rate, double tuning, const CqtSettings& settings)
@@ -213,98 +196,149 @@ FullRateCqt::FullRateCqt(double sample_rate, double tuning, const CqtSettings& s
   }
 }
 
-void FullRateCqt::Magnitudes(const float* samples, std::size_t n, const BlockSink& sink) const {
+struct FullRateCqt::Plan {
+  int before = 0;           // frames' worth of samples a block reads before its first centre
+  int block_frames = 0;     // frames per block (the last may have fewer)
+  int m = 0;                // frames of one circular convolution
+  long long m_total = 0;    // its samples: hop * m
+  std::vector<Band> bands;  // each row's positive-frequency band of the M-point grid
+  std::size_t padded = 0;   // the widest band, in whole SIMD lanes
+  long long top_bin = 0;
+  bool halve = false;  // the block is decimated by 2 before its FFT
+  long long fft_size = 0;
+  float inv_m = 0;  // the inverse FFT's normalisation
+};
+
+// Buffers kept per thread between calls (about 10 MB at most, since blocks are capped), so
+// analysing song after song does not fault fresh pages in for every one.
+struct FullRateCqt::Workspace {
+  AlignedVector<float> block;
+  AlignedVector<std::complex<float>> spectrum;
+  AlignedVector<std::complex<float>> folded;
+  AlignedVector<std::complex<float>> response;
+  std::vector<float> spectra;
+  std::vector<float> out;
+  std::vector<float> decimation;
+
+  void Fit(const Plan& plan, int bins) {
+    // A row's spectrum is recomputed for every block rather than kept for all rows: 160 kB that
+    // stay in cache instead of 9 MB that do not, for the same arithmetic on a one-block song.
+    spectra.resize(2 * plan.padded);  // re then im
+    block.resize(static_cast<std::size_t>(plan.fft_size));
+    spectrum.resize(static_cast<std::size_t>(plan.fft_size / 2 + 1));
+    folded.resize(static_cast<std::size_t>(plan.m));
+    response.resize(static_cast<std::size_t>(plan.m));
+    out.resize(static_cast<std::size_t>(bins) * plan.block_frames);
+  }
+};
+
+FullRateCqt::Workspace& FullRateCqt::ThreadWorkspace() {
+  thread_local Workspace workspace;
+  return workspace;
+}
+
+// The layout depends only on the frame count, so the output does too.
+FullRateCqt::Plan FullRateCqt::MakePlan(int frames) const {
   const long long hop = settings_.hop;
-  const int frames = Frames(n);
-  const int n_bins = bins();
   // A block of F frames reads h frames' worth of samples before its first centre and e after
   // its last; an M = hop * m point circular convolution is linear over it when m >= F + h + e - 1.
-  const int before = static_cast<int>((reach_before_ + hop - 1) / hop);
+  Plan plan;
+  plan.before = static_cast<int>((reach_before_ + hop - 1) / hop);
   const int after = static_cast<int>((reach_after_ + 1 + hop - 1) / hop);
-  const int margin = before + after - 1;
+  const int margin = plan.before + after - 1;
   const int m_cap = std::max(2048, NextFftFriendly(4 * margin));
   const int blocks = (frames + (m_cap - margin) - 1) / (m_cap - margin);
-  const int block_frames = (frames + blocks - 1) / blocks;
-  const int m = NextFftFriendly(block_frames + margin);
-  const long long m_total = hop * m;
-  Require(m_total <= (1LL << 30), ErrorKind::kInvalidInput,
+  plan.block_frames = (frames + blocks - 1) / blocks;
+  plan.m = NextFftFriendly(plan.block_frames + margin);
+  plan.m_total = hop * plan.m;
+  Require(plan.m_total <= (1LL << 30), ErrorKind::kInvalidInput,
           "CQT filters too long for hop " + std::to_string(hop));
-
-  // Each filter's band of the M-point grid: positive frequencies only.
-  Workspace& work = ThreadWorkspace();
-  std::vector<Band> bands(rows_.size());
-  long long widest = 0;
-  long long top_bin = 0;
-  for (std::size_t k = 0; k < rows_.size(); ++k) {
-    const Row& row = rows_[k];
-    const double centre = row.omega / (2 * M_PI) * static_cast<double>(m_total);
-    const double half =
-        settings_.band_halfwidth * static_cast<double>(m_total) / static_cast<double>(row.period);
-    const long long lo = std::max<long long>(0, static_cast<long long>(std::ceil(centre - half)));
-    const long long hi =
-        std::min<long long>(m_total / 2, static_cast<long long>(std::floor(centre + half)));
-    bands[k].first = lo;
-    bands[k].count = std::max<long long>(0, hi - lo + 1);
-    top_bin = std::max(top_bin, hi);
-    widest = std::max(widest, bands[k].count);
-  }
-  // A row's spectrum is recomputed for every block rather than kept for all rows: 160 kB that
-  // stay in cache instead of 9 MB that do not, for the same arithmetic on a one-block song.
-  const std::size_t padded = static_cast<std::size_t>((widest + kLanes - 1) / kLanes * kLanes);
-  work.spectra.resize(2 * padded);  // re then im
-
+  PlanBands(&plan);
   // When every band lies below the halfband filter's passband, the block is decimated by 2
   // first: the M/2-point FFT of the result holds bins 0 .. M/4 of the M-point one, halved.
-  const bool halve = m_total % 4 == 0 && static_cast<double>(top_bin) <=
-                                             kHalfbandPassband * static_cast<double>(m_total);
-  const long long fft_size = halve ? m_total / 2 : m_total;
-  const RealFft forward(static_cast<int>(fft_size), FftDirections::kForward);
-  const ComplexFft inverse(m);
-  work.block.resize(static_cast<std::size_t>(fft_size));
-  work.spectrum.resize(static_cast<std::size_t>(fft_size / 2 + 1));
-  work.folded.resize(static_cast<std::size_t>(m));
-  work.response.resize(static_cast<std::size_t>(m));
-  work.out.resize(static_cast<std::size_t>(n_bins) * block_frames);
-  const float inv_m = static_cast<float>((halve ? 2.0 : 1.0) / static_cast<double>(m_total));
-  for (int t0 = 0; t0 < frames; t0 += block_frames) {
-    const int count = std::min(block_frames, frames - t0);
-    // Samples s .. s + M - 1, zero outside the signal.
-    const long long start = static_cast<long long>(t0) * hop - static_cast<long long>(before) * hop;
-    if (halve) {
-      HalfbandDecimate(samples, static_cast<long long>(n), start, fft_size, work.block.data(),
-                       &work.decimation);
-    } else {
-      const long long lo = std::clamp<long long>(-start, 0, m_total);
-      const long long hi = std::clamp<long long>(static_cast<long long>(n) - start, lo, m_total);
-      std::fill(work.block.begin(), work.block.begin() + lo, 0.0f);
-      std::copy(samples + start + lo, samples + start + hi, work.block.begin() + lo);
-      std::fill(work.block.begin() + hi, work.block.end(), 0.0f);
-    }
+  plan.halve = plan.m_total % 4 == 0 && static_cast<double>(plan.top_bin) <=
+                                            kHalfbandPassband * static_cast<double>(plan.m_total);
+  plan.fft_size = plan.halve ? plan.m_total / 2 : plan.m_total;
+  plan.inv_m = static_cast<float>((plan.halve ? 2.0 : 1.0) / static_cast<double>(plan.m_total));
+  return plan;
+}
+
+void FullRateCqt::PlanBands(Plan* plan) const {
+  plan->bands.resize(rows_.size());
+  long long widest = 0;
+  for (std::size_t k = 0; k < rows_.size(); ++k) {
+    const Row& row = rows_[k];
+    const double centre = row.omega / (2 * M_PI) * static_cast<double>(plan->m_total);
+    const double half = settings_.band_halfwidth * static_cast<double>(plan->m_total) /
+                        static_cast<double>(row.period);
+    const long long lo = std::max<long long>(0, static_cast<long long>(std::ceil(centre - half)));
+    const long long hi =
+        std::min<long long>(plan->m_total / 2, static_cast<long long>(std::floor(centre + half)));
+    plan->bands[k].first = lo;
+    plan->bands[k].count = std::max<long long>(0, hi - lo + 1);
+    plan->top_bin = std::max(plan->top_bin, hi);
+    widest = std::max(widest, plan->bands[k].count);
+  }
+  plan->padded = static_cast<std::size_t>((widest + kLanes - 1) / kLanes * kLanes);
+}
+
+void FullRateCqt::Magnitudes(const float* samples, std::size_t n, const BlockSink& sink) const {
+  const int frames = Frames(n);
+  const Plan plan = MakePlan(frames);
+  Workspace& work = ThreadWorkspace();
+  work.Fit(plan, bins());
+  const RealFft forward(static_cast<int>(plan.fft_size), FftDirections::kForward);
+  const ComplexFft inverse(plan.m);
+  for (int t0 = 0; t0 < frames; t0 += plan.block_frames) {
+    const int count = std::min(plan.block_frames, frames - t0);
+    FillBlock(samples, n, t0, plan, work);
     forward.Forward(work.block.data(), work.spectrum.data());
-    const float* z = reinterpret_cast<const float*>(work.spectrum.data());
-    for (int k = 0; k < n_bins; ++k) {
-      std::fill(work.folded.begin(), work.folded.end(), std::complex<float>(0.0f, 0.0f));
-      const Band& band = bands[k];
-      FilterSpectrum(rows_[k].omega, rows_[k].period, rows_[k].first, m_total, band.first,
-                     band.count, settings_.band_halfwidth, work.spectra.data(),
-                     work.spectra.data() + padded);
-      const float* g_re = work.spectra.data();
-      const float* g_im = work.spectra.data() + padded;
-      for (long long j = 0; j < band.count;) {
-        const long long bin = band.first + j;
-        const long long r = bin % m;
-        const long long run = std::min<long long>(band.count - j, m - r);
-        FoldKernel(z + 2 * bin, g_re + j, g_im + j, static_cast<int>(run),
-                   reinterpret_cast<float*>(work.folded.data()) + 2 * r);
-        j += run;
-      }
-      inverse.Inverse(work.folded.data(), work.response.data());
-      ScaledAbsKernel(reinterpret_cast<const float*>(work.response.data() + before), count,
-                      static_cast<float>(rows_[k].scale) * inv_m,
-                      work.out.data() + static_cast<std::size_t>(k) * count);
-    }
+    for (int k = 0; k < bins(); ++k) RowMagnitudes(k, count, plan, inverse, work);
     sink(t0, count, work.out.data());
   }
+}
+
+void FullRateCqt::FillBlock(const float* samples, std::size_t n, int t0, const Plan& plan,
+                            Workspace& work) const {
+  // Samples s .. s + M - 1, zero outside the signal.
+  const long long hop = settings_.hop;
+  const long long start =
+      static_cast<long long>(t0) * hop - static_cast<long long>(plan.before) * hop;
+  if (plan.halve) {
+    HalfbandDecimate(samples, static_cast<long long>(n), start, plan.fft_size, work.block.data(),
+                     &work.decimation);
+    return;
+  }
+  const long long lo = std::clamp<long long>(-start, 0, plan.m_total);
+  const long long hi = std::clamp<long long>(static_cast<long long>(n) - start, lo, plan.m_total);
+  std::fill(work.block.begin(), work.block.begin() + lo, 0.0f);
+  std::copy(samples + start + lo, samples + start + hi, work.block.begin() + lo);
+  std::fill(work.block.begin() + hi, work.block.end(), 0.0f);
+}
+
+void FullRateCqt::RowMagnitudes(int k, int count, const Plan& plan, const ComplexFft& inverse,
+                                Workspace& work) const {
+  const Row& row = rows_[k];
+  const Band& band = plan.bands[k];
+  float* g_re = work.spectra.data();
+  float* g_im = work.spectra.data() + plan.padded;
+  FilterSpectrum(row.omega, row.period, row.first, plan.m_total, band.first, band.count,
+                 settings_.band_halfwidth, g_re, g_im);
+  // The band times the block's spectrum, folded modulo m: the response sampled at every hop.
+  const float* z = reinterpret_cast<const float*>(work.spectrum.data());
+  std::fill(work.folded.begin(), work.folded.end(), std::complex<float>(0.0f, 0.0f));
+  for (long long j = 0; j < band.count;) {
+    const long long bin = band.first + j;
+    const long long r = bin % plan.m;
+    const long long run = std::min<long long>(band.count - j, plan.m - r);
+    FoldKernel(z + 2 * bin, g_re + j, g_im + j, static_cast<int>(run),
+               reinterpret_cast<float*>(work.folded.data()) + 2 * r);
+    j += run;
+  }
+  inverse.Inverse(work.folded.data(), work.response.data());
+  ScaledAbsKernel(reinterpret_cast<const float*>(work.response.data() + plan.before), count,
+                  static_cast<float>(row.scale) * plan.inv_m,
+                  work.out.data() + static_cast<std::size_t>(k) * count);
 }
 
 std::vector<float> FullRateCqt::Magnitudes(const float* samples, std::size_t n) const {

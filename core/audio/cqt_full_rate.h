@@ -25,6 +25,8 @@
 
 namespace choreo::audio {
 
+class ComplexFft;
+
 class FullRateCqt {
  public:
   // `tuning` in fractions of a bin (librosa estimate_tuning) shifts fmin by 2^(tuning/bpo).
@@ -53,6 +55,18 @@ class FullRateCqt {
     long long first = 0;
     double scale = 0;  // librosa's L1 norm, l/n_fft factor and 1/sqrt(L_k), combined
   };
+  struct Plan;       // how one call cuts its frames into blocks, each row's band (the .cpp)
+  struct Workspace;  // scratch buffers kept per thread between calls (the .cpp)
+  static Workspace& ThreadWorkspace();
+  Plan MakePlan(int frames) const;
+  void PlanBands(Plan* plan) const;
+  // The block of samples from frame t0 (less the plan's margin) into work.block.
+  void FillBlock(const float* samples, std::size_t n, int t0, const Plan& plan,
+                 Workspace& work) const;
+  // Row k's magnitudes at `count` frames of the block in work.spectrum, into work.out.
+  void RowMagnitudes(int k, int count, const Plan& plan, const ComplexFft& inverse,
+                     Workspace& work) const;
+
   CqtSettings settings_;
   double fmin_;
   std::vector<Row> rows_;

@@ -421,92 +421,126 @@ Corpus Discover(const IndexSettings& settings) {
   return corpus;
 }
 
+// One build, phase by phase: discovery, pass 1 (scan and align every source), the codebook, pass 2
+// (plan and write the shards, then the manifest). Every rank runs every phase.
+class DatabaseBuild {
+ public:
+  DatabaseBuild(const IndexSettings& settings, ProgressSink& progress)
+      : settings_(settings), progress_(progress) {}
+
+  IndexSummary Run() {
+    const Corpus corpus = DiscoverAndLock();
+    Selection selected = PassOne(corpus);
+    storage::ManifestContent manifest = FitCodebook(corpus, &selected);
+    const int shards = PassTwo(corpus, &selected, &manifest);
+    summary_.tracks = int(selected.tracks.size());
+    summary_.music = int(selected.music.size());
+    summary_.shards = shards;
+    for (const storage::ShardRecord& s : manifest.shards) {
+      summary_.frames += s.frames;
+      summary_.database_bytes += s.bytes;
+    }
+    if (World().rank() == 0) {
+      summary_.database_bytes +=
+          fs::file_size(fs::path(settings_.output) / storage::schema::kManifestFile);
+    }
+    summary_.motion_hours = double(summary_.frames) / kFps / 3600.0;
+    summary_.problems = std::move(problems_);
+    return std::move(summary_);
+  }
+
+ private:
+  // Discovery, before anything is written; then rank 0 alone locks the folder and clears
+  // leftovers, before any rank writes to it.
+  Corpus DiscoverAndLock() {
+    Corpus corpus = Discover(settings_);
+    summary_.layout = corpus.layout;
+    summary_.ignored = corpus.ignored;
+    summary_.outside_split = corpus.outside_split;
+    problems_ = corpus.problems;
+    if (World().rank() == 0) output_.emplace(settings_.output);
+    World().Barrier();
+    return corpus;
+  }
+
+  Selection PassOne(const Corpus& corpus) {
+    const BuildCache cache(OutputFolder::CacheFolderOf(settings_.output), settings_.use_cache);
+    const std::vector<int> owner = AssignPassOneJobs(corpus, World().size());
+    phase_.Next("pass 1 scan");
+    scans_ = ScanSources(corpus, settings_, cache, owner, progress_);
+    phase_.Next("pass 1 share");
+    if (World().size() > 1) EnforceStrict(settings_, ProblemsOfScans(scans_));  // names this rank
+    ShareScans(owner, &scans_.music, &scans_.motion);
+    phase_.Next("align");
+    Selection selected = AlignTracks(corpus, scans_, &summary_, &problems_);
+    EnforceStrict(settings_, problems_);
+    Require(
+        !selected.tracks.empty(), ErrorKind::kInvalidInput,
+        "nothing could be indexed: every track had a problem (" + std::to_string(problems_.size()) +
+            ", first: " + (problems_.empty() ? std::string("?") : problems_[0].ToString()) + ")");
+    summary_.pass1_seconds = Since(start_);
+    summary_.pass1_cpu = ProcessCpuSeconds() - start_cpu_;
+    return selected;
+  }
+
+  storage::ManifestContent FitCodebook(const Corpus& corpus, Selection* selected) {
+    const Clock::time_point codebook_start = Clock::now();
+    const double codebook_cpu = ProcessCpuSeconds();
+    phase_.Next("codebook");
+    progress_.Begin("fit codebook", 1);
+    storage::ManifestContent manifest;
+    manifest.settings = DatabaseSettingsOf(settings_, corpus);
+    manifest.codebook = FitCodebookAndLabel(settings_, &selected->music, &summary_.fit);
+    progress_.Advance(1);
+    progress_.End();
+    summary_.codebook_seconds = Since(codebook_start);
+    summary_.codebook_cpu = ProcessCpuSeconds() - codebook_cpu;
+    return manifest;
+  }
+
+  // The music table and the shard plan (segment numbering is known from the beats), the shards,
+  // the manifest. Returns the number of shards.
+  int PassTwo(const Corpus& corpus, Selection* selected, storage::ManifestContent* manifest) {
+    phase_.Next("plan");
+    manifest->music =
+        MusicTable(corpus, selected->music, manifest->codebook.clusters, settings_.pdf_epsilon);
+    const std::vector<ShardPlan> shards =
+        PlanShards(BuildIdentity(*manifest, corpus, selected->music), settings_.shard_frames,
+                   &selected->tracks, &summary_.segments);
+    const Clock::time_point pass2_start = Clock::now();
+    const double pass2_cpu = ProcessCpuSeconds();
+    if (output_) {
+      output_->RemoveManifest();
+      output_->RemoveShardsFrom(int(shards.size()));
+    }
+    World().Barrier();
+    phase_.Next("pass 2 write");
+    WriteShards(settings_, shards, *selected, manifest, &summary_, progress_);
+    phase_.Next("pass 2 gather");
+    GatherShardRecords(&manifest->shards, &summary_.shards_reused);
+    if (World().rank() == 0) storage::WriteManifest(settings_.output, *manifest);
+    summary_.pass2_seconds = Since(pass2_start);
+    summary_.pass2_cpu = ProcessCpuSeconds() - pass2_cpu;
+    return int(shards.size());
+  }
+
+  const IndexSettings& settings_;
+  ProgressSink& progress_;
+  const Clock::time_point start_ = Clock::now();
+  const double start_cpu_ = ProcessCpuSeconds();
+  IndexSummary summary_;
+  Problems problems_;
+  RankPhase phase_{"discover"};
+  std::optional<OutputFolder> output_;
+  Scans scans_;  // pass 1's results, which the selection's music points into  // rank 0's lock on
+                 // the folder, for the whole build
+};
+
 }  // namespace
 
 IndexSummary BuildDatabase(const IndexSettings& settings, ProgressSink& progress) {
   ValidateSettings(settings);
-  const Clock::time_point start = Clock::now();
-  const double start_cpu = ProcessCpuSeconds();
-  IndexSummary summary;
-  RankPhase phase("discover");
-
-  // Discovery, before anything is written.
-  const Corpus corpus = Discover(settings);
-  summary.layout = corpus.layout;
-  summary.ignored = corpus.ignored;
-  summary.outside_split = corpus.outside_split;
-  Problems problems = corpus.problems;
-  // Rank 0 alone locks the folder and clears leftovers, before any rank writes to it.
-  std::optional<OutputFolder> output;
-  if (World().rank() == 0) output.emplace(settings.output);
-  World().Barrier();
-  const BuildCache cache(OutputFolder::CacheFolderOf(settings.output), settings.use_cache);
-
-  const std::vector<int> owner = AssignPassOneJobs(corpus, World().size());
-  phase.Next("pass 1 scan");
-  Scans scans = ScanSources(corpus, settings, cache, owner, progress);
-  phase.Next("pass 1 share");
-  if (World().size() > 1) EnforceStrict(settings, ProblemsOfScans(scans));  // names this rank
-  ShareScans(owner, &scans.music, &scans.motion);
-  phase.Next("align");
-  Selection selected = AlignTracks(corpus, scans, &summary, &problems);
-  EnforceStrict(settings, problems);
-  Require(!selected.tracks.empty(), ErrorKind::kInvalidInput,
-          "nothing could be indexed: every track had a problem (" +
-              std::to_string(problems.size()) +
-              ", first: " + (problems.empty() ? std::string("?") : problems[0].ToString()) + ")");
-  summary.pass1_seconds = Since(start);
-  summary.pass1_cpu = ProcessCpuSeconds() - start_cpu;
-
-  const Clock::time_point codebook_start = Clock::now();
-  const double codebook_cpu = ProcessCpuSeconds();
-  phase.Next("codebook");
-  progress.Begin("fit codebook", 1);
-  storage::ManifestContent manifest;
-  manifest.settings = DatabaseSettingsOf(settings, corpus);
-  manifest.codebook = FitCodebookAndLabel(settings, &selected.music, &summary.fit);
-  progress.Advance(1);
-  progress.End();
-  summary.codebook_seconds = Since(codebook_start);
-  summary.codebook_cpu = ProcessCpuSeconds() - codebook_cpu;
-
-  phase.Next("plan");
-  // The music table and the shard plan (segment numbering is known from the beats).
-  manifest.music =
-      MusicTable(corpus, selected.music, manifest.codebook.clusters, settings.pdf_epsilon);
-  const std::vector<ShardPlan> shards =
-      PlanShards(BuildIdentity(manifest, corpus, selected.music), settings.shard_frames,
-                 &selected.tracks, &summary.segments);
-
-  const Clock::time_point pass2_start = Clock::now();
-  const double pass2_cpu = ProcessCpuSeconds();
-  if (output) {
-    output->RemoveManifest();
-    output->RemoveShardsFrom(int(shards.size()));
-  }
-  World().Barrier();
-  phase.Next("pass 2 write");
-  WriteShards(settings, shards, selected, &manifest, &summary, progress);
-  phase.Next("pass 2 gather");
-  GatherShardRecords(&manifest.shards, &summary.shards_reused);
-  if (World().rank() == 0) storage::WriteManifest(settings.output, manifest);
-  summary.pass2_seconds = Since(pass2_start);
-  summary.pass2_cpu = ProcessCpuSeconds() - pass2_cpu;
-
-  summary.tracks = int(selected.tracks.size());
-  summary.music = int(selected.music.size());
-  summary.shards = int(shards.size());
-  for (const storage::ShardRecord& s : manifest.shards) {
-    summary.frames += s.frames;
-    summary.database_bytes += s.bytes;
-  }
-  if (World().rank() == 0) {
-    summary.database_bytes +=
-        fs::file_size(fs::path(settings.output) / storage::schema::kManifestFile);
-  }
-  summary.motion_hours = double(summary.frames) / kFps / 3600.0;
-  summary.problems = std::move(problems);
-  return summary;
+  return DatabaseBuild(settings, progress).Run();
 }
 
 }  // namespace choreo::indexer

@@ -340,7 +340,10 @@ std::uint64_t AudioSamples(const std::string& path) {
   return std::uint64_t(info.frames) * std::uint64_t(info.channels);
 }
 
-DecodedAudio LoadAudio(const std::string& path, double target_rate) {
+namespace {
+
+// The decoder of `path`, after the checks of the file, the requested rate and what it declares.
+std::unique_ptr<Decoder> CheckedDecoder(const std::string& path, double target_rate) {
   std::error_code ec;
   Require(std::filesystem::exists(path, ec), ErrorKind::kNotFound, path + ": no such file");
   Require(!std::filesystem::is_directory(path, ec), ErrorKind::kFormat,
@@ -348,57 +351,74 @@ DecodedAudio LoadAudio(const std::string& path, double target_rate) {
   Require(target_rate <= 0 || (target_rate >= 1000 && target_rate <= 768000),
           ErrorKind::kInvalidInput,
           path + ": target sample rate " + std::to_string(target_rate) + " Hz is out of range");
-  const std::unique_ptr<Decoder> decoder = OpenDecoder(path);
+  std::unique_ptr<Decoder> decoder = OpenDecoder(path);
   Require(decoder->channels >= 1, ErrorKind::kFormat, path + ": audio has no channels");
   Require(decoder->sample_rate >= 1000 && decoder->sample_rate <= 768000, ErrorKind::kFormat,
           path + ": unsupported sample rate " + std::to_string(decoder->sample_rate) + " Hz");
+  return decoder;
+}
 
+// Room for the samples the header declares, but no more than the file could hold: a damaged
+// header may declare gigabytes (16 frames a byte allows for any compression audio files reach).
+void ReserveDeclared(const std::string& path, const Decoder& decoder, double target_rate,
+                     std::vector<float>* samples) {
+  if (decoder.declared_frames <= 0 || decoder.declared_frames >= (1LL << 40)) return;
+  std::error_code size_error;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, size_error);
+  const long long plausible =
+      size_error ? 0 : static_cast<long long>(std::min<std::uintmax_t>(bytes, 1ULL << 36)) * 16;
+  const long long frames = std::min(decoder.declared_frames, plausible);
+  samples->reserve(
+      ResampledLength(static_cast<std::size_t>(frames), decoder.sample_rate, target_rate) + 512);
+}
+
+// The mean of each frame's channels into mono[0 .. frames); a NaN or infinite one is an error
+// naming its sample (frame `first` of the file is interleaved[0]).
+void MixToMono(const std::string& path, const std::vector<float>& interleaved, std::size_t frames,
+               int channels, std::size_t first, double source_rate, std::vector<float>* mono) {
+  for (std::size_t i = 0; i < frames; ++i) {
+    const float* frame = interleaved.data() + i * channels;
+    float value;
+    if (channels == 1) {
+      value = frame[0];
+    } else {
+      double sum = 0.0;
+      for (int c = 0; c < channels; ++c) sum += frame[c];
+      value = static_cast<float>(sum / channels);
+    }
+    if (!std::isfinite(value)) {
+      throw Error(ErrorKind::kInvalidInput, path + ": sample " + std::to_string(first + i) +
+                                                " (at " + Seconds((first + i) / source_rate) +
+                                                ") is " + (std::isnan(value) ? "NaN" : "infinite"));
+    }
+    (*mono)[i] = value;
+  }
+}
+
+}  // namespace
+
+DecodedAudio LoadAudio(const std::string& path, double target_rate) {
+  const std::unique_ptr<Decoder> decoder = CheckedDecoder(path, target_rate);
   DecodedAudio decoded;
   decoded.source_sample_rate = decoder->sample_rate;
   decoded.source_channels = decoder->channels;
   const double source_rate = decoder->sample_rate;
   if (target_rate <= 0) target_rate = source_rate;
   decoded.sample_rate = target_rate;
-  const bool resample = source_rate != target_rate;
-  const int channels = decoder->channels;
-  if (decoder->declared_frames > 0 && decoder->declared_frames < (1LL << 40)) {
-    // What the header declares, but no more than the file could hold: a damaged header may
-    // declare gigabytes (16 frames a byte allows for any compression audio files reach).
-    std::error_code size_error;
-    const std::uintmax_t bytes = std::filesystem::file_size(path, size_error);
-    const long long plausible =
-        size_error ? 0 : static_cast<long long>(std::min<std::uintmax_t>(bytes, 1ULL << 36)) * 16;
-    const long long frames = std::min(decoder->declared_frames, plausible);
-    decoded.samples.reserve(
-        ResampledLength(static_cast<std::size_t>(frames), source_rate, target_rate) + 512);
-  }
+  ReserveDeclared(path, *decoder, target_rate, &decoded.samples);
   std::unique_ptr<Resampler> resampler;
-  if (resample) resampler = std::make_unique<Resampler>(path, source_rate, target_rate);
+  if (source_rate != target_rate) {
+    resampler = std::make_unique<Resampler>(path, source_rate, target_rate);
+  }
 
+  const int channels = decoder->channels;
   std::vector<float> interleaved(kChunkFrames * static_cast<std::size_t>(channels));
   std::vector<float> mono(kChunkFrames);
   std::size_t total_frames = 0;
   for (;;) {
     const std::size_t got = decoder->Read(interleaved.data(), kChunkFrames);
     if (got == 0) break;
-    for (std::size_t i = 0; i < got; ++i) {
-      const float* frame = interleaved.data() + i * channels;
-      float value;
-      if (channels == 1) {
-        value = frame[0];
-      } else {
-        double sum = 0.0;
-        for (int c = 0; c < channels; ++c) sum += frame[c];
-        value = static_cast<float>(sum / channels);
-      }
-      if (!std::isfinite(value)) {
-        throw Error(ErrorKind::kInvalidInput,
-                    path + ": sample " + std::to_string(total_frames + i) + " (at " +
-                        Seconds((total_frames + i) / source_rate) + ") is " +
-                        (std::isnan(value) ? "NaN" : "infinite"));
-      }
-      mono[i] = value;
-    }
+    MixToMono(path, interleaved, got, channels, total_frames, source_rate, &mono);
     if (resampler) {
       resampler->Process(mono.data(), got, decoded.samples);
     } else {

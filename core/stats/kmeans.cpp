@@ -117,6 +117,87 @@ struct LloydLayout {
   std::size_t inertia() const { return changed() + 1; }
 };
 
+// One Lloyd assignment: every row's nearest centroid into labels and distances, and each block's
+// partial sums. `first` counts every row as changed.
+std::vector<double> LloydAssign(const float* rows, std::size_t count, const LloydLayout& layout,
+                                const NearestCentroid& nearest, bool first,
+                                std::vector<std::uint16_t>* labels, std::vector<float>* distances) {
+  const std::size_t d = layout.dim;
+  return BlockPartials(
+      count, layout.width(), [&](std::size_t, std::size_t begin, std::size_t end, double* p) {
+        std::vector<float> scratch(layout.clusters);
+        for (std::size_t r = begin; r < end; ++r) {
+          const float* row = rows + r * d;
+          const std::uint16_t label = nearest.Find(row, scratch.data(), &(*distances)[r]);
+          if (label != (*labels)[r] || first) p[layout.changed()] += 1.0;
+          (*labels)[r] = label;
+          p[layout.inertia()] += (*distances)[r];
+          p[layout.counts() + label] += 1.0;
+          double* sum = p + std::size_t(label) * d;
+          for (std::size_t c = 0; c < d; ++c) sum[c] += row[c];
+        }
+      });
+}
+
+// The blocks' partial results summed in block order (the same totals at any thread count).
+struct LloydTotals {
+  std::vector<double> sums;  // clusters x dim
+  std::vector<std::uint64_t> counts;
+  std::size_t changed = 0;
+  double inertia = 0.0;
+};
+
+LloydTotals SumPartials(const std::vector<double>& partial, std::size_t blocks,
+                        const LloydLayout& layout) {
+  LloydTotals totals;
+  totals.sums.assign(layout.clusters * layout.dim, 0.0);
+  totals.counts.assign(layout.clusters, 0);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const double* p = partial.data() + b * layout.width();
+    for (std::size_t i = 0; i < totals.sums.size(); ++i) totals.sums[i] += p[i];
+    for (std::size_t k = 0; k < layout.clusters; ++k) {
+      totals.counts[k] += std::uint64_t(p[layout.counts() + k]);
+    }
+    totals.changed += std::size_t(p[layout.changed()]);
+    totals.inertia += p[layout.inertia()];
+  }
+  return totals;
+}
+
+// Each centroid becomes the mean of its rows; an empty cluster takes over the worst-served row
+// (the first one on a tie), of all ranks.
+void MoveCentroids(const float* rows, const LloydTotals& totals, const LloydLayout& layout,
+                   std::vector<float>* distances, std::vector<float>* centroids) {
+  const std::size_t d = layout.dim;
+  const std::size_t first_empty =
+      std::size_t(std::find(totals.counts.begin(), totals.counts.end(), 0) - totals.counts.begin());
+  for (std::size_t k = 0; k < layout.clusters; ++k) {
+    float* centre = centroids->data() + k * d;
+    if (totals.counts[k] > 0) {
+      for (std::size_t c = 0; c < d; ++c) {
+        centre[c] = float(totals.sums[k * d + c] / double(totals.counts[k]));
+      }
+      continue;
+    }
+    if (k == first_empty) ShareRowsOfBlocks(distances);
+    const std::size_t far = static_cast<std::size_t>(
+        std::max_element(distances->begin(), distances->end()) - distances->begin());
+    std::copy(rows + far * d, rows + (far + 1) * d, centre);
+    (*distances)[far] = -1.0f;
+  }
+}
+
+void CheckKMeans(std::size_t count, int dim, const KMeansSettings& settings) {
+  Require(settings.clusters >= 1 && settings.clusters <= 65536, ErrorKind::kInvalidInput,
+          "k-means: clusters " + std::to_string(settings.clusters) + " outside 1..65536");
+  Require(settings.max_iterations >= 1, ErrorKind::kInvalidInput,
+          "k-means: max_iterations must be at least 1");
+  Require(dim >= 1, ErrorKind::kInvalidInput, "k-means: dimension must be at least 1");
+  Require(count >= static_cast<std::size_t>(settings.clusters), ErrorKind::kInvalidInput,
+          "k-means: " + std::to_string(count) + " rows cannot make " +
+              std::to_string(settings.clusters) + " clusters");
+}
+
 }  // namespace
 
 void AssignNearest(const float* centroids, int clusters, int dim, const float* rows,
@@ -134,77 +215,31 @@ void AssignNearest(const float* centroids, int clusters, int dim, const float* r
 }
 
 KMeans FitKMeans(const float* rows, std::size_t count, int dim, const KMeansSettings& settings) {
-  Require(settings.clusters >= 1 && settings.clusters <= 65536, ErrorKind::kInvalidInput,
-          "k-means: clusters " + std::to_string(settings.clusters) + " outside 1..65536");
-  Require(settings.max_iterations >= 1, ErrorKind::kInvalidInput,
-          "k-means: max_iterations must be at least 1");
-  Require(dim >= 1, ErrorKind::kInvalidInput, "k-means: dimension must be at least 1");
-  Require(count >= static_cast<std::size_t>(settings.clusters), ErrorKind::kInvalidInput,
-          "k-means: " + std::to_string(count) + " rows cannot make " +
-              std::to_string(settings.clusters) + " clusters");
-  const std::size_t k_count = static_cast<std::size_t>(settings.clusters);
-  const std::size_t d = static_cast<std::size_t>(dim);
+  CheckKMeans(count, dim, settings);
+  const LloydLayout layout{static_cast<std::size_t>(settings.clusters),
+                           static_cast<std::size_t>(dim)};
   util::Random rng(settings.seed);
-
   KMeans result;
   result.dim = dim;
   result.clusters = settings.clusters;
   RankPhase phase("km seed");
-  result.centroids = SeedPlusPlus(rows, count, d, k_count, rng);
+  result.centroids = SeedPlusPlus(rows, count, layout.dim, layout.clusters, rng);
   phase.Next("km lloyd");
 
-  const std::size_t blocks = BlockCount(count);
-  const LloydLayout layout{k_count, d};
   std::vector<std::uint16_t> labels(count, 0);
   std::vector<float> distances(count, 0.0f);
   for (int iteration = 0; iteration < settings.max_iterations; ++iteration) {
     const NearestCentroid nearest(result.centroids.data(), settings.clusters, dim);
-    const std::vector<double> partial = BlockPartials(
-        count, layout.width(), [&](std::size_t, std::size_t begin, std::size_t end, double* p) {
-          std::vector<float> scratch(k_count);
-          for (std::size_t r = begin; r < end; ++r) {
-            const float* row = rows + r * d;
-            const std::uint16_t label = nearest.Find(row, scratch.data(), &distances[r]);
-            if (label != labels[r] || iteration == 0) p[layout.changed()] += 1.0;
-            labels[r] = label;
-            p[layout.inertia()] += distances[r];
-            p[layout.counts() + label] += 1.0;
-            double* sum = p + std::size_t(label) * d;
-            for (std::size_t c = 0; c < d; ++c) sum[c] += row[c];
-          }
-        });
-    std::vector<double> sums(k_count * d, 0.0);
-    std::vector<std::uint64_t> counts(k_count, 0);
-    std::size_t changed = 0;
-    double inertia = 0.0;
-    for (std::size_t b = 0; b < blocks; ++b) {
-      const double* p = partial.data() + b * layout.width();
-      for (std::size_t i = 0; i < sums.size(); ++i) sums[i] += p[i];
-      for (std::size_t k = 0; k < k_count; ++k) counts[k] += std::uint64_t(p[layout.counts() + k]);
-      changed += std::size_t(p[layout.changed()]);
-      inertia += p[layout.inertia()];
-    }
+    const LloydTotals totals =
+        SumPartials(LloydAssign(rows, count, layout, nearest, iteration == 0, &labels, &distances),
+                    BlockCount(count), layout);
     result.iterations = iteration + 1;
-    result.inertia = inertia;
-    if (changed == 0) {  // the centroids are already the means of this assignment
+    result.inertia = totals.inertia;
+    if (totals.changed == 0) {  // the centroids are already the means of this assignment
       result.converged = true;
       break;
     }
-    const std::size_t first_empty =
-        std::size_t(std::find(counts.begin(), counts.end(), 0) - counts.begin());
-    for (std::size_t k = 0; k < k_count; ++k) {
-      float* centre = result.centroids.data() + k * d;
-      if (counts[k] > 0) {
-        for (std::size_t c = 0; c < d; ++c) centre[c] = float(sums[k * d + c] / double(counts[k]));
-        continue;
-      }
-      // An empty cluster takes over the worst-served row (first one on a tie), of all ranks.
-      if (k == first_empty) ShareRowsOfBlocks(&distances);
-      const std::size_t far = static_cast<std::size_t>(
-          std::max_element(distances.begin(), distances.end()) - distances.begin());
-      std::copy(rows + far * d, rows + (far + 1) * d, centre);
-      distances[far] = -1.0f;
-    }
+    MoveCentroids(rows, totals, layout, &distances, &result.centroids);
   }
   return result;
 }

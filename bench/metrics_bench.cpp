@@ -7,7 +7,6 @@
 
 #include <Eigen/Core>
 #include <cmath>
-#include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/metrics/evaluation.h"
@@ -15,6 +14,7 @@
 #include "core/metrics/geometric_features.h"
 #include "core/metrics/kinematic_beats.h"
 #include "core/metrics/kinetic_features.h"
+#include "core/util/random.h"
 
 namespace {
 
@@ -60,10 +60,10 @@ struct Covariances {
 };
 const Covariances& AistCovariances() {
   static const Covariances c = [] {
-    std::mt19937_64 rng(7);
+    util::Random rng(7);
     const auto rows = [&](int n) {
       Eigen::MatrixXd m(n, 72);
-      for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = double(rng() >> 11) * 0x1.0p-53;
+      for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = rng.Uniform();
       return m;
     };
     return Covariances{metrics::Covariance(rows(40)), metrics::Covariance(rows(1320))};

@@ -13,7 +13,6 @@
 #include <ctime>
 #include <filesystem>
 #include <functional>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -22,6 +21,7 @@
 #include "core/motion/pose_distance.h"
 #include "core/parallel.h"
 #include "core/util/median.h"
+#include "core/util/random.h"
 #include "core/util/timing.h"
 #include "storage/bvh.h"
 #include "storage/gltf.h"
@@ -33,10 +33,6 @@ using choreo::util::Median;
 
 using namespace choreo;
 using namespace choreo::motion;
-
-double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
 
 // The rotation-matrix FK the project started from, as the baseline.
 void MatrixFkPose(const Eigen::Vector3d& root, const Eigen::Quaterniond* rotations, double* out) {
@@ -58,12 +54,12 @@ void MatrixFkPose(const Eigen::Vector3d& root, const Eigen::Quaterniond* rotatio
 
 // A dance-like random motion: joints turn smoothly between random keys, the root wanders.
 Motion RandomMotion(int frames, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+  util::Random rng(seed);
   Motion m;
   m.Resize(frames);
   const auto random_rotation = [&] {
-    Eigen::Vector3d axis(Uniform(rng, -1, 1), Uniform(rng, -1, 1), Uniform(rng, -1, 1));
-    return Eigen::Quaterniond(Eigen::AngleAxisd(Uniform(rng, 0, 1.5), axis.normalized()));
+    Eigen::Vector3d axis(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+    return Eigen::Quaterniond(Eigen::AngleAxisd(rng.Uniform(0, 1.5), axis.normalized()));
   };
   for (int j = 0; j < kJointCount; ++j) {
     Eigen::Quaterniond from = random_rotation(), to = random_rotation();

@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 
 #include "core/error.h"
+#include "core/util/random.h"
 #include "tests/support/audio_reference.h"
 #include "tests/support/test_support.h"
 
@@ -174,9 +174,9 @@ TEST(AudioAnalysis, SilenceGivesNoBeatsShortInputIsDefined) {
   EXPECT_EQ(f.tempo_bpm, 0.0);
 
   // Shorter than one analysis frame (2048 samples): one frame, all defined, no beats.
-  std::mt19937_64 rng(3);
+  util::Random rng(3);
   std::vector<float> tiny(700);
-  for (float& v : tiny) v = static_cast<float>((rng() % 2001) / 1000.0 - 1.0);
+  for (float& v : tiny) v = static_cast<float>((rng.Bits() % 2001) / 1000.0 - 1.0);
   const MusicFeatures t = AnalyzeSamples(tiny.data(), tiny.size(), AnalysisSettings{});
   EXPECT_EQ(t.frame_count, 2);
   EXPECT_TRUE(t.beat_frames.empty());

@@ -3,12 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 #include <thread>
 
 #include "core/audio/analysis.h"
 #include "core/audio/chroma_cens.h"
 #include "core/audio/cqt.h"
+#include "core/util/random.h"
 #include "tests/support/audio_reference.h"
 #include "tests/support/test_support.h"
 
@@ -19,8 +19,7 @@ using testing::Sine;
 
 // A few partials with a slow vibrato and some noise: a signal every row responds to.
 std::vector<float> Music(double sr, double seconds, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<float> noise(0.0f, 0.02f);
+  util::Random rng(seed);
   std::vector<float> y(static_cast<std::size_t>(sr * seconds));
   const double partials[] = {55.0, 130.8, 261.6, 392.0, 659.3, 1318.5, 2637.0};
   for (std::size_t i = 0; i < y.size(); ++i) {
@@ -30,7 +29,7 @@ std::vector<float> Music(double sr, double seconds, unsigned seed) {
       const double f = partials[p] * (1.0 + 0.003 * std::sin(2 * M_PI * (0.3 + 0.1 * p) * t));
       v += 0.1 * std::sin(2 * M_PI * f * t + p);
     }
-    y[i] = static_cast<float>(v) + noise(rng);
+    y[i] = static_cast<float>(v) + static_cast<float>(0.02 * rng.Normal());
   }
   return y;
 }

@@ -4,7 +4,8 @@
 
 #include <cmath>
 #include <complex>
-#include <random>
+
+#include "core/util/random.h"
 
 namespace choreo::audio {
 namespace {
@@ -36,12 +37,11 @@ TEST(AudioHalfbandDecimator, TapsAreAHalfbandLowpass) {
 }
 
 TEST(AudioHalfbandDecimator, DecimateIsTheFilterAtEvenSamplesWithZeroOutside) {
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  util::Random rng(5);
   const std::vector<double>& taps = HalfbandTaps();
   for (long long n : {1LL, 47LL, 1000LL, 1001LL}) {
     std::vector<float> x(static_cast<std::size_t>(n));
-    for (float& v : x) v = u(rng);
+    for (float& v : x) v = static_cast<float>(rng.Uniform(-1.0, 1.0));
     for (long long start : {-60LL, -2LL, 0LL, 10LL, n - n % 2 + 4}) {
       const long long count = n / 2 + 40;
       std::vector<float> out(static_cast<std::size_t>(count));

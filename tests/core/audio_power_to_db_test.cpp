@@ -4,8 +4,9 @@
 
 #include <cmath>
 #include <limits>
-#include <random>
 #include <vector>
+
+#include "core/util/random.h"
 
 namespace choreo::audio {
 namespace {
@@ -40,10 +41,9 @@ TEST(AudioPowerToDb, SilenceIsMinus100AndTopDbCanBeDisabled) {
 
 TEST(AudioPowerToDb, Log10IsCorrectlyRoundedAndEdgesAreDefined) {
   // The vectorised log10 rounds to the float nearest the exact value, over the whole range.
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> exponent(-10.0, 38.0);
+  util::Random rng(3);
   std::vector<float> x(100000);
-  for (float& v : x) v = static_cast<float>(std::pow(10.0, exponent(rng)));
+  for (float& v : x) v = static_cast<float>(std::pow(10.0, rng.Uniform(-10.0, 38.0)));
   std::vector<float> db = x;
   PowerToDbSettings no_clip;
   no_clip.top_db = -1;

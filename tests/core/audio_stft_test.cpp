@@ -4,8 +4,9 @@
 
 #include <cmath>
 #include <complex>
-#include <random>
 #include <vector>
+
+#include "core/util/random.h"
 
 namespace choreo::audio {
 namespace {
@@ -25,9 +26,9 @@ TEST(AudioStft, FrameCountIsCentred) {
 }
 
 TEST(AudioStft, MatchesADirectDftIncludingZeroPaddedEdges) {
-  std::mt19937_64 rng(7);
+  util::Random rng(7);
   std::vector<float> y(5000);
-  for (float& v : y) v = static_cast<float>((rng() % 20001) / 10000.0 - 1.0);
+  for (float& v : y) v = static_cast<float>((rng.Bits() % 20001) / 10000.0 - 1.0);
   const Stft stft(StftSettings{256, 64, true});
   const int frames = FrameCount(y.size(), 64);
   std::vector<float> mags(static_cast<std::size_t>(frames) * stft.bins());

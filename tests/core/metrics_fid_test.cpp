@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/error.h"
@@ -12,6 +11,7 @@
 #include "core/metrics/geometric_features.h"
 #include "core/metrics/joint_input.h"
 #include "core/metrics/kinetic_features.h"
+#include "core/util/random.h"
 #include "tests/core/metrics_refs.h"
 
 namespace choreo::metrics {
@@ -100,10 +100,10 @@ TEST(Fid, FromStoredInputsMatchesTheEigenReference) {
 }
 
 Eigen::MatrixXd RandomRows(int rows, int cols, std::uint64_t seed, double scale = 1.0) {
-  std::mt19937_64 rng(seed);
+  util::Random rng(seed);
   Eigen::MatrixXd m(rows, cols);
   for (Eigen::Index i = 0; i < m.size(); ++i) {
-    m.data()[i] = scale * (double(rng() >> 11) * 0x1.0p-53 - 0.5);
+    m.data()[i] = scale * (rng.Uniform() - 0.5);
   }
   return m;
 }

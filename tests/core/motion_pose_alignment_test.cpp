@@ -7,6 +7,7 @@
 
 #include "core/motion/forward_kinematics.h"
 #include "core/motion/quaternion.h"
+#include "core/util/random.h"
 #include "tests/support/random_motion.h"
 
 namespace choreo::motion {
@@ -50,11 +51,11 @@ double DistanceAtAngle(const Pose& a, const Pose& b, double theta) {
 
 TEST(MotionPoseAlignment, RecoversAKnownYawAndTranslation) {
   const Motion m = testing::RandomMotion(40, 7);
-  std::mt19937_64 rng(11);
+  util::Random rng(11);
   for (int trial = 0; trial < 40; ++trial) {
     const Pose b = FkPose(m, trial);
-    const HorizontalTransform applied{testing::Uniform(rng, -M_PI, M_PI),
-                                      testing::Uniform(rng, -5, 5), testing::Uniform(rng, -5, 5)};
+    const HorizontalTransform applied{rng.Uniform(-M_PI, M_PI), rng.Uniform(-5, 5),
+                                      rng.Uniform(-5, 5)};
     const Pose a = Transformed(b, applied);
     const PoseAlignment found = AlignPoses(a.data(), b.data());
     EXPECT_NEAR(Wrap(found.transform.theta - applied.theta), 0.0, 1e-9);
@@ -83,14 +84,12 @@ TEST(MotionPoseAlignment, NeverBeatenByABruteForceSearchOverTheAngle) {
 
 TEST(MotionPoseAlignment, DistanceIsInvariantToYawAndTranslationOfEitherPose) {
   const Motion m = testing::RandomMotion(30, 5, 2.0);
-  std::mt19937_64 rng(13);
+  util::Random rng(13);
   for (int trial = 0; trial < 25; ++trial) {
     const Pose a = FkPose(m, trial), b = FkPose(m, 29 - trial);
     const double d = PoseDistance(a.data(), b.data());
-    const HorizontalTransform t1{testing::Uniform(rng, -4, 4), testing::Uniform(rng, -3, 3),
-                                 testing::Uniform(rng, -3, 3)};
-    const HorizontalTransform t2{testing::Uniform(rng, -4, 4), testing::Uniform(rng, -3, 3),
-                                 testing::Uniform(rng, -3, 3)};
+    const HorizontalTransform t1{rng.Uniform(-4, 4), rng.Uniform(-3, 3), rng.Uniform(-3, 3)};
+    const HorizontalTransform t2{rng.Uniform(-4, 4), rng.Uniform(-3, 3), rng.Uniform(-3, 3)};
     EXPECT_NEAR(PoseDistance(Transformed(a, t1).data(), b.data()), d, 1e-10);
     EXPECT_NEAR(PoseDistance(a.data(), Transformed(b, t2).data()), d, 1e-10);
     EXPECT_NEAR(PoseDistance(Transformed(a, t1).data(), Transformed(b, t2).data()), d, 1e-10);

@@ -3,10 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 #include <vector>
 
 #include "core/motion/quaternion.h"
+#include "core/util/random.h"
 #include "tests/support/random_motion.h"
 
 namespace choreo::motion {
@@ -37,13 +37,11 @@ TEST(MotionSpline, HermiteMatchesItsEndConditions) {
 }
 
 TEST(MotionSpline, QuaternionHermiteMatchesItsEndConditions) {
-  std::mt19937_64 rng(1);
+  util::Random rng(1);
   for (int trial = 0; trial < 50; ++trial) {
     const Eigen::Quaterniond a = testing::RandomRotation(rng), b = testing::RandomRotation(rng);
-    const Eigen::Vector3d wa(testing::Uniform(rng, -1, 1), testing::Uniform(rng, -1, 1),
-                             testing::Uniform(rng, -1, 1));
-    const Eigen::Vector3d wb(testing::Uniform(rng, -1, 1), testing::Uniform(rng, -1, 1),
-                             testing::Uniform(rng, -1, 1));
+    const Eigen::Vector3d wa(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+    const Eigen::Vector3d wb(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
     const auto q = [&](double s) { return QuaternionHermite(a, wa, b, wb, s); };
     EXPECT_LT(Angle(q(0), a), 1e-12);
     EXPECT_LT(Angle(q(1), b), 1e-9);
@@ -71,7 +69,7 @@ TEST(MotionSpline, SplinesPassThroughTheirKeys) {
 }
 
 TEST(MotionSpline, AngularVelocityIsContinuousThroughTheKeys) {
-  std::mt19937_64 rng(3);
+  util::Random rng(3);
   std::vector<Eigen::Quaterniond> keys;
   for (int k = 0; k < 12; ++k) keys.push_back(testing::RandomRotation(rng, 1.0));
   // Random signs must not matter.
@@ -129,13 +127,12 @@ TEST(MotionSpline, ReproducesUniformMotionExactly) {
 TEST(MotionSpline, ExpIsBitIdenticalWithSeparateSinAndCos) {
   double (*volatile sin_fn)(double) = std::sin;
   double (*volatile cos_fn)(double) = std::cos;
-  std::mt19937_64 rng(17);
+  util::Random rng(17);
   for (int i = 0; i < 2000000; ++i) {
     // Spline arguments: rotation vectors up to a few radians, many tiny, a few past 2 pi.
     const double scale = i % 4 == 0 ? 1e-3 : i % 50 == 0 ? 20.0 : 4.0;
-    const Eigen::Vector3d v(testing::Uniform(rng, -scale, scale),
-                            testing::Uniform(rng, -scale, scale),
-                            testing::Uniform(rng, -scale, scale));
+    const Eigen::Vector3d v(rng.Uniform(-scale, scale), rng.Uniform(-scale, scale),
+                            rng.Uniform(-scale, scale));
     const double phi = v.norm();
     const double scale_v = phi < 1e-6 ? 1.0 - phi * phi / 6.0 : sin_fn(phi) / phi;
     const Eigen::Quaterniond want(cos_fn(phi), scale_v * v.x(), scale_v * v.y(), scale_v * v.z());

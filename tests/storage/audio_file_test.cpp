@@ -7,12 +7,12 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <sstream>
 
 #include "core/audio/analysis.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "core/util/random.h"
 #include "tests/support/audio_reference.h"
 #include "tests/support/test_support.h"
 
@@ -116,8 +116,8 @@ TEST(AudioFile, DecodesEveryFormatMixesToMonoAndResamples) {
 TEST(AudioFile, NoResamplingAtTheAnalysisRateAndAnyRateFrom8To192kHz) {
   const std::string dir = testing::ScratchDir();
   std::vector<float> mono(30720);
-  std::mt19937_64 rng(11);
-  for (float& v : mono) v = static_cast<float>((rng() % 20001) / 20000.0 - 0.5);
+  util::Random rng(11);
+  for (float& v : mono) v = static_cast<float>((rng.Bits() % 20001) / 20000.0 - 0.5);
   ASSERT_TRUE(WriteAudio(dir + "/native.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 30720, 1, mono));
   const DecodedAudio native = LoadAudio(dir + "/native.wav", 30720);
   EXPECT_EQ(native.samples, mono);  // bit-identical: no resampler on the path
@@ -194,9 +194,9 @@ TEST(AudioFile, BadInputGetsAClearErrorNamingTheFile) {
             ErrorKind::kNotFound);
   EXPECT_NE(message.find("missing.wav"), std::string::npos) << message;
 
-  std::mt19937_64 rng(5);
+  util::Random rng(5);
   std::string garbage(20000, '\0');
-  for (char& c : garbage) c = static_cast<char>(rng());
+  for (char& c : garbage) c = static_cast<char>(rng.Bits());
   std::ofstream(dir + "/corrupt.wav", std::ios::binary) << garbage;
   EXPECT_EQ(KindOf([&] { LoadAudio(dir + "/corrupt.wav", 30720); }, &message), ErrorKind::kFormat);
   EXPECT_NE(message.find("corrupt.wav"), std::string::npos) << message;
@@ -232,9 +232,9 @@ TEST(AudioFile, AnEmptyOrRandomMp3SaysWhatIsWrong) {
   EXPECT_EQ(KindOf([&] { LoadAudio(dir + "/empty.mp3", 30720); }, &message), ErrorKind::kFormat);
   EXPECT_NE(message.find("empty.mp3: cannot decode audio: the file is empty"), std::string::npos)
       << message;
-  std::mt19937_64 rng(9);
+  util::Random rng(9);
   std::string noise(5000, '\0');
-  for (char& c : noise) c = static_cast<char>(rng());
+  for (char& c : noise) c = static_cast<char>(rng.Bits());
   // Named .mp3, .wav or .flac, noise is not audio, and libmpg123 (which libsndfile probes
   // unrecognised content with) prints nothing of its own.
   for (const char* name : {"noise.mp3", "noise.wav", "noise.flac"}) {
@@ -279,8 +279,8 @@ TEST(AudioFile, ADamagedFileIsAWarningOrBelowHalfItsLengthAnError) {
   std::ofstream(cut70, std::ios::binary) << bytes.substr(0, bytes.size() * 7 / 10);
   std::ofstream(cut30, std::ios::binary) << bytes.substr(0, bytes.size() * 3 / 10);
   std::string garbled = bytes;
-  std::mt19937_64 rng(3);
-  for (std::size_t i = 2000; i < garbled.size(); ++i) garbled[i] = static_cast<char>(rng());
+  util::Random rng(3);
+  for (std::size_t i = 2000; i < garbled.size(); ++i) garbled[i] = static_cast<char>(rng.Bits());
   const std::string garbled_path = dir + "/garbled.flac";
   std::ofstream(garbled_path, std::ios::binary) << garbled;
 
@@ -321,10 +321,10 @@ std::vector<float> MonoBySndfile(const std::string& path) {
 
 // `bytes` with 4 random bytes every 1/40 of the file from a quarter in: damaged MPEG frames.
 std::string Garbled(std::string bytes) {
-  std::mt19937_64 rng(1);
+  util::Random rng(1);
   for (std::size_t k = 0; k < 20; ++k) {
     const std::size_t at = bytes.size() / 4 + k * bytes.size() / 40;
-    for (std::size_t j = 0; j < 4; ++j) bytes[at + j] = static_cast<char>(rng());
+    for (std::size_t j = 0; j < 4; ++j) bytes[at + j] = static_cast<char>(rng.Bits());
   }
   return bytes;
 }

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/motion/quaternion.h"
+#include "core/util/random.h"
 #include "tests/support/random_motion.h"
 #include "tests/support/test_support.h"
 
@@ -158,13 +159,13 @@ std::string HandMadeBvh(const std::vector<std::string>& orders, const std::vecto
 }
 
 TEST(Bvh, ReaderTakesAnyChannelOrderNamingAndUnits) {
-  std::mt19937_64 rng(5);
+  util::Random rng(5);
   const std::vector<std::string> permutations = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
   std::vector<std::string> orders;
   std::vector<double> angles;
   for (int j = 0; j < kJointCount; ++j) {
-    orders.push_back(permutations[rng() % 6]);
-    for (int k = 0; k < 3; ++k) angles.push_back(testing::Uniform(rng, -170, 170));
+    orders.push_back(permutations[rng.Bits() % 6]);
+    for (int k = 0; k < 3; ++k) angles.push_back(rng.Uniform(-170, 170));
   }
   const BvhFile bvh = ParseBvh(HandMadeBvh(orders, angles, {12.5, 95.0, -40.0}), "hand.bvh");
   EXPECT_NEAR(bvh.unit_scale, 100.0, 1e-3);

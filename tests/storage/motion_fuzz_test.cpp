@@ -3,9 +3,8 @@
 // scripts/check.sh) no leak or out-of-bounds access.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "core/error.h"
+#include "core/util/random.h"
 #include "storage/bvh.h"
 #include "storage/file_util.h"
 #include "storage/npz.h"
@@ -18,10 +17,12 @@ namespace {
 
 constexpr int kMutationsPerSeed = 2500;
 
-std::string Mutate(const std::string& seed, std::mt19937_64& rng, bool text) {
+std::string Mutate(const std::string& seed, util::Random& rng, bool text) {
   std::string s = seed;
-  const auto pick = [&](std::size_t n) { return n == 0 ? 0 : static_cast<std::size_t>(rng() % n); };
-  const int operations = 1 + static_cast<int>(rng() % 4);
+  const auto pick = [&](std::size_t n) {
+    return n == 0 ? 0 : static_cast<std::size_t>(rng.Bits() % n);
+  };
+  const int operations = 1 + static_cast<int>(rng.Bits() % 4);
   static const std::uint64_t kInteresting[] = {
       0, 1, 0x7f, 0x80, 0xff, 0x7fffffff, 0xffffffff, std::uint64_t{1} << 62, ~std::uint64_t{0}};
   static const char* kTokens[] = {
@@ -29,12 +30,12 @@ std::string Mutate(const std::string& seed, std::mt19937_64& rng, bool text) {
       "JOINT x",      "End Site", "MOTION", "CHANNELS 6", "Frames: 7", ""};
   for (int op = 0; op < operations; ++op) {
     const std::size_t at = pick(s.size());
-    switch (rng() % (text ? 8 : 6)) {
+    switch (rng.Bits() % (text ? 8 : 6)) {
       case 0:
-        if (!s.empty()) s[at] = static_cast<char>(s[at] ^ (1 << (rng() % 8)));
+        if (!s.empty()) s[at] = static_cast<char>(s[at] ^ (1 << (rng.Bits() % 8)));
         break;
       case 1:
-        if (!s.empty()) s[at] = static_cast<char>(rng());
+        if (!s.empty()) s[at] = static_cast<char>(rng.Bits());
         break;
       case 2: {  // an interesting little-endian integer over the bytes here
         const std::uint64_t v = kInteresting[pick(std::size(kInteresting))];
@@ -42,7 +43,7 @@ std::string Mutate(const std::string& seed, std::mt19937_64& rng, bool text) {
           s[at + b] = static_cast<char>(v >> (8 * b));
         break;
       }
-      case 3: s.insert(at, std::string(1 + pick(16), static_cast<char>(rng()))); break;
+      case 3: s.insert(at, std::string(1 + pick(16), static_cast<char>(rng.Bits()))); break;
       case 4: s.erase(at, 1 + pick(64)); break;
       case 5: {
         const std::size_t length = std::min<std::size_t>(1 + pick(256), s.size() - at);
@@ -53,7 +54,7 @@ std::string Mutate(const std::string& seed, std::mt19937_64& rng, bool text) {
       default: {  // drop or repeat a whole line
         const std::size_t begin = s.rfind('\n', at) == std::string::npos ? 0 : s.rfind('\n', at);
         const std::size_t end = s.find('\n', at) == std::string::npos ? s.size() : s.find('\n', at);
-        if (rng() % 2) {
+        if (rng.Bits() % 2) {
           s.erase(begin, end - begin);
         } else {
           s.insert(begin, s.substr(begin, end - begin));
@@ -61,14 +62,14 @@ std::string Mutate(const std::string& seed, std::mt19937_64& rng, bool text) {
       }
     }
   }
-  if (rng() % 8 == 0) s.resize(pick(s.size() + 1));
+  if (rng.Bits() % 8 == 0) s.resize(pick(s.size() + 1));
   return s;
 }
 
 // Returns how many mutations parsed (the rest threw choreo::Error).
 template <typename Parse>
 int Fuzz(const std::string& seed, std::uint64_t rng_seed, bool text, Parse parse) {
-  std::mt19937_64 rng(rng_seed);
+  util::Random rng(rng_seed);
   int parsed = 0;
   for (int i = 0; i < kMutationsPerSeed; ++i) {
     const std::string input = Mutate(seed, rng, text);

@@ -4,20 +4,16 @@
 
 namespace choreo::testing {
 
-double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
-
-Eigen::Quaterniond RandomRotation(std::mt19937_64& rng, double max_angle) {
+Eigen::Quaterniond RandomRotation(util::Random& rng, double max_angle) {
   Eigen::Vector3d axis;
   do {
-    axis = Eigen::Vector3d(Uniform(rng, -1, 1), Uniform(rng, -1, 1), Uniform(rng, -1, 1));
+    axis = Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
   } while (axis.norm() < 1e-3 || axis.norm() > 1.0);
-  return Eigen::Quaterniond(Eigen::AngleAxisd(Uniform(rng, 0, max_angle), axis.normalized()));
+  return Eigen::Quaterniond(Eigen::AngleAxisd(rng.Uniform(0, max_angle), axis.normalized()));
 }
 
 motion::Motion RandomMotion(int frames, std::uint64_t seed, double max_angle) {
-  std::mt19937_64 rng(seed);
+  util::Random rng(seed);
   motion::Motion m;
   m.Resize(frames);
   constexpr int kKeyEvery = 15;
@@ -29,10 +25,10 @@ motion::Motion RandomMotion(int frames, std::uint64_t seed, double max_angle) {
       m.Rotation(f, j) = from.slerp(t, to);
     }
   }
-  Eigen::Vector3d root(Uniform(rng, -1, 1), Uniform(rng, 0.8, 1.0), Uniform(rng, -1, 1));
+  Eigen::Vector3d root(rng.Uniform(-1, 1), rng.Uniform(0.8, 1.0), rng.Uniform(-1, 1));
   for (int f = 0; f < frames; ++f) {
-    root += Eigen::Vector3d(Uniform(rng, -0.01, 0.01), Uniform(rng, -0.005, 0.005),
-                            Uniform(rng, -0.01, 0.01));
+    root += Eigen::Vector3d(rng.Uniform(-0.01, 0.01), rng.Uniform(-0.005, 0.005),
+                            rng.Uniform(-0.01, 0.01));
     m.root_positions[f] = root;
   }
   return m;

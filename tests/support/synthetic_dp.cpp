@@ -1,22 +1,24 @@
 #include "tests/support/synthetic_dp.h"
 
 #include <cmath>
-#include <random>
 
 #include "core/error.h"
+#include "core/util/random.h"
 
 namespace choreo::search {
 namespace {
 
-double Uniform(std::mt19937_64& rng) {
-  return ((rng() >> 11) + 0.5) * 0x1.0p-53;
+// In (0, 1), never 0 (the centre of util::Random::Uniform's 2^-53 cell): the data these tests
+// were written against.
+double Uniform(util::Random& rng) {
+  return ((rng.Bits() >> 11) + 0.5) * 0x1.0p-53;
 }
-int UniformInt(std::mt19937_64& rng, int n) {
+int UniformInt(util::Random& rng, int n) {
   return static_cast<int>(Uniform(rng) * n);
 }
 
 // A label sequence of `length` frames in runs, labels drawn from a style's few favourite bins.
-void AddLabels(std::mt19937_64& rng, const std::vector<int>& style, int bins, int length,
+void AddLabels(util::Random& rng, const std::vector<int>& style, int bins, int length,
                float* histogram) {
   int frame = 0;
   while (frame < length) {
@@ -28,7 +30,7 @@ void AddLabels(std::mt19937_64& rng, const std::vector<int>& style, int bins, in
   }
 }
 
-std::vector<int> Style(std::mt19937_64& rng, int bins) {
+std::vector<int> Style(util::Random& rng, int bins) {
   std::vector<int> style(4);
   for (int& b : style) b = UniformInt(rng, bins);
   return style;
@@ -40,7 +42,7 @@ void MakeSyntheticDp(const SyntheticDpSettings& s, double pdf_epsilon, Synthetic
   Require(s.steps >= 1 && s.segments_per_track >= 1 && s.candidates >= s.segments_per_track &&
               s.bins >= 2 && s.pose_dims >= 1 && s.mean_length >= 4,
           ErrorKind::kUsage, "synthetic dp: bad settings");
-  std::mt19937_64 rng(s.seed);
+  util::Random rng(s.seed);
   const int tracks = s.candidates / s.segments_per_track;
   const int C = tracks * s.segments_per_track, K = s.bins, d = s.pose_dims;
   const auto length = [&] {

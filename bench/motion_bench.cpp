@@ -160,21 +160,9 @@ double TimeWarpRows(int runs, bool quick) {
   return worst;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  int runs = 7;
-  bool quick = false;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
-    if (!std::strcmp(argv[i], "--quick")) quick = true;
-  }
-  std::printf("bench_motion: %d hardware threads, %d runs per row (median), D_pose kernel: %s\n",
-              HardwareThreads(), runs, PoseKernelName(PoseKernel::kAuto));
-  std::printf("%-44s %8s %3s %9s %9s %11s %11s %-8s %9s\n", "what", "size", "thr", "wall s",
-              "cpu s", "rate/wall", "rate/core", "unit", "vs base");
-
-  // ---- forward kinematics: an hour of 60 fps motion ----
+// ---- forward kinematics: an hour of 60 fps motion. Returns the largest |difference| between
+// the quaternion chain and the rotation-matrix baseline (m).
+double ForwardKinematicsRows(int runs, bool quick) {
   const int frames = quick ? 21600 : 216000;
   const Motion motion = RandomMotion(frames, 1);
   JointPositions joints;
@@ -200,8 +188,11 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < scalar_out.size(); ++i) {
     worst = std::max(worst, std::abs(scalar_out[i] - joints.xyz[i]));
   }
+  return worst;
+}
 
-  // ---- D_pose: all pairs of C poses ----
+// ---- D_pose: all pairs of C poses. Returns the baseline's checksum (so it is not optimised away).
+double PoseDistanceRows(int runs, bool quick) {
   const JointPositions dance = ForwardKinematics(RandomMotion(5000, 2));
   std::vector<int> picks(5000);
   for (int i = 0; i < 5000; ++i) picks[i] = i;
@@ -239,8 +230,11 @@ int main(int argc, char** argv) {
       }
     }
   }
-  const double warp_bits = TimeWarpRows(runs, quick);
-  // ---- motion writers: a 5-minute dance at 60 fps, one thread ----
+  return sink;
+}
+
+// ---- motion writers: a 5-minute dance at 60 fps, one thread. Prints the files' sizes.
+void WriterRows(int runs) {
   const int dance_frames = 18000;
   const Motion five_minutes = RandomMotion(dance_frames, 3);
   const std::string dance_size = std::to_string(dance_frames) + "f";
@@ -261,11 +255,30 @@ int main(int argc, char** argv) {
       Time(runs, 1, [&] { storage::WriteMotion(glb_path, five_minutes); }), dance_frames,
       "frames/s", writer_base);
   std::remove(glb_path.c_str());
-  std::printf("FK quaternion chain vs rotation matrices: max |difference| %.3g m; checksum %.6g\n",
-              worst, sink);
-  std::printf("time-warp, cached splines vs one sample at a time: %s\n",
-              warp_bits == 0.0 ? "bit for bit the same" : "DIFFERENT");
   std::printf("5-minute dance files: .glb %.2f MB (target < 8 MB), .gltf %.2f MB, .bvh %.2f MB\n",
               glb_bytes / 1e6, gltf_bytes / 1e6, bvh_bytes / 1e6);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int runs = 7;
+  bool quick = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
+    if (!std::strcmp(argv[i], "--quick")) quick = true;
+  }
+  std::printf("bench_motion: %d hardware threads, %d runs per row (median), D_pose kernel: %s\n",
+              HardwareThreads(), runs, PoseKernelName(PoseKernel::kAuto));
+  std::printf("%-44s %8s %3s %9s %9s %11s %11s %-8s %9s\n", "what", "size", "thr", "wall s",
+              "cpu s", "rate/wall", "rate/core", "unit", "vs base");
+  const double fk_worst = ForwardKinematicsRows(runs, quick);
+  const double sink = PoseDistanceRows(runs, quick);
+  const double warp_bits = TimeWarpRows(runs, quick);
+  WriterRows(runs);
+  std::printf("FK quaternion chain vs rotation matrices: max |difference| %.3g m; checksum %.6g\n",
+              fk_worst, sink);
+  std::printf("time-warp, cached splines vs one sample at a time: %s\n",
+              warp_bits == 0.0 ? "bit for bit the same" : "DIFFERENT");
   return 0;
 }

@@ -90,87 +90,64 @@ double LibrosaSeconds(const std::string& clip_path) {
   return warm.contains(key) && warm[key].is_number() ? warm[key].get<double>() : 0;
 }
 
-int RunTable(const std::string& folder, int runs) {
-  const std::vector<Clip> clips = Clips(folder, 20.0);
-  if (clips.empty()) {
-    std::fprintf(stderr, "bench_audio: no clips of >= 20 s in %s\n", folder.c_str());
-    return 1;
+// One clip's row of the table (medians of `runs`, one thread); false if a stage failed.
+struct ClipFigures {
+  double total = 0.0, analysis = 0.0, cqt_speedup = 0.0;  // seconds, seconds, ratio
+};
+bool ClipRow(const Clip& clip, const AnalysisSettings& settings, double rate, int runs,
+             ClipFigures* figures) {
+  std::vector<double> decode, resample, total, analysis, wall, librosa_cqt;
+  std::vector<AnalysisTimings> stages;
+  for (int r = 0; r < runs; ++r) {
+    const auto w0 = Clock::now();
+    double c0 = ThreadCpu();
+    const auto native = choreo::storage::LoadAudio(clip.path, 0.0);  // no resampling
+    decode.push_back(ThreadCpu() - c0);
+    c0 = ThreadCpu();
+    const auto decoded = choreo::storage::LoadAudio(clip.path, rate);
+    const double load = ThreadCpu() - c0;
+    resample.push_back(std::max(0.0, load - decode.back()));
+    AnalysisTimings timings;
+    c0 = ThreadCpu();
+    const auto result = choreo::audio::Analyze(decoded.samples.data(), decoded.samples.size(),
+                                               settings, false, &timings);
+    const double analyse = ThreadCpu() - c0;
+    analysis.push_back(analyse);
+    total.push_back(load + analyse);
+    wall.push_back(Since(w0));
+    stages.push_back(timings);
+    if (result.frame_count <= 0 || native.samples.empty()) return false;
+    // The baseline: the same CQT stage (filters, transform, fold to chroma) as librosa does it.
+    c0 = ThreadCpu();
+    const std::vector<float> chroma =
+        choreo::audio::CqtChroma(decoded.samples.data(), decoded.samples.size(), rate,
+                                 result.estimated_tuning, CqtAlgorithm::kLibrosaOctaves);
+    librosa_cqt.push_back(ThreadCpu() - c0);
+    if (chroma.empty()) return false;
   }
-  const AnalysisSettings settings;  // 60 fps
-  const double rate = choreo::audio::AnalysisSampleRate(settings.fps);
+  auto med = [&](double AnalysisTimings::*field) {
+    std::vector<double> v;
+    for (const auto& s : stages) v.push_back(s.*field);
+    return 1e3 * Median(v);
+  };
+  const double librosa = LibrosaSeconds(clip.path);
+  figures->total = Median(total);
+  figures->analysis = Median(analysis);
+  figures->cqt_speedup = 1e3 * Median(librosa_cqt) / med(&AnalysisTimings::cqt);
   std::printf(
-      "music analysis, 60 fps, one thread, median of %d runs, ms of thread CPU time\n"
-      "(total = decode + resample + analysis; wall = its wall time on this machine now;\n"
-      " librosa = its warm wall time for the whole feature set, one thread, OpenBLAS\n"
-      "   (refs/librosa/timing_openblas.json);\n"
-      " ratio = librosa / analysis; cqt = the default full-rate CQT stage, cqt-lib = the same\n"
-      " stage with librosa's octave-by-octave algorithm (--cqt librosa), the baseline)\n\n",
-      runs);
-  std::printf("%-26s %6s %6s %6s %6s %6s %6s %6s %6s %6s %7s %6s %6s %7s %7s %8s %6s\n", "clip",
-              "decode", "resamp", "spect", "mfcc", "onset", "tempo", "beats", "tuning", "cqt",
-              "cqt-lib", "cens", "analy", "total", "wall", "librosa", "ratio");
-  std::vector<double> totals;
-  std::vector<double> analyses;
-  std::vector<double> cqt_speedups;
-  {
-    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    for (const Clip& clip : clips) {
-      std::vector<double> decode, resample, total, analysis, wall, librosa_cqt;
-      std::vector<AnalysisTimings> stages;
-      for (int r = 0; r < runs; ++r) {
-        const auto w0 = Clock::now();
-        double c0 = ThreadCpu();
-        const auto native = choreo::storage::LoadAudio(clip.path, 0.0);  // no resampling
-        decode.push_back(ThreadCpu() - c0);
-        c0 = ThreadCpu();
-        const auto decoded = choreo::storage::LoadAudio(clip.path, rate);
-        const double load = ThreadCpu() - c0;
-        resample.push_back(std::max(0.0, load - decode.back()));
-        AnalysisTimings timings;
-        c0 = ThreadCpu();
-        const auto result = choreo::audio::Analyze(decoded.samples.data(), decoded.samples.size(),
-                                                   settings, false, &timings);
-        const double analyse = ThreadCpu() - c0;
-        analysis.push_back(analyse);
-        total.push_back(load + analyse);
-        wall.push_back(Since(w0));
-        stages.push_back(timings);
-        if (result.frame_count <= 0 || native.samples.empty()) return 1;
-        // The baseline: the same CQT stage (filters, transform, fold to chroma) as librosa does it.
-        c0 = ThreadCpu();
-        const std::vector<float> chroma =
-            choreo::audio::CqtChroma(decoded.samples.data(), decoded.samples.size(), rate,
-                                     result.estimated_tuning, CqtAlgorithm::kLibrosaOctaves);
-        librosa_cqt.push_back(ThreadCpu() - c0);
-        if (chroma.empty()) return 1;
-      }
-      auto med = [&](double AnalysisTimings::*field) {
-        std::vector<double> v;
-        for (const auto& s : stages) v.push_back(s.*field);
-        return 1e3 * Median(v);
-      };
-      const double librosa = LibrosaSeconds(clip.path);
-      const double t = Median(total);
-      totals.push_back(t);
-      analyses.push_back(Median(analysis));
-      cqt_speedups.push_back(1e3 * Median(librosa_cqt) / med(&AnalysisTimings::cqt));
-      std::printf(
-          "%-26s %6.1f %6.1f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %7.2f %6.2f %6.1f %7.1f "
-          "%7.1f %8.0f %6.0fx\n",
-          fs::path(clip.path).filename().string().substr(0, 26).c_str(), 1e3 * Median(decode),
-          1e3 * Median(resample), med(&AnalysisTimings::spectrogram), med(&AnalysisTimings::mfcc),
-          med(&AnalysisTimings::onset), med(&AnalysisTimings::tempo), med(&AnalysisTimings::beats),
-          med(&AnalysisTimings::tuning), med(&AnalysisTimings::cqt), 1e3 * Median(librosa_cqt),
-          med(&AnalysisTimings::cens), 1e3 * Median(analysis), 1e3 * t, 1e3 * Median(wall),
-          1e3 * librosa, librosa > 0 ? librosa / Median(analysis) : 0.0);
-    }
-  }
-  std::printf(
-      "\nmedian over clips: analysis %.1f ms, decode-to-beats %.1f ms per clip "
-      "(target <= 10 ms analysis); full-rate CQT %.2fx faster than librosa's octave CQT\n",
-      1e3 * Median(analyses), 1e3 * Median(totals), Median(cqt_speedups));
+      "%-26s %6.1f %6.1f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %7.2f %6.2f %6.1f %7.1f "
+      "%7.1f %8.0f %6.0fx\n",
+      fs::path(clip.path).filename().string().substr(0, 26).c_str(), 1e3 * Median(decode),
+      1e3 * Median(resample), med(&AnalysisTimings::spectrogram), med(&AnalysisTimings::mfcc),
+      med(&AnalysisTimings::onset), med(&AnalysisTimings::tempo), med(&AnalysisTimings::beats),
+      med(&AnalysisTimings::tuning), med(&AnalysisTimings::cqt), 1e3 * Median(librosa_cqt),
+      med(&AnalysisTimings::cens), 1e3 * figures->analysis, 1e3 * figures->total,
+      1e3 * Median(wall), 1e3 * librosa, librosa > 0 ? librosa / figures->analysis : 0.0);
+  return true;
+}
 
-  // Folder throughput on all cores: every clip analysed `copies` times, one task per file.
+// Folder throughput on all cores: every clip analysed `copies` times, one task per file.
+void FolderThroughput(const std::vector<Clip>& clips, const AnalysisSettings& settings, int runs) {
   const int threads = choreo::HardwareThreads();
   const int copies = std::max(4, 4 * threads);
   std::vector<std::string> jobs;
@@ -202,6 +179,42 @@ int RunTable(const std::string& folder, int runs) {
               audio_seconds / t1);
   std::printf("  %d threads: %7.1f files/s, %7.0fx real time, speed-up %.2f\n", threads,
               jobs.size() / tn, audio_seconds / tn, t1 / tn);
+}
+
+int RunTable(const std::string& folder, int runs) {
+  const std::vector<Clip> clips = Clips(folder, 20.0);
+  if (clips.empty()) {
+    std::fprintf(stderr, "bench_audio: no clips of >= 20 s in %s\n", folder.c_str());
+    return 1;
+  }
+  const AnalysisSettings settings;  // 60 fps
+  const double rate = choreo::audio::AnalysisSampleRate(settings.fps);
+  std::printf(
+      "music analysis, 60 fps, one thread, median of %d runs, ms of thread CPU time\n"
+      "(total = decode + resample + analysis; wall = its wall time on this machine now;\n"
+      " librosa = its warm wall time for the whole feature set, one thread, OpenBLAS\n"
+      "   (refs/librosa/timing_openblas.json);\n"
+      " ratio = librosa / analysis; cqt = the default full-rate CQT stage, cqt-lib = the same\n"
+      " stage with librosa's octave-by-octave algorithm (--cqt librosa), the baseline)\n\n",
+      runs);
+  std::printf("%-26s %6s %6s %6s %6s %6s %6s %6s %6s %6s %7s %6s %6s %7s %7s %8s %6s\n", "clip",
+              "decode", "resamp", "spect", "mfcc", "onset", "tempo", "beats", "tuning", "cqt",
+              "cqt-lib", "cens", "analy", "total", "wall", "librosa", "ratio");
+  std::vector<double> totals, analyses, cqt_speedups;
+  {
+    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    for (const Clip& clip : clips) {
+      ClipFigures f;
+      if (!ClipRow(clip, settings, rate, runs, &f)) return 1;
+      totals.push_back(f.total), analyses.push_back(f.analysis);
+      cqt_speedups.push_back(f.cqt_speedup);
+    }
+  }
+  std::printf(
+      "\nmedian over clips: analysis %.1f ms, decode-to-beats %.1f ms per clip "
+      "(target <= 10 ms analysis); full-rate CQT %.2fx faster than librosa's octave CQT\n",
+      1e3 * Median(analyses), 1e3 * Median(totals), Median(cqt_speedups));
+  FolderThroughput(clips, settings, runs);
   return 0;
 }
 

@@ -39,6 +39,18 @@ std::string MusicGenre(const std::string& music_id) {
   return music_id.substr(1, 2);
 }
 
+std::optional<SequenceStyle> SequenceStyleOf(const std::string& sequence_name) {
+  const auto is_code = [](const std::string& field, char first) {
+    return field.size() == 3 && field[0] == first && IsUpper(field[1]) && IsUpper(field[2]);
+  };
+  std::istringstream in(sequence_name);
+  SequenceStyle style;
+  if (!std::getline(in, style.genre, '_') || !std::getline(in, style.situation, '_'))
+    return std::nullopt;
+  if (!is_code(style.genre, 'g') || !is_code(style.situation, 's')) return std::nullopt;
+  return style;
+}
+
 std::optional<double> StartBpm(const std::string& music_id) {
   if (!IsMusicId(music_id)) return std::nullopt;
   const int digit = music_id[3] - '0';

@@ -24,6 +24,15 @@ std::string MusicId(const std::string& sequence_name);
 // The genre of a music id (mBR0 -> BR).
 std::string MusicGenre(const std::string& music_id);
 
+// The dance genre and situation of a sequence: its 1st and 2nd '_'-separated fields
+// (gBR_sBM_cAll_d04_mBR0_ch01 -> gBR, sBM; sBM is basic, sFM free). Nothing unless the name
+// has both in AIST++'s form (g or s, then two capitals).
+struct SequenceStyle {
+  std::string genre;      // "gBR"
+  std::string situation;  // "sBM"
+};
+std::optional<SequenceStyle> SequenceStyleOf(const std::string& sequence_name);
+
 // The start BPM FACT/AIST++ gave librosa's beat tracker (--aist-tempo-hints), from the music id
 // (REFERENCE.md section 5): digit * 10 + 80, or digit * 5 + 110 for house (mHO); nothing when
 // `music_id` is not a music id.

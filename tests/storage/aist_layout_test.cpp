@@ -28,6 +28,21 @@ TEST(AistLayout, MusicIdIsTheFifthFieldWhenItIsOne) {
 }
 
 // REFERENCE.md section 5: int(name[3]) * 10 + 80, or * 5 + 110 for mHO.
+TEST(AistLayout, SequenceStyleIsTheGenreAndSituationFields) {
+  const auto style = SequenceStyleOf("gBR_sBM_cAll_d04_mBR0_ch01");
+  ASSERT_TRUE(style.has_value());
+  EXPECT_EQ(style->genre, "gBR");
+  EXPECT_EQ(style->situation, "sBM");
+  EXPECT_EQ(SequenceStyleOf("gJS_sFM_cAll_d02_mJS4_ch09")->situation, "sFM");
+  EXPECT_EQ(SequenceStyleOf("gJS_sFM")->genre, "gJS");
+  EXPECT_FALSE(SequenceStyleOf("gJS").has_value()) << "no situation";
+  EXPECT_FALSE(SequenceStyleOf("gbr_sBM_cAll").has_value());
+  EXPECT_FALSE(SequenceStyleOf("gBR_xBM_cAll").has_value());
+  EXPECT_FALSE(SequenceStyleOf("gBRK_sBM_cAll").has_value());
+  EXPECT_FALSE(SequenceStyleOf("softcat_sample").has_value());
+  EXPECT_FALSE(SequenceStyleOf("").has_value());
+}
+
 TEST(AistLayout, StartBpmFromTheMusicId) {
   EXPECT_EQ(StartBpm("mBR0"), 80.0);
   EXPECT_EQ(StartBpm("mBR5"), 130.0);

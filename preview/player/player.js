@@ -1,10 +1,11 @@
 // choreo preview player. Plays a dance (24 SMPL joints) in 3D on a Canvas 2D with its own
 // perspective projection, depth sorting and shading, in sync with the embedded song.
 // The renderer is hand-written on purpose: three.js (WebGL) was tried on 2026-12-24 and drew the
-// same page, but in headless Chromium's software WebGL (SwiftShader) it took 29-43 ms a frame
-// against 2.5 ms here and played a 5-minute dance at 15-21 fps where this page holds 60, below
-// the 30 fps the browser test asks; it also added 0.56 MB and a bundler to the build
-// (docs/preview.md, "three.js instead of the hand-written renderer").
+// same page, but in headless Chromium's software WebGL (SwiftShader) it took 20-43 ms a frame
+// against 1.6-2.7 ms here and played a 5-minute dance at 15-21 fps on a busy machine (24-40 on a
+// quieter one) where this page holds 60, so the browser test's 30 fps would pass or fail with the
+// load; it also added 0.56 MB and a bundler to the build (docs/preview.md, "three.js instead of
+// the hand-written renderer").
 // Data (see docs/preview.md): #choreo-meta (JSON), #choreo-motion (base64: root positions as
 // float32 metres, then every other joint relative to the root as int16 millimetres), #choreo-song
 // (base64 audio, optional). URL: #t=SECONDS[&play][&speed=S][&yaw=DEG&pitch=DEG&dist=M];

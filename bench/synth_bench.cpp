@@ -8,6 +8,8 @@
 //               [--dir /tmp/x]
 //   bench_synth --realism [--real DIR] [--songs 60] [--dances-per-song 23] [--seconds 13]
 //               [--seed 7]    (DIR: default $CHOREO_SHARED or ../shared, data/motions/aistpp)
+//   bench_synth --joint-limits [--songs 60] [--dances-per-song 23] [--seconds 13] [--seed 7]
+//               (FindJointLimitViolations on every break and jazz dance of the plan)
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -17,13 +19,16 @@
 #include <ctime>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "core/synth/corpus_plan.h"
+#include "core/synth/dance_style.h"
 #include "core/synth/dance_synthesizer.h"
+#include "core/synth/joint_limits.h"
 #include "core/synth/music_synthesizer.h"
 #include "indexer/synthetic_corpus.h"
 #include "indexer/synthetic_realism.h"
@@ -52,11 +57,65 @@ Timing Median(std::vector<Timing> runs) {
   return runs[runs.size() / 2];
 }
 
+// The move a dance's frame is in, after the one before it: "toprock after six_step".
+std::string MoveAt(const synth::Dance& dance, const synth::DanceSpec& spec, int frame) {
+  const double beat = synth::BeatPosition(spec.beat_times, frame / dance.motion.fps);
+  std::string_view before = "-", now = "-";
+  for (const synth::PlacedMove& m : dance.moves) {
+    if (m.start_beat > beat) break;
+    before = now, now = m.name;
+  }
+  return std::string(now) + " after " + std::string(before);
+}
+
+// How many of the plan's break and jazz dances (the genres with floorwork and get-ups) leave a
+// human joint limit, and in how many joint-frames: the whole corpus, not only the tests' dances.
+void PrintJointLimits(const synth::CorpusPlanSettings& settings) {
+  const synth::CorpusPlan plan = synth::PlanCorpus(settings);
+  std::vector<std::size_t> counts(plan.dances.size(), 0), frames(plan.dances.size(), 0);
+  std::vector<double> worst(plan.dances.size(), 0.0);
+  std::vector<std::vector<std::string>> kinds(plan.dances.size());
+  tbb::parallel_for(std::size_t{0}, plan.dances.size(), [&](std::size_t i) {
+    const synth::DancePlan& d = plan.dances[i];
+    const synth::SongPlan& song_plan = plan.songs[std::size_t(d.song)];
+    const std::string_view genre = synth::DanceStyles()[std::size_t(song_plan.style)].genre;
+    if (genre != "gBR" && genre != "gJS") return;
+    const synth::Song song = synth::SynthesizeSong(song_plan.spec);
+    const synth::DanceSpec spec =
+        synth::PlannedDanceSpec(plan, d, song.beat_times, song.beats_per_bar);
+    const synth::Dance dance = synth::SynthesizeDance(spec);
+    const auto violations = synth::FindJointLimitViolations(dance.motion, {}, 1u << 30);
+    counts[i] = violations.size();
+    frames[i] = std::size_t(dance.motion.FrameCount());
+    for (const auto& v : violations) {
+      worst[i] = std::max(worst[i], v.value_deg - v.limit_deg);
+      kinds[i].push_back(std::string(motion::JointNames()[std::size_t(v.joint)]) + " " + v.measure +
+                         " in " + MoveAt(dance, spec, v.frame));
+    }
+  });
+  std::size_t dances = 0, bad = 0, joint_frames = 0, all = 0;
+  double beyond = 0.0;
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    if (frames[i] == 0) continue;
+    ++dances, all += frames[i], joint_frames += counts[i];
+    bad += counts[i] > 0, beyond = std::max(beyond, worst[i]);
+  }
+  std::printf(
+      "joint limits: %zu of %zu break and jazz dances leave one, %zu joint-frames in %zu frames, "
+      "up to "
+      "%.1f deg beyond\n",
+      bad, dances, joint_frames, all, beyond);
+  std::map<std::string, std::size_t> by_kind;  // (sorted: the same order at any thread count)
+  for (const auto& list : kinds)
+    for (const std::string& kind : list) ++by_kind[kind];
+  for (const auto& [kind, n] : by_kind) std::printf("  %-28s %6zu joint-frames\n", kind.c_str(), n);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int runs = 3;
-  bool realism = false, seed_given = false;
+  bool realism = false, joint_limits = false, seed_given = false;
   indexer::RealismSettings realism_settings;
   realism_settings.real_folder = indexer::DefaultRealMotionFolder(CHOREO_SOURCE_DIR "/../shared");
   synth::CorpusPlanSettings settings;
@@ -68,6 +127,10 @@ int main(int argc, char** argv) {
     const std::string flag = argv[i];
     if (flag == "--realism") {
       realism = true;
+      continue;
+    }
+    if (flag == "--joint-limits") {
+      joint_limits = true;
       continue;
     }
     if (i + 1 >= argc) break;
@@ -86,6 +149,12 @@ int main(int argc, char** argv) {
       dir = value;
     else if (flag == "--real")
       realism_settings.real_folder = value;
+  }
+  if (joint_limits) {
+    if (settings.seconds <= 0.0) settings.seconds = realism_settings.plan.seconds;
+    if (!seed_given) settings.seed = realism_settings.plan.seed;
+    PrintJointLimits(settings);
+    return 0;
   }
   if (realism) {
     if (settings.seconds <= 0.0) settings.seconds = realism_settings.plan.seconds;
@@ -119,14 +188,9 @@ int main(int argc, char** argv) {
   auto make_dances = [&] {
     tbb::parallel_for(std::size_t{0}, plan.dances.size(), [&](std::size_t i) {
       const synth::DancePlan& d = plan.dances[i];
-      synth::DanceSpec spec;
-      spec.style = plan.songs[d.song].style;
-      spec.beat_times = songs[d.song].beat_times;
-      spec.beats_per_bar = songs[d.song].beats_per_bar;
-      spec.seconds = settings.seconds;
-      spec.basic = d.basic;
-      spec.dancer = d.dancer;
-      spec.seed = d.seed;
+      const synth::Song& song = songs[std::size_t(d.song)];
+      const synth::DanceSpec spec =
+          synth::PlannedDanceSpec(plan, d, song.beat_times, song.beats_per_bar);
       synth::SynthesizeDance(spec);
     });
   };

@@ -269,15 +269,9 @@ SyntheticCorpusSummary WriteSyntheticCorpus(const std::string& folder_name,
   progress.Begin("synthesise dances", plan.dances.size());
   tbb::parallel_for(std::size_t{0}, plan.dances.size(), [&](std::size_t i) {
     const synth::DancePlan& dance_plan = plan.dances[i];
-    const synth::SongPlan& song_plan = plan.songs[dance_plan.song];
-    synth::DanceSpec spec;
-    spec.style = song_plan.style;
-    spec.beat_times = song_beats[dance_plan.song].times;
-    spec.beats_per_bar = song_beats[dance_plan.song].beats_per_bar;
-    spec.seconds = song_plan.spec.seconds;
-    spec.basic = dance_plan.basic;
-    spec.dancer = dance_plan.dancer;
-    spec.seed = dance_plan.seed;
+    const synth::DanceSpec spec =
+        synth::PlannedDanceSpec(plan, dance_plan, song_beats[dance_plan.song].times,
+                                song_beats[dance_plan.song].beats_per_bar);
     const synth::Dance dance = synth::SynthesizeDance(spec, settings.dance);
     const storage::SmplPickle pickle =
         storage::SmplFromMotion(dance.motion, dance.dancer.smpl_scaling);

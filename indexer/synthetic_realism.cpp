@@ -83,17 +83,10 @@ std::vector<Clip> SyntheticClips(const synth::CorpusPlan& plan,
   std::vector<Clip> clips(dances.size());
   tbb::parallel_for(std::size_t{0}, dances.size(), [&](std::size_t i) {
     const synth::DancePlan& dance_plan = plan.dances[dances[i]];
-    const synth::SongPlan& song_plan = plan.songs[std::size_t(dance_plan.song)];
     const auto at = std::lower_bound(songs.begin(), songs.end(), dance_plan.song);
     const synth::Song& song = rendered[std::size_t(at - songs.begin())];
-    synth::DanceSpec spec;
-    spec.style = song_plan.style;
-    spec.beat_times = song.beat_times;
-    spec.beats_per_bar = song.beats_per_bar;
-    spec.seconds = song_plan.spec.seconds;
-    spec.basic = dance_plan.basic;
-    spec.dancer = dance_plan.dancer;
-    spec.seed = dance_plan.seed;
+    const synth::DanceSpec spec =
+        synth::PlannedDanceSpec(plan, dance_plan, song.beat_times, song.beats_per_bar);
     const synth::Dance dance = synth::SynthesizeDance(spec);
     clips[i].joints = motion::ForwardKinematics(dance.motion);
     clips[i].fps = dance.motion.fps;

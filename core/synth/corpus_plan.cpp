@@ -79,4 +79,18 @@ CorpusPlan PlanCorpus(const CorpusPlanSettings& settings) {
   return plan;
 }
 
+DanceSpec PlannedDanceSpec(const CorpusPlan& plan, const DancePlan& dance,
+                           const std::vector<double>& beat_times, int beats_per_bar) {
+  const SongPlan& song = plan.songs[std::size_t(dance.song)];
+  DanceSpec spec;
+  spec.style = song.style;
+  spec.beat_times = beat_times;
+  spec.beats_per_bar = beats_per_bar;
+  spec.seconds = song.spec.seconds;
+  spec.basic = dance.basic;
+  spec.dancer = dance.dancer;
+  spec.seed = dance.seed;
+  return spec;
+}
+
 }  // namespace choreo::synth

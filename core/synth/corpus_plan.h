@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/synth/dance_synthesizer.h"
 #include "core/synth/music_synthesizer.h"
 
 namespace choreo::synth {
@@ -55,5 +56,9 @@ struct CorpusPlan {
 // Throws Error(kUsage) for counts outside 1..kMaxSongs, 1..kMaxDancesPerSong or a length
 // outside 2..600 s.
 CorpusPlan PlanCorpus(const CorpusPlanSettings& settings);
+
+// The spec of a planned dance to its song's beats.
+DanceSpec PlannedDanceSpec(const CorpusPlan& plan, const DancePlan& dance,
+                           const std::vector<double>& beat_times, int beats_per_bar);
 
 }  // namespace choreo::synth

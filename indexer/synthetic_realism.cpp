@@ -160,23 +160,23 @@ bool InGroup(const Clip& clip, const std::string& label) {
 
 RealismGroup MeasureGroup(const std::string& label, const std::vector<const Clip*>& synthetic,
                           const std::vector<const Clip*>& real) {
+  // One side's statistics of the group, its clip count and its share of the side's frames.
+  const auto side = [&](const std::vector<const Clip*>& clips, metrics::MotionStatistics* stats,
+                        int* count, double* share) {
+    metrics::MotionStatisticsAccumulator accumulator;
+    double frames = 0.0, all = 0.0;
+    for (const Clip* clip : clips) {
+      all += clip->joints.frames;
+      if (!InGroup(*clip, label)) continue;
+      accumulator.Add(clip->joints, clip->fps), frames += clip->joints.frames, ++*count;
+    }
+    *stats = accumulator.Summary();
+    *share = all > 0.0 ? frames / all : 0.0;
+  };
   RealismGroup group;
   group.label = label;
-  metrics::MotionStatisticsAccumulator s, r;
-  double s_frames = 0.0, s_all = 0.0, r_frames = 0.0, r_all = 0.0;
-  for (const Clip* clip : synthetic) {
-    s_all += clip->joints.frames;
-    if (!InGroup(*clip, label)) continue;
-    s.Add(clip->joints, clip->fps), s_frames += clip->joints.frames, ++group.synthetic_clips;
-  }
-  for (const Clip* clip : real) {
-    r_all += clip->joints.frames;
-    if (!InGroup(*clip, label)) continue;
-    r.Add(clip->joints, clip->fps), r_frames += clip->joints.frames, ++group.real_clips;
-  }
-  group.synthetic = s.Summary(), group.real = r.Summary();
-  group.synthetic_share = s_all > 0.0 ? s_frames / s_all : 0.0;
-  group.real_share = r_all > 0.0 ? r_frames / r_all : 0.0;
+  side(synthetic, &group.synthetic, &group.synthetic_clips, &group.synthetic_share);
+  side(real, &group.real, &group.real_clips, &group.real_share);
   return group;
 }
 

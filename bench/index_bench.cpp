@@ -28,7 +28,7 @@
 #include "core/progress.h"
 #include "core/util/median.h"
 #include "indexer/index_builder.h"
-#include "indexer/synthetic_corpus.h"
+#include "synth/corpus_writer.h"
 
 namespace {
 
@@ -153,12 +153,12 @@ void EnsureCorpus(const std::string& folder, double seconds) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     try {
-      indexer::SyntheticCorpusSettings settings;
+      synth::SyntheticCorpusSettings settings;
       settings.plan.songs = 60;
       settings.plan.dances_per_song = 23;
       settings.plan.seconds = seconds;
       NullProgress progress;
-      indexer::WriteSyntheticCorpus(folder, settings, progress);
+      synth::WriteSyntheticCorpus(folder, settings, progress);
       _exit(0);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "synth failed: %s\n", e.what());

@@ -37,13 +37,9 @@
 
 #include "core/parallel.h"
 #include "core/progress.h"
-#include "core/synth/corpus_plan.h"
-#include "core/synth/music_style.h"
-#include "core/synth/music_synthesizer.h"
 #include "core/util/median.h"
 #include "core/util/timing.h"
 #include "indexer/index_builder.h"
-#include "indexer/synthetic_corpus.h"
 #include "search/batch.h"
 #include "search/benchmarks.h"
 #include "search/generator.h"
@@ -52,6 +48,10 @@
 #include "storage/audio_writer.h"
 #include "storage/file_util.h"
 #include "storage/motion_io.h"
+#include "synth/corpus_plan.h"
+#include "synth/corpus_writer.h"
+#include "synth/music_style.h"
+#include "synth/music_synthesizer.h"
 
 extern char** environ;
 
@@ -84,7 +84,7 @@ std::string Database(const Options& o) {
   const fs::path ready = dir / "bench-ready";
   if (fs::exists(ready)) return (dir / "db").string();
   NullProgress progress;
-  indexer::SyntheticCorpusSettings corpus;
+  synth::SyntheticCorpusSettings corpus;
   corpus.plan.songs = songs;
   corpus.plan.dances_per_song = dances;
   corpus.plan.seconds = 13.0;
@@ -92,7 +92,7 @@ std::string Database(const Options& o) {
   std::printf("making the synthetic corpus (%d songs x %d dances of 13 s) ...\n", songs, dances);
   std::fflush(stdout);
   auto start = Clock::now();
-  indexer::WriteSyntheticCorpus((dir / "corpus").string(), corpus, progress);
+  synth::WriteSyntheticCorpus((dir / "corpus").string(), corpus, progress);
   std::printf("  %.1f s; indexing ...\n", Since(start));
   std::fflush(stdout);
   start = Clock::now();

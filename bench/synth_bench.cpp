@@ -2,7 +2,7 @@
 // music rendering and dance synthesis in memory, each at 1 thread (the baseline) and at every
 // thread, then the whole corpus written to disk. Prints medians of several runs.
 // --realism instead prints how the synthetic dances move next to real motion capture
-// (indexer/synthetic_realism.h; the corpus: 60 x 23 x 13 s, seed 7).
+// (synth/realism.h; the corpus: 60 x 23 x 13 s, seed 7).
 //
 //   bench_synth [--runs 3] [--songs 60] [--dances-per-song 23] [--seconds 20] [--seed 1]
 //               [--dir /tmp/x]
@@ -25,13 +25,13 @@
 
 #include "core/parallel.h"
 #include "core/progress.h"
-#include "core/synth/corpus_plan.h"
-#include "core/synth/dance_style.h"
-#include "core/synth/dance_synthesizer.h"
-#include "core/synth/joint_limits.h"
-#include "core/synth/music_synthesizer.h"
-#include "indexer/synthetic_corpus.h"
-#include "indexer/synthetic_realism.h"
+#include "synth/corpus_plan.h"
+#include "synth/corpus_writer.h"
+#include "synth/dance_style.h"
+#include "synth/dance_synthesizer.h"
+#include "synth/joint_limits.h"
+#include "synth/music_synthesizer.h"
+#include "synth/realism.h"
 
 namespace {
 
@@ -116,8 +116,8 @@ void PrintJointLimits(const synth::CorpusPlanSettings& settings) {
 int main(int argc, char** argv) {
   int runs = 3;
   bool realism = false, joint_limits = false, seed_given = false;
-  indexer::RealismSettings realism_settings;
-  realism_settings.real_folder = indexer::DefaultRealMotionFolder(CHOREO_SOURCE_DIR "/../shared");
+  synth::RealismSettings realism_settings;
+  realism_settings.real_folder = synth::DefaultRealMotionFolder(CHOREO_SOURCE_DIR "/../shared");
   synth::CorpusPlanSettings settings;
   settings.songs = 60;
   settings.dances_per_song = 23;
@@ -161,7 +161,7 @@ int main(int argc, char** argv) {
     if (!seed_given) settings.seed = realism_settings.plan.seed;
     realism_settings.plan = settings;
     try {
-      indexer::PrintRealismReport(indexer::MeasureRealism(realism_settings), stdout);
+      synth::PrintRealismReport(synth::MeasureRealism(realism_settings), stdout);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "bench_synth: %s\n", e.what());
       return 1;
@@ -227,10 +227,10 @@ int main(int argc, char** argv) {
   for (int r = 0; r < runs; ++r) {
     std::filesystem::remove_all(dir);
     NullProgress progress;
-    indexer::SyntheticCorpusSettings corpus;
+    synth::SyntheticCorpusSettings corpus;
     corpus.plan = settings;
     timings.push_back(
-        Measure([&] { bytes = indexer::WriteSyntheticCorpus(dir, corpus, progress).bytes; }));
+        Measure([&] { bytes = synth::WriteSyntheticCorpus(dir, corpus, progress).bytes; }));
   }
   const Timing t = Median(timings);
   std::printf("%-22s %7d %10.2f %10.2f %12.1f %14.0f %10s\n", "whole corpus to disk", all, t.wall,

@@ -4,7 +4,8 @@ file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 add_executable(choreo ${cli_sources})
 target_include_directories(choreo PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(choreo PRIVATE choreo_options choreo_core choreo_storage choreo_preview
-                                     choreo_indexer choreo_eval choreo_search choreo_bench_quality
+                                     choreo_indexer choreo_eval choreo_search choreo_synth
+                                     choreo_bench_quality
                                      choreo_flann CLI11::CLI11
                                      nlohmann_json::nlohmann_json)
 # build/choreo, where the README says it is.

@@ -17,7 +17,7 @@ echo "== folder includes (docs/architecture.md, \"Folders\") =="
 scripts/check_includes.sh
 
 echo "== clang-format (.clang-format) =="
-find core storage mpi preview eval indexer search cli python bench tests fuzz \( -name '*.cpp' -o -name '*.h' \) -print0 |
+find core storage mpi preview synth eval indexer search cli python bench tests fuzz \( -name '*.cpp' -o -name '*.h' \) -print0 |
   xargs -0 clang-format --dry-run --Werror
 
 echo "== release build (warnings are errors) =="

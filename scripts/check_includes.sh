@@ -13,6 +13,7 @@ declare -A allowed=(
   [mpi]="core mpi"
   [storage]="core storage"
   [preview]="core storage preview"
+  [synth]="core storage synth"
   [indexer]="core storage indexer"
   [search]="core storage search"
   [eval]="core storage eval"
@@ -25,10 +26,7 @@ declare -A allowed=(
 
 # Includes that break the rule until a pending move lands, as "file include". Keep this empty:
 # each entry names the move that removes it.
-#   search/generation_preview.h: the preview of a generated dance belongs above search (cli/).
-exceptions=(
-  "search/generation_preview.h preview/html.h"
-)
+exceptions=()
 
 # The C++ sources below the root (or below folder $1): git's files, tracked or not ignored;
 # outside a git checkout every file but those of build*/ and hidden folders.

@@ -1,2 +1,2 @@
 choreo_library(choreo_search)
-target_link_libraries(choreo_search ${CHOREO_LIBRARY_SCOPE} choreo_core choreo_storage choreo_preview choreo_flann)
+target_link_libraries(choreo_search ${CHOREO_LIBRARY_SCOPE} choreo_core choreo_storage choreo_flann)

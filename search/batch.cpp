@@ -11,7 +11,6 @@
 
 #include "core/error.h"
 #include "core/log.h"
-#include "search/generation_preview.h"
 #include "search/provenance.h"
 #include "storage/audio_file.h"
 #include "storage/file_util.h"
@@ -77,6 +76,10 @@ std::vector<std::string> FindSongs(const std::vector<std::string>& inputs) {
   return songs;
 }
 
+std::string PreviewPathFor(const std::string& motion_output) {
+  return fs::path(motion_output).replace_extension(".html").string();
+}
+
 std::vector<BatchJob> PlanBatch(const std::vector<std::string>& songs, const std::string& folder,
                                 const std::string& format) {
   std::vector<BatchJob> jobs;
@@ -105,13 +108,14 @@ BatchSummary RunBatch(const Generator& generator, const std::vector<BatchJob>& j
     out.song = job.song;
     out.output = job.output;
     try {
-      if (settings.skip_finished && Finished(job, settings_json, settings.preview)) {
+      const bool preview = static_cast<bool>(settings.write_preview);
+      if (settings.skip_finished && Finished(job, settings_json, preview)) {
         out.status = SongOutcome::Status::kSkipped;
       } else {
         Generation g = generator.GenerateForFile(job.song, settings.generate);
         WriteGeneration(job.output, job.song, settings.generate, &g, generator, settings.compress);
-        if (settings.preview) {
-          WriteGenerationPreview(PreviewPathFor(job.output), job.song, job.output, g);
+        if (preview) {
+          settings.write_preview(PreviewPathFor(job.output), job, g);
           RecordPreviewFile(ProvenancePath(job.output), PreviewPathFor(job.output));
         }
         out.status = SongOutcome::Status::kGenerated;

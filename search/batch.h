@@ -4,6 +4,7 @@
 // summary gives every song's status and phase timings.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,10 +20,16 @@ struct BatchJob {
   std::string output;  // OUTDIR/<song stem>.<format>
 };
 
+// Writes the HTML preview of `generation`, the dance of `job` (already written to job.output), at
+// `html_path`. The CLI gives cli/generation_preview's writer: search does not link preview/.
+using PreviewWriter = std::function<void(const std::string& html_path, const BatchJob& job,
+                                         const Generation& generation)>;
+
 struct BatchSettings {
   GenerateSettings generate;
   bool skip_finished = true;
-  bool preview = false;   // also write each dance's HTML preview, PreviewPathFor(output)
+  PreviewWriter
+      write_preview;      // when set, each dance's HTML preview too, at PreviewPathFor(output)
   bool compress = false;  // gzip .h5 outputs (storage::MotionWriteOptions::compress)
 };
 
@@ -53,6 +60,9 @@ std::vector<std::string> FindSongs(const std::vector<std::string>& inputs);
 // One job per song, outputs in `folder` as <stem>.<format>; songs with the same stem get -2, -3.
 std::vector<BatchJob> PlanBatch(const std::vector<std::string>& songs, const std::string& folder,
                                 const std::string& format);
+
+// The preview path of a motion output: OUT-stem.html beside it (`--preview` of generate and batch).
+std::string PreviewPathFor(const std::string& motion_output);
 
 BatchSummary RunBatch(const Generator& generator, const std::vector<BatchJob>& jobs,
                       const BatchSettings& settings, ProgressSink& progress);

@@ -21,6 +21,7 @@ function(choreo_test_executable target sources)
                                              UNITY_BUILD_BATCH_SIZE ${CHOREO_UNITY_BATCH})
   target_link_libraries(${target} PRIVATE choreo_test_support choreo_core choreo_storage
                                           choreo_preview choreo_indexer choreo_eval choreo_search
+                                          choreo_synth
                                           choreo_bench_quality
                                           GTest::gtest_main GTest::gmock
                                           nlohmann_json::nlohmann_json)
@@ -43,7 +44,7 @@ function(choreo_test_suite folder)
   endif()
 endfunction()
 
-foreach(folder core storage preview eval indexer search bench cli)
+foreach(folder core storage preview synth eval indexer search bench cli)
   choreo_test_suite(${folder})
 endforeach()
 file(GLOB browser_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_browser_test.cpp)

@@ -22,11 +22,11 @@
 #include "eval/seam_junctions.h"
 #include "indexer/corpus.h"
 #include "indexer/index_builder.h"
-#include "indexer/synthetic_corpus.h"
 #include "search/generator.h"
 #include "search/provenance.h"
 #include "storage/audio_file.h"
 #include "storage/motion_io.h"
+#include "synth/corpus_writer.h"
 
 namespace choreo::bench {
 namespace {
@@ -53,13 +53,13 @@ struct Data {
 // --seconds 13 --seed 7`), its train split indexed (`choreo index C -o DB --split train`).
 Data BuildSyntheticData(const QualitySettings& s, ProgressSink& progress) {
   const fs::path work = fs::path(s.workdir) / "quality";
-  indexer::SyntheticCorpusSettings corpus;
+  synth::SyntheticCorpusSettings corpus;
   corpus.plan.songs = s.quick ? 6 : 60;
   corpus.plan.dances_per_song = s.quick ? 6 : 23;
   corpus.plan.seconds = s.quick ? 8.0 : 13.0;
   corpus.plan.seed = 7;
   corpus.replace_other_settings = true;  // the work folder is the suite's own (--quick or not)
-  indexer::WriteSyntheticCorpus((work / "corpus").string(), corpus, progress);
+  synth::WriteSyntheticCorpus((work / "corpus").string(), corpus, progress);
   indexer::IndexSettings index;
   index.corpus.corpus = (work / "corpus").string();
   index.corpus.split = "train";

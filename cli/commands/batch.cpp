@@ -8,6 +8,7 @@
 #include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "cli/generate_options.h"
+#include "cli/generation_preview.h"
 #include "cli/progress_bar.h"
 #include "core/communicator.h"
 #include "core/error.h"
@@ -48,7 +49,12 @@ void SetupBatch(CLI::App* command) {
     search::BatchSettings batch;
     batch.generate = settings->Resolve();
     batch.skip_finished = !options->force;
-    batch.preview = options->preview;
+    if (options->preview) {
+      batch.write_preview = [](const std::string& html, const search::BatchJob& job,
+                               const search::Generation& g) {
+        WriteGenerationPreview(html, job.song, job.output, g);
+      };
+    }
     std::vector<NamedPath> inputs = {{"DB", settings->database}};
     for (const std::string& song : options->songs) inputs.push_back({"SONGS", song});
     CheckOutput(options->output, {"-o", {}, inputs});

@@ -22,11 +22,11 @@
 #include "core/parallel.h"
 #include "core/util/timing.h"
 #include "indexer/index_builder.h"
-#include "indexer/synthetic_corpus.h"
-#include "indexer/synthetic_realism.h"
 #include "search/benchmarks.h"
 #include "storage/audio_file.h"
 #include "storage/file_util.h"
+#include "synth/corpus_writer.h"
+#include "synth/realism.h"
 
 namespace choreo::cli {
 namespace {
@@ -60,15 +60,15 @@ struct Report {
 
 // The data: a synthetic corpus in the AIST++ layout, its songs and the one the latency runs on.
 struct BenchCorpus {
-  indexer::SyntheticCorpusSettings settings;
-  indexer::SyntheticCorpusSummary made;
+  synth::SyntheticCorpusSettings settings;
+  synth::SyntheticCorpusSummary made;
   std::vector<std::string> songs;
   std::string test_song;
 };
 
 BenchCorpus SynthesiseCorpus(bool quick, const fs::path& work, ProgressSink& progress) {
   BenchCorpus c;
-  indexer::SyntheticCorpusSettings& corpus = c.settings;
+  synth::SyntheticCorpusSettings& corpus = c.settings;
   corpus.plan.songs = quick ? 10 : 30;
   corpus.plan.dances_per_song = quick ? 4 : 12;
   corpus.plan.seconds = quick ? 20.0 : 30.0;
@@ -77,7 +77,7 @@ BenchCorpus SynthesiseCorpus(bool quick, const fs::path& work, ProgressSink& pro
               corpus.plan.songs * corpus.plan.dances_per_song, corpus.plan.seconds,
               (work / "corpus").string().c_str());
   std::fflush(stdout);
-  c.made = indexer::WriteSyntheticCorpus((work / "corpus").string(), corpus, progress);
+  c.made = synth::WriteSyntheticCorpus((work / "corpus").string(), corpus, progress);
   const json manifest = json::parse(std::ifstream(work / "corpus" / "synth.json"));
   for (const json& m : manifest["music"]) {
     c.songs.push_back((work / "corpus" / m["file"].get<std::string>()).string());
@@ -203,7 +203,7 @@ void RunBench(const BenchOptions& o, int threads, ProgressSink& progress) {
   BenchRetrieval(o.quick, &report);
 
   PrintRows(report.rows);
-  indexer::PrintRealismSection(o.quick, stdout);  // how the synthetic dances move against real ones
+  synth::PrintRealismSection(o.quick, stdout);  // how the synthetic dances move against real ones
   if (!o.json.empty()) {
     storage::WriteFileAtomically(o.json, report.j.dump(2) + "\n");
     std::printf("json: %s\n", o.json.c_str());

@@ -9,15 +9,15 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/generation_preview.h"
 #include "cli/progress_bar.h"
 #include "core/error.h"
 #include "indexer/index_builder.h"
-#include "indexer/synthetic_corpus.h"
 #include "preview/contact_sheet.h"
-#include "search/generation_preview.h"
 #include "search/generator.h"
 #include "search/provenance.h"
 #include "storage/dance_database.h"
+#include "synth/corpus_writer.h"
 
 namespace choreo::cli {
 namespace {
@@ -52,13 +52,13 @@ __attribute__((format(printf, 2, 3))) void Say(const DemoContext& c, const char*
 
 // Step 1: a small synthetic corpus, one song per style and then some.
 void SynthStep(DemoContext& c) {
-  indexer::SyntheticCorpusSettings settings;
+  synth::SyntheticCorpusSettings settings;
   settings.plan.songs = 20;
   settings.plan.dances_per_song = 3;
   settings.plan.seconds = 12.0;
   settings.plan.seed = 1;
-  const indexer::SyntheticCorpusSummary s =
-      indexer::WriteSyntheticCorpus(c.corpus.string(), settings, *c.progress);
+  const synth::SyntheticCorpusSummary s =
+      synth::WriteSyntheticCorpus(c.corpus.string(), settings, *c.progress);
   Say(c, "      %d songs, %d dances (%.1f min of motion) in %s\n", s.songs, s.dances,
       s.dance_seconds / 60.0, c.corpus.string().c_str());
   c.outputs.push_back("synthetic corpus: " + c.corpus.string() + " (see synth.json)");
@@ -104,8 +104,7 @@ void GenerateStep(DemoContext& c) {
       g.music.empty() ? "?" : index->music[g.music.front().index].id.c_str(), 1e3 * t.Total());
   c.outputs.push_back("dance (BVH, opens in Blender): " + dance);
   c.outputs.push_back("where each beat's dance comes from: " + search::ProvenancePath(dance));
-  const storage::PreviewSummary p =
-      search::WriteGenerationPreview(c.preview.string(), c.song, dance, g);
+  const storage::PreviewSummary p = WriteGenerationPreview(c.preview.string(), c.song, dance, g);
   Say(c, "      preview page: %.1f MB\n", p.html_bytes / 1e6);
   const std::string sheet = (c.workdir / "dance.png").string();
   storage::ContactSheetOptions sheet_options;

@@ -9,8 +9,8 @@
 #include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "cli/generate_options.h"
+#include "cli/generation_preview.h"
 #include "core/error.h"
-#include "search/generation_preview.h"
 #include "search/generator.h"
 #include "search/provenance.h"
 #include "storage/dance_database.h"
@@ -99,7 +99,7 @@ void SetupGenerate(CLI::App* command) {
     if (!common->quiet) PrintSummary(options->output, g, *index);
     if (!options->preview.empty()) {
       const storage::PreviewSummary p =
-          search::WriteGenerationPreview(options->preview, options->song, options->output, g);
+          WriteGenerationPreview(options->preview, options->song, options->output, g);
       if (!common->quiet) {
         std::printf("preview: %s (%.1f MB; open it in a browser)\n", options->preview.c_str(),
                     p.html_bytes / 1e6);

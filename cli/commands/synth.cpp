@@ -6,7 +6,7 @@
 #include "cli/argument_checks.h"
 #include "cli/command.h"
 #include "cli/progress_bar.h"
-#include "indexer/synthetic_corpus.h"
+#include "synth/corpus_writer.h"
 
 namespace choreo::cli {
 namespace {
@@ -48,11 +48,11 @@ void SetupSynth(CLI::App* command) {
     CheckOutput(options->folder, {"-o", {}, {}});
     ProgressBar bar(!common->quiet);
     const auto start = std::chrono::steady_clock::now();
-    indexer::SyntheticCorpusSettings settings;
+    synth::SyntheticCorpusSettings settings;
     settings.plan = options->plan;
     settings.replace_other_settings = options->force;
-    const indexer::SyntheticCorpusSummary s =
-        indexer::WriteSyntheticCorpus(options->folder, settings, bar);
+    const synth::SyntheticCorpusSummary s =
+        synth::WriteSyntheticCorpus(options->folder, settings, bar);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!common->quiet) {

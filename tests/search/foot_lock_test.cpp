@@ -12,7 +12,7 @@
 #include "core/metrics/pfc.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/motion/skeleton.h"
-#include "core/synth/dance_synthesizer.h"
+#include "synth/dance_synthesizer.h"
 
 namespace choreo::search {
 namespace {

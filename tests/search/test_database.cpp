@@ -10,10 +10,10 @@
 #include <nlohmann/json.hpp>
 
 #include "core/progress.h"
-#include "core/synth/dance_synthesizer.h"
-#include "core/synth/music_synthesizer.h"
 #include "indexer/index_builder.h"
-#include "indexer/synthetic_corpus.h"
+#include "synth/corpus_writer.h"
+#include "synth/dance_synthesizer.h"
+#include "synth/music_synthesizer.h"
 #include "tests/indexer/corpus_test_data.h"
 #include "tests/support/test_support.h"
 
@@ -84,12 +84,12 @@ TestDatabase Make() {
       fs::remove_all(root / "corpus");
       fs::remove_all(root / "db");
       NullProgress progress;
-      indexer::SyntheticCorpusSettings corpus;
+      synth::SyntheticCorpusSettings corpus;
       corpus.plan.songs = 40;
       corpus.plan.dances_per_song = 2;
       corpus.plan.seconds = 12.0;
       corpus.plan.seed = 7;
-      indexer::WriteSyntheticCorpus(t.corpus, corpus, progress);
+      synth::WriteSyntheticCorpus(t.corpus, corpus, progress);
       indexer::IndexSettings index;
       index.corpus.corpus = t.corpus;
       index.corpus.split = "train";

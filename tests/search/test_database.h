@@ -26,7 +26,7 @@ const TestDatabase& SharedDatabase();
 // A generator over SharedDatabase()'s index, made once per process.
 const Generator& SharedGenerator();
 
-// A small database that does not depend on the dance synthesizer (core/synth): one click-track
+// A small database that does not depend on the dance synthesizer (synth): one click-track
 // song per entry of `bpms` (indexer test data: a click on every beat over a chord, pitch by
 // song) with `dances_per_song` smooth sinusoidal dances of `seconds` each, K = 8 clusters.
 // Built under `dir` (a test's scratch folder) in the calling process.

@@ -265,8 +265,16 @@ int main(int argc, char** argv) {
   int runs = 7;
   bool quick = false;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
-    if (!std::strcmp(argv[i], "--quick")) quick = true;
+    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) {
+      runs = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--quick")) {
+      quick = true;
+    } else {
+      const bool help = !std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h");
+      if (!help) std::fprintf(stderr, "bench_motion: unknown or incomplete option %s\n", argv[i]);
+      std::fputs("usage: bench_motion [--runs N] [--quick]\n", help ? stdout : stderr);
+      return help ? 0 : 2;
+    }
   }
   std::printf("bench_motion: %d hardware threads, %d runs per row (median), D_pose kernel: %s\n",
               HardwareThreads(), runs, PoseKernelName(PoseKernel::kAuto));

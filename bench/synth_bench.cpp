@@ -4,7 +4,7 @@
 // --realism instead prints how the synthetic dances move next to real motion capture
 // (synth/realism.h; the corpus: 60 x 23 x 13 s, seed 7).
 //
-//   bench_synth [--runs 3] [--songs 60] [--dances-per-song 23] [--seconds 20] [--seed 1]
+//   bench_synth [--help] [--runs 3] [--songs 60] [--dances-per-song 23] [--seconds 20] [--seed 1]
 //               [--dir /tmp/x]
 //   bench_synth --realism [--real DIR] [--songs 60] [--dances-per-song 23] [--seconds 13]
 //               [--seed 7]    (DIR: default $CHOREO_SHARED or ../shared, data/motions/aistpp)
@@ -111,63 +111,65 @@ void PrintJointLimits(const synth::CorpusPlanSettings& settings) {
   for (const auto& [kind, n] : by_kind) std::printf("  %-28s %6zu joint-frames\n", kind.c_str(), n);
 }
 
-}  // namespace
+constexpr const char* kUsage =
+    "usage: bench_synth [--runs N] [--songs N] [--dances-per-song N] [--seconds S] [--seed K]\n"
+    "                   [--dir DIR]\n"
+    "       bench_synth --realism [--real DIR] [--songs N] [--dances-per-song N] [--seconds S]\n"
+    "                   [--seed K]\n"
+    "       bench_synth --joint-limits [--songs N] [--dances-per-song N] [--seconds S] [--seed "
+    "K]\n";
 
-int main(int argc, char** argv) {
+struct Options {
+  enum class Mode { kThroughput, kRealism, kJointLimits } mode = Mode::kThroughput;
   int runs = 3;
-  bool realism = false, joint_limits = false, seed_given = false;
-  synth::RealismSettings realism_settings;
-  realism_settings.real_folder = synth::DefaultRealMotionFolder(CHOREO_SOURCE_DIR "/../shared");
-  synth::CorpusPlanSettings settings;
-  settings.songs = 60;
-  settings.dances_per_song = 23;
-  settings.seconds = 0.0;  // 20 s, or 13 s for --realism
+  bool seed_given = false;
+  synth::CorpusPlanSettings plan;
+  synth::RealismSettings realism;
   std::string dir = (std::filesystem::temp_directory_path() / "choreo-bench-synth").string();
+};
+
+enum class Parsed { kRun, kHelp, kBad };
+
+// The options of the command line; kBad (after saying why) for an unknown or incomplete one.
+Parsed ParseOptions(int argc, char** argv, Options* o) {
+  o->realism.real_folder = synth::DefaultRealMotionFolder(CHOREO_SOURCE_DIR "/../shared");
+  o->plan.songs = 60;
+  o->plan.dances_per_song = 23;
+  o->plan.seconds = 0.0;  // 20 s, or the realism plan's 13 s for --realism and --joint-limits
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
-    if (flag == "--realism") {
-      realism = true;
+    if (flag == "--realism" || flag == "--joint-limits") {
+      o->mode = flag == "--realism" ? Options::Mode::kRealism : Options::Mode::kJointLimits;
       continue;
     }
-    if (flag == "--joint-limits") {
-      joint_limits = true;
-      continue;
+    const bool valued = flag == "--runs" || flag == "--songs" || flag == "--dances-per-song" ||
+                        flag == "--seconds" || flag == "--seed" || flag == "--dir" ||
+                        flag == "--real";
+    if (flag == "--help" || flag == "-h") return Parsed::kHelp;
+    if (!valued || i + 1 >= argc) {
+      std::fprintf(stderr, "bench_synth: %s %s\n", valued ? "no value after" : "unknown option",
+                   flag.c_str());
+      return Parsed::kBad;
     }
-    if (i + 1 >= argc) break;
     const char* value = argv[++i];
-    if (flag == "--runs")
-      runs = std::atoi(value);
-    else if (flag == "--songs")
-      settings.songs = std::atoi(value);
-    else if (flag == "--dances-per-song")
-      settings.dances_per_song = std::atoi(value);
-    else if (flag == "--seconds")
-      settings.seconds = std::atof(value);
-    else if (flag == "--seed")
-      settings.seed = std::strtoull(value, nullptr, 10), seed_given = true;
-    else if (flag == "--dir")
-      dir = value;
-    else if (flag == "--real")
-      realism_settings.real_folder = value;
+    if (flag == "--runs") o->runs = std::max(1, std::atoi(value));
+    if (flag == "--songs") o->plan.songs = std::atoi(value);
+    if (flag == "--dances-per-song") o->plan.dances_per_song = std::atoi(value);
+    if (flag == "--seconds") o->plan.seconds = std::atof(value);
+    if (flag == "--seed") o->plan.seed = std::strtoull(value, nullptr, 10), o->seed_given = true;
+    if (flag == "--dir") o->dir = value;
+    if (flag == "--real") o->realism.real_folder = value;
   }
-  if (joint_limits) {
-    if (settings.seconds <= 0.0) settings.seconds = realism_settings.plan.seconds;
-    if (!seed_given) settings.seed = realism_settings.plan.seed;
-    PrintJointLimits(settings);
-    return 0;
+  if (o->mode != Options::Mode::kThroughput) {
+    if (o->plan.seconds <= 0.0) o->plan.seconds = o->realism.plan.seconds;
+    if (!o->seed_given) o->plan.seed = o->realism.plan.seed;
   }
-  if (realism) {
-    if (settings.seconds <= 0.0) settings.seconds = realism_settings.plan.seconds;
-    if (!seed_given) settings.seed = realism_settings.plan.seed;
-    realism_settings.plan = settings;
-    try {
-      synth::PrintRealismReport(synth::MeasureRealism(realism_settings), stdout);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "bench_synth: %s\n", e.what());
-      return 1;
-    }
-    return 0;
-  }
+  return Parsed::kRun;
+}
+
+// The throughput table: music and dances in memory at 1 thread and at all, then the whole
+// corpus written to disk.
+void PrintThroughput(synth::CorpusPlanSettings settings, int runs, const std::string& dir) {
   if (settings.seconds <= 0.0) settings.seconds = 20.0;
   const synth::CorpusPlan plan = synth::PlanCorpus(settings);
   const int all = HardwareThreads();
@@ -238,5 +240,29 @@ int main(int argc, char** argv) {
   std::printf("\nwritten: %.0f MB in %s (%.0f MB/s)\n", bytes / 1e6, dir.c_str(),
               bytes / 1e6 / t.wall);
   std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  const Parsed parsed = ParseOptions(argc, argv, &o);
+  if (parsed != Parsed::kRun) {
+    std::fputs(kUsage, parsed == Parsed::kHelp ? stdout : stderr);
+    return parsed == Parsed::kHelp ? 0 : 2;
+  }
+  try {
+    if (o.mode == Options::Mode::kJointLimits) {
+      PrintJointLimits(o.plan);
+    } else if (o.mode == Options::Mode::kRealism) {
+      o.realism.plan = o.plan;
+      synth::PrintRealismReport(synth::MeasureRealism(o.realism), stdout);
+    } else {
+      PrintThroughput(o.plan, o.runs, o.dir);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_synth: %s\n", e.what());
+    return 1;
+  }
   return 0;
 }

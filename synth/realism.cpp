@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -208,6 +209,18 @@ void PrintRow(std::FILE* out, const char* what, double synthetic, double real, c
                Ratio(synthetic, real), unit);
 }
 
+bool Within(double synthetic, double real, double tolerance) {
+  return real > 0.0 && std::abs(synthetic / real - 1.0) <= tolerance;
+}
+
+void PrintTargets(const RealismTargets& t, std::FILE* out) {
+  std::fprintf(out,
+               "targets: %d of %d speeds within range (mean, p50 +-25%%, p99 +-30%%); floor travel "
+               "%s, pelvis height deviation %s (+-30%%); PFC %s\n",
+               t.speeds_met, t.speeds, t.travel ? "met" : "missed", t.height ? "met" : "missed",
+               t.pfc ? "met" : "missed");
+}
+
 void PrintComparison(const RealismSide& synthetic, const RealismSide& real, std::FILE* out,
                      bool brief) {
   const metrics::MotionStatistics& s = synthetic.statistics;
@@ -227,6 +240,7 @@ void PrintComparison(const RealismSide& synthetic, const RealismSide& real, std:
   PrintRow(out, "pelvis height, standard deviation", s.pelvis_height_std, r.pelvis_height_std, "m");
   PrintRow(out, "foot-contact share", s.foot_contact_share, r.foot_contact_share, "of foot-frames");
   PrintRow(out, "PFC (EDGE, lower is better)", synthetic.pfc, real.pfc, "");
+  PrintTargets(JudgeRealism(synthetic, real), out);
   const double* ks = synthetic.kinetic.data();
   const double* kr = real.kinetic.data();
   const int joints = metrics::kKineticFeatureDim / 3;
@@ -276,6 +290,22 @@ void PrintGroups(const std::vector<RealismGroup>& groups, std::FILE* out) {
 }
 
 }  // namespace
+
+RealismTargets JudgeRealism(const RealismSide& synthetic, const RealismSide& real) {
+  RealismTargets t;
+  for (int g = 0; g < metrics::kJointGroupCount; ++g) {
+    const metrics::SpeedDistribution& a = synthetic.statistics.speed[g];
+    const metrics::SpeedDistribution& b = real.statistics.speed[g];
+    t.speeds_met +=
+        Within(a.mean, b.mean, 0.25) + Within(a.p50, b.p50, 0.25) + Within(a.p99, b.p99, 0.30);
+    t.speeds += 3;
+  }
+  t.travel = Within(synthetic.statistics.floor_travel, real.statistics.floor_travel, 0.30);
+  t.height =
+      Within(synthetic.statistics.pelvis_height_std, real.statistics.pelvis_height_std, 0.30);
+  t.pfc = synthetic.pfc <= real.pfc;
+  return t;
+}
 
 RealismReport MeasureRealism(const RealismSettings& settings) {
   RealismReport report;

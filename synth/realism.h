@@ -52,6 +52,15 @@ struct RealismReport {
   int unnamed_real = 0;  // real files without an AIST++ name: left out of the matched side
 };
 
+// How one comparison stands against the realism targets (docs/synth.md): every joint group's mean
+// and p50 speed within +-25% of the real ones and its p99 within +-30%; floor travel and the
+// pelvis height's deviation within +-30%; PFC no higher than the real motions'.
+struct RealismTargets {
+  int speeds_met = 0, speeds = 0;
+  bool travel = false, height = false, pfc = false;
+};
+RealismTargets JudgeRealism(const RealismSide& synthetic, const RealismSide& real);
+
 // Throws Error(kNotFound) if the folder does not exist or holds no motion file; a file that
 // cannot be read throws as storage::ReadMotion does (naming it).
 RealismReport MeasureRealism(const RealismSettings& settings);

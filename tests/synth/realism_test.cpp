@@ -59,5 +59,39 @@ TEST(SyntheticRealism, StyleMatchedSideHasTheRealFoldersGenreSituationMixAndShar
   fs::remove_all(dir);
 }
 
+// A side whose every speed, travel and height deviation is `scale` times the real side's.
+RealismSide Scaled(const RealismSide& real, double scale) {
+  RealismSide s = real;
+  for (metrics::SpeedDistribution& d : s.statistics.speed) {
+    d.mean *= scale, d.p50 *= scale, d.p99 *= scale;
+  }
+  s.statistics.floor_travel *= scale;
+  s.statistics.pelvis_height_std *= scale;
+  return s;
+}
+
+TEST(SyntheticRealism, TargetsAreJudgedWithTheirOwnTolerances) {
+  RealismSide real;
+  for (metrics::SpeedDistribution& d : real.statistics.speed) d = {1.0, 0.5, 4.0};
+  real.statistics.floor_travel = 0.4, real.statistics.pelvis_height_std = 0.06, real.pfc = 2.0;
+
+  const RealismTargets same = JudgeRealism(real, real);
+  EXPECT_EQ(same.speeds, 18);
+  EXPECT_EQ(same.speeds_met, 18);
+  EXPECT_TRUE(same.travel && same.height && same.pfc);
+
+  // 0.72 of the real: outside +-25% (mean, p50) but inside +-30% (p99, travel, height).
+  const RealismTargets slow = JudgeRealism(Scaled(real, 0.72), real);
+  EXPECT_EQ(slow.speeds_met, 6) << "only the six p99s";
+  EXPECT_TRUE(slow.travel && slow.height);
+  const RealismTargets slower = JudgeRealism(Scaled(real, 0.69), real);
+  EXPECT_EQ(slower.speeds_met, 0);
+  EXPECT_FALSE(slower.travel || slower.height);
+
+  RealismSide sliding = real;
+  sliding.pfc = 2.5;
+  EXPECT_FALSE(JudgeRealism(sliding, real).pfc);
+}
+
 }  // namespace
 }  // namespace choreo::synth

@@ -445,6 +445,14 @@ void MoveContext::Key(int beat, const Pose& pose, double sharpness, double groov
     arm->forward += style_.arm_flow * random_.Uniform(-1.0, 1.0);
     arm->elbow += 1.5 * style_.arm_flow * random_.Uniform(-1.0, 1.0);
   }
+  if (style_.torso_flow > 0.0) {  // (no draws at 0, so styles without it keep their dances)
+    // Nor does the torso: the chest and head keep bending, twisting and tilting between keys.
+    styled.spine_bend += style_.torso_flow * random_.Uniform(-1.0, 1.0);
+    styled.spine_twist += style_.torso_flow * random_.Uniform(-1.0, 1.0);
+    styled.spine_side += style_.torso_flow * random_.Uniform(-1.0, 1.0);
+    styled.neck_bend += 1.5 * style_.torso_flow * random_.Uniform(-1.0, 1.0);
+    styled.neck_twist += 1.5 * style_.torso_flow * random_.Uniform(-1.0, 1.0);
+  }
   styled.drop += level_;
   Pose p = Clamped(frame_.mirrored ? Mirrored(styled) : styled);
   p.heading += frame_.heading_deg;

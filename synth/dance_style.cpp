@@ -17,14 +17,14 @@ std::vector<DanceStyle> MakeStyles() {
   std::vector<DanceStyle> s(10);
   // break: toprock on a wide, low stance, kicks, hops; arms guarded.
   s[0].genre = "gBR", s[0].stance_width = 0.38, s[0].turnout_deg = 8, s[0].drop = 0.07;
-  s[0].groove = 0.09, s[0].lean_deg = 10, s[0].arm = MakeArm(-65, 20, 50);
-  s[0].arm_bias = Bias(5, 5, 15), s[0].energy = 2, s[0].sharpness = 1.6;
+  s[0].groove = 0.10, s[0].lean_deg = 10, s[0].arm = MakeArm(-65, 20, 50);
+  s[0].arm_bias = Bias(5, 5, 15), s[0].energy = 2.3, s[0].sharpness = 1.6;
   s[0].moves = {{"toprock", 3}, {"kick", 2}, {"hop", 0.6}, {"turn", 1}, {"bounce", 1}};
   s[0].basic_moves = {"toprock", "kick"};
-  s[0].step_reach = 0.2, s[0].step_lift = 0.16;
-  s[0].swivel_share = 0.8,
-  s[0].quick_share = 0.4;  // Indian-step twists, quick toprock // wide toprock steps
-  s[0].kick_share = 0.3, s[0].kick_height = 0.3, s[0].level_range = 0.24;  // get-downs
+  s[0].step_reach = 0.2, s[0].step_lift = 0.16;     // wide toprock steps
+  s[0].swivel_share = 0.8, s[0].quick_share = 0.4;  // Indian-step twists, quick toprock
+  s[0].torso_flow = 10;  // the chest and head bob and turn with the rock, never quite still
+  s[0].kick_share = 0.3, s[0].kick_height = 0.3, s[0].level_range = 0.32;  // get-downs
   // pop: hits and isolations, robot arms, waves; upright, stiff, almost no bounce.
   s[1].genre = "gPO", s[1].stance_width = 0.3, s[1].drop = 0.02, s[1].groove = 0.03;
   s[1].arm = MakeArm(-78, 5, 15), s[1].arm_bias = Bias(-5, -5, -10);
@@ -91,12 +91,12 @@ std::vector<DanceStyle> MakeStyles() {
   s[7].swivel_share = 0.4, s[7].quick_share = 0.15;
   // street jazz: jazz squares, rock steps, kicks, turns; upright, turned out, arms out.
   s[8].genre = "gJS", s[8].stance_width = 0.26, s[8].turnout_deg = 15, s[8].drop = 0.025;
-  s[8].groove = 0.05, s[8].lean_deg = 2, s[8].arm = MakeArm(-50, 15, 25);
-  s[8].arm_bias = Bias(5, -10, -5), s[8].energy = 1.88, s[8].sharpness = 1.2;
+  s[8].groove = 0.06, s[8].lean_deg = 2, s[8].arm = MakeArm(-50, 15, 25);
+  s[8].arm_bias = Bias(5, -10, -5), s[8].energy = 2.2, s[8].sharpness = 1.2;
   s[8].moves = {{"jazz_square", 3}, {"rock_step", 2}, {"kick", 1.5}, {"turn", 1}, {"sway", 0.5}};
   s[8].basic_moves = {"jazz_square", "rock_step"};
   s[8].step_share = 0.9, s[8].step_lift = 0.12, s[8].arm_flow = 40;
-  s[8].kick_share = 0.4, s[8].kick_height = 0.45;   // jazz kicks
+  s[8].kick_share = 0.4, s[8].kick_height = 0.45, s[8].level_range = 0.26;  // jazz kicks
   s[8].swivel_share = 0.8, s[8].quick_share = 0.4;  // swivels, kick-ball-changes
   // ballet jazz, in 3/4: balances, waltz boxes and turns, port de bras; turned out, rising,
   // arms rounded.

@@ -29,6 +29,7 @@ struct DanceStyle {
   Arm arm;                    // resting arm carriage (mirrored for the right arm)
   ArmBias arm_bias;           // added to both arms of every pose: the style's way of holding them
   double arm_flow = 35.0;     // degrees each arm key wanders at random (elbow: 1.5 times)
+  double torso_flow = 0.0;    // degrees each key's spine bend, twist, tilt wander (neck: 1.5x)
   double energy = 1.0;        // scales every move's amplitudes
   double sharpness = 1.0;     // easing exponent into the beat: 1 smooth, 2-3 hits
   // Footwork between the moves' own steps: on a beat where both feet stand still, the

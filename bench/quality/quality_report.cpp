@@ -77,6 +77,48 @@ json Optional(const std::optional<double>& value) {
   return value ? json(*value) : json(nullptr);
 }
 
+// The real songs' default set song by song: which piece each retrieved and how its dances move.
+std::string PerSongTable(const QualityResult& r) {
+  std::string out;
+  for (const QualityColumn& c : r.columns) {
+    if (c.set != "real songs" || c.method != "default" || c.per_song.empty()) continue;
+    out += "\nreal songs, default, per song (speeds over the database's):\n";
+    char line[256];
+    std::snprintf(line, sizeof line, "%-28s %6s %-7s %6s %7s %9s %9s %9s %7s %7s %7s\n", "song",
+                  "BPM", "piece", "BPM", "speed", "as danced", "hands p99", "BeatAlign", "PFC",
+                  "half", "double");
+    out += line;
+    for (const SongFigures& f : c.per_song) {
+      std::snprintf(line, sizeof line,
+                    "%-28s %6.1f %-7s %6.1f %7.3f %9.3f %9.3f %9s %7.4f %6.1f%% %6.1f%%\n",
+                    f.song.c_str(), f.tempo_bpm, f.music.c_str(), f.music_tempo_bpm, f.speed_ratio,
+                    f.source_speed_ratio, f.hand_p99_ratio, Format(f.beat_align, "%.3f").c_str(),
+                    f.pfc, 100.0 * f.half_time_share, 100.0 * f.double_time_share);
+      out += line;
+    }
+  }
+  return out;
+}
+
+json PerSongJson(const std::vector<SongFigures>& songs) {
+  json out = json::array();
+  for (const SongFigures& f : songs) {
+    out.push_back({{"song", f.song},
+                   {"tempo_bpm", f.tempo_bpm},
+                   {"music", f.music},
+                   {"music_tempo_bpm", f.music_tempo_bpm},
+                   {"dances", f.dances},
+                   {"speed_ratio", f.speed_ratio},
+                   {"source_speed_ratio", f.source_speed_ratio},
+                   {"hand_p99_speed_ratio", f.hand_p99_ratio},
+                   {"beat_align", Optional(f.beat_align)},
+                   {"pfc", f.pfc},
+                   {"half_time_share", f.half_time_share},
+                   {"double_time_share", f.double_time_share}});
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string QualityTable(const QualityResult& r) {
@@ -98,6 +140,7 @@ std::string QualityTable(const QualityResult& r) {
     for (const QualityColumn& c : r.columns) Append(out, " %14s", row.cell(c));
     Append(out, " %14s\n", row.database.empty() ? "-" : row.database);
   }
+  out += PerSongTable(r);
   for (const std::string& note : r.notes) out += "note: " + note + "\n";
   char line[96];
   std::snprintf(line, sizeof line, "wall time %.1f s\n", r.seconds);
@@ -131,7 +174,8 @@ json QualityJson(const QualityResult& r) {
                     {"jerk_outlier_share", Optional(c.jerk_outlier_share)},
                     {"pelvis_max_distance", c.pelvis_max_distance},
                     {"pelvis_median_distance", c.pelvis_median_distance},
-                    {"generation_seconds", c.generation_seconds}});
+                    {"generation_seconds", c.generation_seconds},
+                    {"per_song", PerSongJson(c.per_song)}});
   }
   const QualityInputs& in = r.inputs;
   return {

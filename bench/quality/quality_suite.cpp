@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -110,14 +111,21 @@ std::vector<T> EvenlySpread(const std::vector<T>& items, int count) {
 // ---------------------------------------------------------------------------------------------
 // Sets of dances.
 
+// Made as DanceSet{name, method, songs}; the set's maker fills the rest.
 struct DanceSet {
+  DanceSet(std::string set_name, std::string set_method, int song_count)
+      : name(std::move(set_name)), method(std::move(set_method)), songs(song_count) {}
   std::string name, method;
   int songs = 0;
   std::vector<EvaluationMotion> motions;
   std::vector<double> stretches;  // every beat interval's (generated sets)
   double seconds = 0.0;
-  std::vector<int> first_music;     // generated sets: each song's first retrieved piece (-1: none)
-  std::vector<SourceSpan> sources;  // generated sets: what every beat interval plays
+  std::vector<int> first_music;  // generated sets: each song's first retrieved piece (-1: none)
+  // Generated sets, per dance (song s's dances are s * per_song ..): what every beat interval
+  // plays, and how many intervals are in half time (two song beats) or double time.
+  std::vector<std::vector<SourceSpan>> sources;
+  std::vector<std::array<int, 3>> beat_kinds;  // intervals, half time, double time
+  std::vector<std::string> song_names;         // generated sets: file stems
 };
 
 EvaluationMotion FromGeneration(const search::Generation& g, const storage::DatabaseIndex& db,
@@ -144,6 +152,7 @@ DanceSet GenerateSet(const search::Generator& generator, const std::string& name
   std::vector<EvaluationMotion> motions(jobs);
   std::vector<std::vector<double>> stretches(jobs);
   std::vector<std::vector<SourceSpan>> sources(jobs);
+  std::vector<std::array<int, 3>> beat_kinds(jobs, {0, 0, 0});
   std::vector<int> first_music(songs.size(), -1);
   std::atomic<std::size_t> done{0};
   progress.Begin("generate " + name + " (" + method + ")", jobs);
@@ -161,17 +170,24 @@ DanceSet GenerateSet(const search::Generator& generator, const std::string& name
       stretches[job].push_back(p.stretch);
       sources[job].push_back(
           {p.track, p.source_first_frame, p.source_last_frame, p.end_frame - p.start_frame});
+      beat_kinds[job][0] += 1;
+      beat_kinds[job][1] += p.song_beats == 2;
+      beat_kinds[job][2] += p.source_beats == 2;
     }
     if (seed == 1 && !g.music.empty()) first_music[job / std::size_t(per_song)] = g.music[0].index;
     progress.Advance(++done);
   });
   progress.End();
-  DanceSet set{name, method,       int(songs.size()), std::move(motions),
-               {},   Since(start), first_music,       {}};
-  for (std::size_t job = 0; job < jobs; ++job) {
-    set.stretches.insert(set.stretches.end(), stretches[job].begin(), stretches[job].end());
-    set.sources.insert(set.sources.end(), sources[job].begin(), sources[job].end());
+  DanceSet set{name, method, int(songs.size())};
+  set.motions = std::move(motions);
+  set.seconds = Since(start);
+  set.first_music = first_music;
+  set.sources = std::move(sources);
+  set.beat_kinds = std::move(beat_kinds);
+  for (const std::vector<double>& s : stretches) {
+    set.stretches.insert(set.stretches.end(), s.begin(), s.end());
   }
+  for (const std::string& song : songs) set.song_names.push_back(fs::path(song).stem().string());
   return set;
 }
 
@@ -186,9 +202,8 @@ DanceSet HeldOutSet(const indexer::Corpus& split, const std::vector<indexer::Tra
     songs.push_back(entries.back().music);
   }
   const eval::EntrySource source(std::move(entries), {}, eval::BeatsOfSongs(songs, progress));
-  DanceSet set{"held-out", "(floor)", int(std::set<std::string>(songs.begin(), songs.end()).size()),
-               {},         {},        0.0,
-               {},         {}};
+  DanceSet set{"held-out", "(floor)",
+               int(std::set<std::string>(songs.begin(), songs.end()).size())};
   for (int i = 0; i < source.size(); ++i) set.motions.push_back(source.Load(i));
   return set;
 }
@@ -213,7 +228,7 @@ DanceSet MatchedSet(const DanceSet& generated, const std::string& db_folder, int
     chosen.insert(chosen.end(), spread.begin(), spread.end());
   }
   const eval::EntrySource source(std::move(chosen), {}, {});
-  DanceSet set{generated.name, "(matched)", generated.songs, {}, {}, 0.0, {}, {}};
+  DanceSet set{generated.name, "(matched)", generated.songs};
   for (int i = 0; i < source.size(); ++i) set.motions.push_back(source.Load(i));
   return set;
 }
@@ -221,7 +236,7 @@ DanceSet MatchedSet(const DanceSet& generated, const std::string& db_folder, int
 // The floor's dances cut into half-second blocks in a seeded random order: every metric must
 // score them worse than the floor, and nearly every seam above the sources' p99.
 DanceSet ShuffledControl(const DanceSet& floor) {
-  DanceSet set{"shuffled", "(control)", floor.songs, {}, {}, 0.0, {}, {}};
+  DanceSet set{"shuffled", "(control)", floor.songs};
   for (std::size_t d = 0; d < floor.motions.size(); ++d) {
     const EvaluationMotion& source = floor.motions[d];
     const int blocks = (source.joints.frames + kControlBlockFrames - 1) / kControlBlockFrames;
@@ -305,9 +320,72 @@ void AddNotes(const metrics::EvaluationReport& report, const DanceSet& set,
   }
 }
 
+// The piece whose dances fill most of the spans' output frames (nullptr if none does).
+const storage::MusicRecord* MostPlayedPiece(const std::vector<SourceSpan>& spans,
+                                            const storage::DatabaseIndex& index) {
+  std::map<int, long long> frames;
+  for (const SourceSpan& span : spans) {
+    if (span.track >= 0) frames[index.tracks[std::size_t(span.track)].music] += span.output_frames;
+  }
+  const auto most =
+      std::max_element(frames.begin(), frames.end(),
+                       [](const auto& a, const auto& b) { return a.second < b.second; });
+  return most == frames.end() ? nullptr : &index.music[std::size_t(most->first)];
+}
+
+// A generated set's figures song by song (its dances come song after song, as many per song).
+std::vector<SongFigures> PerSong(const DanceSet& set, const metrics::SetScores& scores,
+                                 const std::vector<MotionMeasures>& measures,
+                                 const DatabaseMeasures& reference,
+                                 const storage::DatabaseIndex& index) {
+  std::vector<SongFigures> out;
+  if (set.song_names.empty() || set.motions.empty()) return out;
+  const std::size_t per_song = set.motions.size() / set.song_names.size();
+  for (std::size_t s = 0; s < set.song_names.size(); ++s) {
+    SongFigures f;
+    f.song = set.song_names[s];
+    std::vector<MotionMeasures> mine;
+    std::vector<SourceSpan> spans;
+    std::array<int, 3> kinds{0, 0, 0};
+    double beat_align = 0.0;
+    int scored = 0;
+    for (std::size_t d = s * per_song; d < (s + 1) * per_song; ++d) {
+      mine.push_back(measures[d]);
+      spans.insert(spans.end(), set.sources[d].begin(), set.sources[d].end());
+      for (int k = 0; k < 3; ++k) kinds[std::size_t(k)] += set.beat_kinds[d][std::size_t(k)];
+      const metrics::MotionScores& m = scores.motions[d];
+      if (m.beat_align) beat_align += *m.beat_align, ++scored;
+      f.pfc += m.pfc / double(per_song);
+    }
+    f.dances = int(per_song);
+    if (const storage::MusicRecord* piece = MostPlayedPiece(spans, index)) {
+      f.music = piece->id, f.music_tempo_bpm = piece->tempo_bpm;
+    }
+    const MotionSummary summary = SummarizeMotions(mine);
+    f.speed_ratio = summary.mean_joint_speed / reference.motion.mean_joint_speed;
+    f.hand_p99_ratio = summary.hand_p99_speed / reference.motion.hand_p99_speed;
+    f.source_speed_ratio = SourceSpeed(spans, reference.dances) / reference.motion.mean_joint_speed;
+    if (scored > 0) f.beat_align = beat_align / scored;
+    if (kinds[0] > 0) {
+      f.half_time_share = double(kinds[1]) / kinds[0];
+      f.double_time_share = double(kinds[2]) / kinds[0];
+    }
+    const EvaluationMotion& first = set.motions[s * per_song];
+    if (first.music_beats && first.music_beats->size() >= 2) {
+      std::vector<double> intervals;
+      for (std::size_t b = 1; b < first.music_beats->size(); ++b)
+        intervals.push_back((*first.music_beats)[b] - (*first.music_beats)[b - 1]);
+      f.tempo_bpm = 60.0 * first.fps / PercentileOf(intervals, 50.0);
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
 QualityColumn ScoreSet(const DanceSet& set, const eval::EntrySource& db,
-                       const DatabaseMeasures& reference, ProgressSink& progress,
-                       DatabaseFigures* figures, std::vector<std::string>& notes) {
+                       const DatabaseMeasures& reference, const storage::DatabaseIndex& index,
+                       ProgressSink& progress, DatabaseFigures* figures,
+                       std::vector<std::string>& notes) {
   const metrics::EvaluationReport corrected =
       EvaluateSet(set, db, metrics::MetricsMode::kCorrected, progress);
   const metrics::EvaluationReport published =
@@ -330,7 +408,10 @@ QualityColumn ScoreSet(const DanceSet& set, const eval::EntrySource& db,
   const MotionSummary motion = SummarizeMotions(measures);
   c.speed_ratio = motion.mean_joint_speed / reference.motion.mean_joint_speed;
   c.hand_p99_ratio = motion.hand_p99_speed / reference.motion.hand_p99_speed;
-  const double source_speed = SourceSpeed(set.sources, reference.dances);
+  std::vector<SourceSpan> all_sources;
+  for (const auto& spans : set.sources)
+    all_sources.insert(all_sources.end(), spans.begin(), spans.end());
+  const double source_speed = SourceSpeed(all_sources, reference.dances);
   if (source_speed > 0.0) {
     c.source_speed_ratio = source_speed / reference.motion.mean_joint_speed;
     c.speed_over_sources = motion.mean_joint_speed / source_speed;
@@ -351,6 +432,7 @@ QualityColumn ScoreSet(const DanceSet& set, const eval::EntrySource& db,
     c.jerk_outlier_share = corrected.seams->jerk_outlier_share;
   }
   c.generation_seconds = set.seconds;
+  c.per_song = PerSong(set, corrected.pred, measures, reference, index);
   return c;
 }
 
@@ -464,8 +546,8 @@ QualityResult RunQualitySuite(const QualitySettings& s, ProgressSink& progress) 
   sets.push_back(ShuffledControl(sets.back()));
   for (const DanceSet& set : sets) {
     const bool first = result.columns.empty();  // its evaluation gives the database's own scores
-    result.columns.push_back(
-        ScoreSet(set, db, reference, progress, first ? &result.database : nullptr, result.notes));
+    result.columns.push_back(ScoreSet(set, db, reference, *index, progress,
+                                      first ? &result.database : nullptr, result.notes));
   }
   result.seconds = Since(start);
   return result;

@@ -37,6 +37,20 @@ std::string DefaultSongsFolder();
 // Error(kNotFound) naming `option` when the folder is missing, kInvalidInput when it has none.
 std::vector<std::string> SongsIn(const std::string& folder, const char* option);
 
+// One song's dances in a generated set: which piece it retrieved and how its dances move, so
+// that a set's figures can be traced to the songs (and the styles they retrieve) behind them.
+struct SongFigures {
+  std::string song;              // file stem
+  double tempo_bpm = 0.0;        // from the median interval of the beats the generation used
+  std::string music;             // the piece whose dances fill most of its frames ("mKR4")
+  double music_tempo_bpm = 0.0;  // that piece's tempo as the database recorded it (0: none)
+  int dances = 0;
+  double speed_ratio = 0.0, source_speed_ratio = 0.0, hand_p99_ratio = 0.0;  // over the database's
+  std::optional<double> beat_align;                                          // mean over the dances
+  double pfc = 0.0;                                                          // mean over the dances
+  double half_time_share = 0.0, double_time_share = 0.0;                     // of beat intervals
+};
+
 // One column of the table: a set of dances scored against the database's.
 struct QualityColumn {
   std::string set;     // "test-split" (songs), "real songs", "held-out", "shuffled"
@@ -55,7 +69,8 @@ struct QualityColumn {
   // Sets with junctions (generated and the control):
   std::optional<int> junctions;
   std::optional<double> transition_share, jump_outlier_share, jerk_outlier_share;
-  double generation_seconds = 0.0;  // wall, generated sets
+  double generation_seconds = 0.0;    // wall, generated sets
+  std::vector<SongFigures> per_song;  // generated sets, in song order
 };
 
 // The database's own dances, what the ratios and outlier shares are measured against.

@@ -78,7 +78,8 @@ TEST(BenchQuality, QuickSuiteScoresEverySetAndMethodWithSaneFigures) {
                            "junctions blended",
                            "seams above p99 jump",
                            "seams above p99 jerk",
-                           "pelvis from start, max"}) {
+                           "pelvis from start, max",
+                           "real songs, default, per song"}) {
     EXPECT_NE(r.out.find(word), std::string::npos) << word << "\n" << r.out;
   }
 
@@ -113,6 +114,33 @@ TEST(BenchQuality, QuickSuiteScoresEverySetAndMethodWithSaneFigures) {
     }
   }
   EXPECT_EQ(Find(sets, "real songs", "default")["songs"], 2);  // the click track left out
+
+  // Song by song, the generated sets add up to their columns: as many dances per song, so the
+  // set's BeatAlign and PFC are the means of the songs'; every song names the piece it danced.
+  for (const char* name : {"test-split", "real songs"}) {
+    const json& set = Find(sets, name, "default");
+    const json& songs = set["per_song"];
+    ASSERT_EQ(songs.size(), set["songs"].get<std::size_t>()) << name;
+    double beat_align = 0.0, pfc = 0.0;
+    int dances = 0;
+    for (const json& song : songs) {
+      EXPECT_FALSE(song["music"].get<std::string>().empty()) << song["song"];
+      EXPECT_GT(Number(song, "tempo_bpm"), 40.0) << song["song"];
+      EXPECT_LT(Number(song, "tempo_bpm"), 240.0) << song["song"];
+      EXPECT_GT(Number(song, "speed_ratio"), 0.0);
+      EXPECT_GT(Number(song, "source_speed_ratio"), 0.0);
+      EXPECT_GT(Number(song, "hand_p99_speed_ratio"), 0.0);
+      EXPECT_GE(Number(song, "half_time_share") + Number(song, "double_time_share"), 0.0);
+      EXPECT_LE(Number(song, "half_time_share") + Number(song, "double_time_share"), 1.0);
+      beat_align += Number(song, "beat_align") / double(songs.size());
+      pfc += Number(song, "pfc") / double(songs.size());
+      dances += song["dances"].get<int>();
+    }
+    EXPECT_EQ(dances, set["dances"].get<int>()) << name;
+    EXPECT_NEAR(beat_align, Number(set, "beat_align"), 1e-9) << name;
+    EXPECT_NEAR(pfc, Number(set, "pfc"), 1e-9) << name;
+  }
+  EXPECT_TRUE(Find(sets, "held-out", "(floor)")["per_song"].empty());
 
   // The floor is the held-out ground truth: it moves like the database, has no seams, and
   // scores far better than its own dances cut into shuffled half-second blocks.

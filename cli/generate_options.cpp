@@ -110,6 +110,10 @@ std::shared_ptr<GenerateSettingsOptions> AddGenerateSettings(CLI::App* command, 
       command, p, "--floor-pull",
       [](GenerateSettings& s) -> double& { return s.assembly.floor_pull; },
       "Fastest draw back towards the start, metres per second");
+  AddSetting(
+      command, p, "--half-time-accent",
+      [](GenerateSettings& s) -> double& { return s.assembly.half_time_accent; },
+      "How much a half-time unit slows into each song beat, 0-0.9 (0: uniform)");
   AddSettingFlag(
       command, p, "--no-foot-lock",
       [](GenerateSettings& s) -> bool& { return s.assembly.foot_lock.enabled; }, false,

@@ -74,6 +74,8 @@ const std::map<std::string, Setter<GenerateSettings>>& GenerateKeywords() {
        Field<S, double>([](S& s) -> double& { return s.assembly.half_life_seconds; })},
       {"floor_radius", Field<S, double>([](S& s) -> double& { return s.assembly.floor_radius; })},
       {"floor_pull", Field<S, double>([](S& s) -> double& { return s.assembly.floor_pull; })},
+      {"half_time_accent",
+       Field<S, double>([](S& s) -> double& { return s.assembly.half_time_accent; })},
       {"foot_lock", Field<S, bool>([](S& s) -> bool& { return s.assembly.foot_lock.enabled; })},
       {"foot_lock_speed",
        Field<S, double>([](S& s) -> double& { return s.assembly.foot_lock.max_speed; })},
@@ -274,7 +276,7 @@ method (other settings apply on top). threads: as -j.
 Settings, as the CLI's options with '_' for '-' and a --no-X flag as X=False: n_music, lambda_,
 beam, seed, min_stretch, max_stretch, blend, tempo_weight, fitting_candidates, max_music,
 stretch_weight, beat_multiples, half_time, seam ('inertialize', 'blend'), seam_half_life,
-floor_radius, floor_pull, foot_lock, foot_lock_speed, foot_lock_height, foot_lock_release.
+floor_radius, floor_pull, half_time_accent, foot_lock, foot_lock_speed, foot_lock_height, foot_lock_release.
 Returns (motion, provenance): a choreo.Motion and the provenance JSON as a dict.)";
 
 }  // namespace

@@ -116,6 +116,25 @@ void KeepOnTheFloor(const AssemblySettings& settings, motion::Motion* m) {
 }
 
 // The state Synthesize carries from step to step, and the steps.
+// Source times for a half-time unit: `source_length` source frames from `first` over `length`
+// output frames whose middle song beat is at output frame `middle`. Each half of the source beat
+// fills one song beat, eased (x - a sin(2 pi x) / 2 pi) so that the motion slows by `accent` into
+// each song beat: the middle beat gets the pause, and so the kinematic beat, that the source's
+// own beats have, instead of falling mid-stroke.
+std::vector<double> HalfTimeWarp(int first, int source_length, int middle, int length,
+                                 double accent) {
+  std::vector<double> times(std::size_t(length) + 1);
+  const double half = 0.5 * source_length;
+  for (int k = 0; k <= length; ++k) {
+    const bool second = k > middle;
+    const double x = second ? double(k - middle) / (length - middle) : double(k) / middle;
+    const double eased = x - accent * std::sin(2.0 * M_PI * x) / (2.0 * M_PI);
+    times[std::size_t(k)] = first + (second ? half : 0.0) + half * eased;
+  }
+  times.back() = first + source_length;  // exactly the next source beat
+  return times;
+}
+
 struct Assembly {
   const storage::DatabaseIndex& index;
   TrackCache& tracks;
@@ -127,6 +146,7 @@ struct Assembly {
   std::vector<HorizontalTransform> placement;  // per beat interval
   std::vector<int> junctions;                  // output frames
   int previous_last = -1;                      // the candidate the last placed unit ended with
+  double half_time_accent = 0.0;               // AssemblySettings::half_time_accent
 
   // An output of the song's length, at its frame rate.
   Assembly(const storage::DatabaseIndex& db, TrackCache& cache, const SongAnalysis& analysis,
@@ -212,7 +232,11 @@ void Assembly::PlaceUnit(int i, const Unit& unit) {
   }
   if (span == 2) placement[i + 1] = placement[i];
   const motion::Motion warped =
-      motion::ResampleSegment(*source, seg.first_frame, source_length + 1, length + 1);
+      span == 2 && half_time_accent > 0.0
+          ? motion::ResampleAt(*source,
+                               HalfTimeWarp(seg.first_frame, source_length, beats[i + 1] - beats[i],
+                                            length, half_time_accent))
+          : motion::ResampleSegment(*source, seg.first_frame, source_length + 1, length + 1);
   for (int k = 0; k <= length; ++k) CopyFrame(warped, k, &out.motion, beats[i] + k);
   motion::ApplyTransform(placement[i], &out.motion, beats[i], beats[i + span] + 1);
   RecordUnit(i, span, c, last, length, source_length);
@@ -312,6 +336,8 @@ void AssemblySettings::Validate() const {
   Require(floor_pull > 0 && std::isfinite(floor_pull), ErrorKind::kUsage,
           "--floor-pull must be > 0 metres per second");
   Require(transition.blend_frames >= 1, ErrorKind::kUsage, "--blend-frames must be >= 1");
+  Require(half_time_accent >= 0 && half_time_accent <= 0.9, ErrorKind::kUsage,
+          "--half-time-accent must be in [0, 0.9] (0: a uniform time-warp)");
   foot_lock.Validate();
 }
 
@@ -351,6 +377,7 @@ AssembledDance AssembleDance(const storage::DatabaseIndex& index, TrackCache& tr
           "assembly: the path does not have one candidate per beat interval");
   Require(pool.size() > 0, ErrorKind::kInternal, "assembly: empty candidate pool");
   Assembly a(index, tracks, song, pool, path, initial);
+  a.half_time_accent = settings.half_time_accent;
   if (M == 0) {  // fewer than two beats
     a.DanceWholeSong(fallback);
     return std::move(a.out);

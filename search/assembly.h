@@ -54,7 +54,9 @@ inline constexpr double kDefaultSeamHalfLife = 0.05;  // seconds
 // all the time and slides planted feet: at 0.6 m and 0.4 m/s PFC on the real songs was 0.044,
 // at 1.0 m and 0.2 m/s 0.021 (no leash: 0.011, but 2.4 m of wander).
 inline constexpr double kDefaultFloorRadius = 1.0;  // metres
-inline constexpr double kDefaultFloorPull = 0.2;    // metres per second
+// How much a half-time unit slows into each of its song beats (AssemblySettings::half_time_accent).
+inline constexpr double kDefaultHalfTimeAccent = 0.5;
+inline constexpr double kDefaultFloorPull = 0.2;  // metres per second
 
 struct AssemblySettings {
   motion::TransitionSettings transition;  // the paper's 5 + 5 -> 3 frames
@@ -68,6 +70,11 @@ struct AssemblySettings {
   double floor_pull = kDefaultFloorPull;
   // Planted feet stay where they landed through seams and the leash (foot_lock.h).
   FootLockSettings foot_lock;
+  // A half-time unit (one source beat over two song beats) plays each half of its source beat
+  // over one song beat, eased so that the motion slows by this share into each song beat: the
+  // middle song beat gets a pause (a kinematic beat) instead of falling mid-stroke. Range
+  // [0, 0.9]; 0: a uniform time-warp.
+  double half_time_accent = kDefaultHalfTimeAccent;
 
   void Validate() const;  // Error(kUsage) naming the option
 };

@@ -113,6 +113,7 @@ GenerateSettings PaperSettings() {
   s.assembly.seam = SeamKind::kBlend;
   s.assembly.floor_radius = 0.0;
   s.assembly.foot_lock.enabled = false;
+  s.assembly.half_time_accent = 0.0;  // (the paper has no half time; uniform warps throughout)
   return s;
 }
 

@@ -48,6 +48,7 @@ json SettingsJson(const Generator& generator, const GenerateSettings& settings) 
             {"seam_half_life", settings.assembly.half_life_seconds},
             {"floor_radius", settings.assembly.floor_radius},
             {"floor_pull", settings.assembly.floor_pull},
+            {"half_time_accent", settings.assembly.half_time_accent},
             {"foot_lock", settings.assembly.foot_lock.enabled},
             {"foot_lock_speed", settings.assembly.foot_lock.max_speed},
             {"foot_lock_height", settings.assembly.foot_lock.max_height},

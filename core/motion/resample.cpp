@@ -100,6 +100,23 @@ Motion ResampleSegment(const Motion& motion, int first, int src_length, int dst_
   return out;
 }
 
+Motion ResampleAt(const Motion& motion, const std::vector<double>& times) {
+  const double last = motion.FrameCount() - 1;
+  for (const double t : times) {
+    Require(std::isfinite(t) && t >= 0 && t <= last, ErrorKind::kInvalidInput,
+            "resample: source time " + std::to_string(t) + " is outside a motion of " +
+                std::to_string(motion.FrameCount()) + " frames");
+  }
+  Motion out;
+  out.fps = motion.fps;
+  out.Resize(int(times.size()));
+  SplineSampler sampler(motion);
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    sampler.Sample(times[k], &out.root_positions[k], &out.Rotation(int(k), 0));
+  }
+  return out;
+}
+
 Motion ResampleFrameRate(const Motion& motion, double fps) {
   Require(std::isfinite(fps) && fps > 0, ErrorKind::kInvalidInput,
           "resample: frame rate must be positive, got " + std::to_string(fps));

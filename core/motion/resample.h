@@ -2,6 +2,8 @@
 // joint rotations by the quaternion cubic (spline.h), both through the source frames.
 #pragma once
 
+#include <vector>
+
 #include "core/motion/motion.h"
 
 namespace choreo::motion {
@@ -13,6 +15,11 @@ namespace choreo::motion {
 // frames unchanged (bit for bit); src_length == 1 repeats the frame. The result keeps
 // motion.fps. Throws Error(kInvalidInput) if the range is outside the motion or a length is < 1.
 Motion ResampleSegment(const Motion& motion, int first, int src_length, int dst_length);
+
+// `motion` at the fractional source frames `times`: frame k shows source time times[k] (as
+// SamplePose, so a whole time gives that frame exactly). For time-warps that are not uniform.
+// Throws Error(kInvalidInput) for a time outside [0, frames - 1].
+Motion ResampleAt(const Motion& motion, const std::vector<double>& times);
 
 // The whole motion at another frame rate, the same duration: frame k shows source time
 // k * motion.fps / fps; the frame count is round((N - 1) fps / motion.fps) + 1.

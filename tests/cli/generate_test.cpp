@@ -306,11 +306,11 @@ TEST(GenerateCommand, BadValuesOfEverySettingNameTheOption) {
   const CliDatabase& d = Shared();
   const std::string dir = testing::ScratchDir();
   const std::vector<std::vector<std::string>> bad = {
-      {"--tempo-weight", "-1"},    {"--tempo-weight", "fast"},   {"--fitting-candidates", "-5"},
-      {"--max-music", "0"},        {"--stretch-weight", "-0.5"}, {"--seam", "crossfade"},
-      {"--seam-half-life", "0"},   {"--floor-radius", "-1"},     {"--floor-pull", "0"},
-      {"--stretch-weight", "nan"}, {"--foot-lock-speed", "0"},   {"--foot-lock-height", "-1"},
-      {"--foot-lock-release", "0"}};
+      {"--tempo-weight", "-1"},     {"--tempo-weight", "fast"},     {"--fitting-candidates", "-5"},
+      {"--max-music", "0"},         {"--stretch-weight", "-0.5"},   {"--seam", "crossfade"},
+      {"--seam-half-life", "0"},    {"--floor-radius", "-1"},       {"--floor-pull", "0"},
+      {"--stretch-weight", "nan"},  {"--foot-lock-speed", "0"},     {"--foot-lock-height", "-1"},
+      {"--foot-lock-release", "0"}, {"--half-time-accent", "-0.1"}, {"--half-time-accent", "1"}};
   for (const char* command : {"generate", "batch"}) {
     for (const auto& option : bad) {
       const std::string out = dir + "/" + command + "-out" + (command[0] == 'g' ? ".pkl" : "");

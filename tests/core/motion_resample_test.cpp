@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "core/error.h"
 #include "core/motion/quaternion.h"
 #include "core/motion/spline.h"
@@ -106,6 +109,26 @@ TEST(MotionResample, FramesAreTheSplinesBitForBit) {
   ExpectTheSplinesAt(m, 12.375, one, 0);
 }
 
+TEST(MotionResample, AtGivenTimesWholeTimesAreFramesAndOthersTheSplines) {
+  const Motion m = testing::RandomMotion(50, 9, 2.5);
+  const std::vector<double> times = {3.0, 3.25, 7.9, 7.0, 49.0, 0.0, 21.5};  // any order
+  const Motion r = ResampleAt(m, times);
+  ASSERT_EQ(r.FrameCount(), int(times.size()));
+  EXPECT_EQ(r.fps, m.fps);
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    if (times[k] == std::floor(times[k])) {
+      ExpectSameFrame(r, int(k), m, int(times[k]));
+    } else {
+      ExpectTheSplinesAt(m, times[k], r, int(k));
+    }
+  }
+  // A uniform grid gives ResampleSegment's frames exactly.
+  std::vector<double> grid;
+  for (int k = 0; k < 31; ++k) grid.push_back(10 + double(k * 20) / 30);
+  const Motion a = ResampleAt(m, grid), b = ResampleSegment(m, 10, 21, 31);
+  for (int k = 0; k < 31; ++k) ExpectSameFrame(a, k, b, k);
+}
+
 TEST(MotionResample, RangesOutsideTheMotionAreErrors) {
   const Motion m = testing::RandomMotion(20, 7);
   EXPECT_THROW(ResampleSegment(m, 15, 6, 10), Error);
@@ -113,6 +136,9 @@ TEST(MotionResample, RangesOutsideTheMotionAreErrors) {
   EXPECT_THROW(ResampleSegment(m, 0, 0, 10), Error);
   EXPECT_THROW(ResampleSegment(m, 0, 5, 0), Error);
   EXPECT_THROW(ResampleFrameRate(m, 0.0), Error);
+  EXPECT_THROW(ResampleAt(m, {0.0, 19.5}), Error);
+  EXPECT_THROW(ResampleAt(m, {-0.01}), Error);
+  EXPECT_THROW(ResampleAt(m, {std::nan("")}), Error);
 }
 
 }  // namespace

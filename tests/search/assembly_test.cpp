@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/motion/forward_kinematics.h"
 #include "search/generator.h"
 #include "storage/audio_file.h"
 #include "tests/indexer/corpus_test_data.h"
@@ -100,6 +101,47 @@ TEST(Synthesizer, SongsAtDoubleAndHalfTheTempoPlaySegmentsNearTheirOwnSpeed) {
   }
 }
 
+// Mean joint speed (m per frame) of the dance over frames [frame - 1, frame + 1].
+double SpeedAt(const motion::JointPositions& joints, int frame) {
+  double sum = 0.0;
+  for (int j = 0; j < motion::kJointCount; ++j) {
+    sum += (joints.At(frame + 1, j) - joints.At(frame - 1, j)).norm() / 2.0;
+  }
+  return sum / motion::kJointCount;
+}
+
+TEST(Synthesizer, HalfTimeSlowsIntoItsMiddleBeatAsIntoItsOthers) {
+  // At double the pieces' tempo most units are half time. With the accent the motion slows into
+  // the middle song beat (by about the accent) and hurries between beats; the DP's choice, the
+  // unit boundaries and everything else stay as with a uniform warp.
+  const TempoFixture f;
+  const audio::MusicFeatures features = f.SongAt(2.0 * kPieceBpm, 20.0);
+  GenerateSettings uniform;
+  uniform.assembly.half_time_accent = 0.0;
+  const Generation plain = f.generator->Generate(features, uniform);
+  const Generation accented = f.generator->Generate(features, GenerateSettings{});
+  ASSERT_EQ(GenerateSettings{}.assembly.half_time_accent, kDefaultHalfTimeAccent);
+  ASSERT_EQ(plain.dance.segments.size(), accented.dance.segments.size());
+  const motion::JointPositions a = motion::ForwardKinematics(plain.dance.motion);
+  const motion::JointPositions b = motion::ForwardKinematics(accented.dance.motion);
+  double middle = 0.0, quarter = 0.0;
+  int units = 0;
+  for (std::size_t i = 0; i + 1 < accented.dance.segments.size(); ++i) {
+    const PlacedSegment& p = accented.dance.segments[i];
+    EXPECT_EQ(p.segment, plain.dance.segments[i].segment) << "interval " << i;
+    if (p.song_beats != 2 || p.part != 0 || accented.dance.segments[i + 1].transition) continue;
+    const int mid = p.end_frame, q = (p.start_frame + p.end_frame) / 2;
+    middle += SpeedAt(b, mid) / SpeedAt(a, mid);
+    quarter += SpeedAt(b, q) / SpeedAt(a, q);
+    ++units;
+  }
+  ASSERT_GE(units, 10) << "half-time units";
+  RecordProperty("middle_speed_ratio", std::to_string(middle / units));
+  RecordProperty("quarter_speed_ratio", std::to_string(quarter / units));
+  EXPECT_LT(middle / units, 0.7) << "the accent slows into the middle beat";
+  EXPECT_GT(quarter / units, 1.3) << "and hurries between the beats";
+}
+
 // Farthest horizontal distance of the root from its first position.
 double Wander(const motion::Motion& m) {
   double worst = 0.0;
@@ -143,6 +185,11 @@ TEST(Synthesizer, BadSettingsNameTheirOption) {
   s = AssemblySettings{};
   s.floor_pull = 0.0;
   EXPECT_NE(message(s).find("--floor-pull"), std::string::npos) << message(s);
+  for (const double accent : {-0.1, 0.95}) {
+    s = AssemblySettings{};
+    s.half_time_accent = accent;
+    EXPECT_NE(message(s).find("--half-time-accent"), std::string::npos) << message(s);
+  }
 }
 
 }  // namespace

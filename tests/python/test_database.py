@@ -52,10 +52,13 @@ def test_generate_equals_choreo_generate(corpus, databases, run_cli, tmp_path):
     cli_db, mine, _, _ = databases
     song = sorted((corpus / "music").glob("*.wav"))[0]
     cli_out = tmp_path / "cli.bvh"
-    run_cli("generate", mine, song, "-o", cli_out, "--seed", 4, "--lambda", 0.5, "-q")
+    run_cli("generate", mine, song, "-o", cli_out, "--seed", 4, "--lambda", 0.5,
+            "--half-time-accent", 0.3, "-q")
     db = choreo.Database(mine)
     out = tmp_path / "python.bvh"
-    dance, provenance = db.generate(song, output=out, seed=4, lambda_=0.5, threads=1)
+    dance, provenance = db.generate(song, output=out, seed=4, lambda_=0.5, half_time_accent=0.3,
+                                    threads=1)
+    assert provenance["settings"]["half_time_accent"] == 0.3
     assert out.read_bytes() == cli_out.read_bytes()
     cli_provenance = json.loads(beside(cli_out).read_text())
     assert cli_provenance.pop("output") == str(cli_out)
@@ -71,7 +74,7 @@ def test_generate_equals_choreo_generate(corpus, databases, run_cli, tmp_path):
     assert dance.frames == provenance["frames"]
 
     # Without an output: the same dance in memory; the paper's method is another one.
-    again, again_provenance = db.generate(song, seed=4, lambda_=0.5)
+    again, again_provenance = db.generate(song, seed=4, lambda_=0.5, half_time_accent=0.3)
     np.testing.assert_array_equal(again.quaternions, dance.quaternions)
     assert again_provenance["segments"] == provenance["segments"]
     paper, paper_provenance = db.generate(song, paper=True, seam="blend", blend=False)

@@ -115,7 +115,6 @@ void KeepOnTheFloor(const AssemblySettings& settings, motion::Motion* m) {
   }
 }
 
-// The state Synthesize carries from step to step, and the steps.
 // Source times for a half-time unit: `source_length` source frames from `first` over `length`
 // output frames whose middle song beat is at output frame `middle`. Each half of the source beat
 // fills one song beat, eased (x - a sin(2 pi x) / 2 pi) so that the motion slows by `accent` into
@@ -135,6 +134,7 @@ std::vector<double> HalfTimeWarp(int first, int source_length, int middle, int l
   return times;
 }
 
+// The state Synthesize carries from step to step, and the steps.
 struct Assembly {
   const storage::DatabaseIndex& index;
   TrackCache& tracks;
@@ -259,10 +259,15 @@ void Assembly::RecordUnit(int i, int span, int c, int last, int length, int sour
     p.part = part;
     p.start_frame = beats[i + part];
     p.end_frame = beats[i + part + 1];
-    // The source frames this song interval plays (its share of a half-time source beat).
-    p.source_first_frame =
-        seg.first_frame + int(std::lround((p.start_frame - beats[i]) / p.stretch));
-    p.source_last_frame = seg.first_frame + int(std::lround((p.end_frame - beats[i]) / p.stretch));
+    // The source frames this song interval plays (its share of a half-time source beat: up to
+    // the source time on the middle song beat, which the accent puts at the source beat's middle).
+    const auto source_at = [&](int frame) {
+      if (span == 2 && half_time_accent > 0.0 && frame == beats[i + 1])
+        return seg.first_frame + int(std::lround(0.5 * source_length));
+      return seg.first_frame + int(std::lround((frame - beats[i]) / p.stretch));
+    };
+    p.source_first_frame = source_at(p.start_frame);
+    p.source_last_frame = source_at(p.end_frame);
     out.segments.push_back(p);
   }
 }

@@ -147,6 +147,7 @@ struct Assembly {
   std::vector<int> junctions;                  // output frames
   int previous_last = -1;                      // the candidate the last placed unit ended with
   double half_time_accent = 0.0;               // AssemblySettings::half_time_accent
+  bool place_on_feet = false;                  // from an initial pose: align the feet (foot lock)
 
   // An output of the song's length, at its frame rate.
   Assembly(const storage::DatabaseIndex& db, TrackCache& cache, const SongAnalysis& analysis,
@@ -216,8 +217,14 @@ void Assembly::PlaceUnit(int i, const Unit& unit) {
   previous_last = last;
   if (i == 0) {
     if (initial) {
-      placement[0] = motion::AlignPoses(ToDouble(initial->joints.data()).data(),
-                                        ToDouble(index.SegmentFirstJoints(s)).data())
+      // With feet locked, where the pose stands: the first segment's feet onto the pose's, so
+      // the lock has the least to carry (the lead-in eases the body in); else Eq. 3's alignment.
+      static constexpr int kFeet[] = {motion::kLeftAnkle, motion::kLeftToes, motion::kRightAnkle,
+                                      motion::kRightToes};
+      const std::vector<double> pose = ToDouble(initial->joints.data());
+      const std::vector<double> first = ToDouble(index.SegmentFirstJoints(s));
+      placement[0] = (place_on_feet ? motion::AlignJoints(pose.data(), first.data(), kFeet, 4)
+                                    : motion::AlignPoses(pose.data(), first.data()))
                          .transform;
     }
   } else if (continues) {
@@ -383,6 +390,7 @@ AssembledDance AssembleDance(const storage::DatabaseIndex& index, TrackCache& tr
   Require(pool.size() > 0, ErrorKind::kInternal, "assembly: empty candidate pool");
   Assembly a(index, tracks, song, pool, path, initial);
   a.half_time_accent = settings.half_time_accent;
+  a.place_on_feet = settings.foot_lock.enabled;
   if (M == 0) {  // fewer than two beats
     a.DanceWholeSong(fallback);
     return std::move(a.out);

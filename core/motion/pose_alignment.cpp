@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace choreo::motion {
@@ -28,16 +29,18 @@ HorizontalTransform HorizontalTransform::Inverse() const {
   return {-theta, d.x(), d.z()};
 }
 
-PoseAlignment AlignPoses(const double* a, const double* b) {
-  constexpr double w = 1.0 / kJointCount;
+PoseAlignment AlignJoints(const double* a, const double* b, const int* joints, int count) {
+  const double w = 1.0 / count;
   double xa = 0, za = 0, xb = 0, zb = 0;
-  for (int j = 0; j < kJointCount; ++j) {
+  for (int k = 0; k < count; ++k) {
+    const int j = joints[k];
     xa += a[3 * j], za += a[3 * j + 2], xb += b[3 * j], zb += b[3 * j + 2];
   }
   xa *= w, za *= w, xb *= w, zb *= w;
   // The corrected Eq. 4, on centred coordinates (the same sums, better conditioned).
   double s1 = 0, s2 = 0;
-  for (int j = 0; j < kJointCount; ++j) {
+  for (int k = 0; k < count; ++k) {
+    const int j = joints[k];
     const double ax = a[3 * j] - xa, az = a[3 * j + 2] - za;
     const double bx = b[3 * j] - xb, bz = b[3 * j + 2] - zb;
     s1 += ax * bx + az * bz;
@@ -50,7 +53,8 @@ PoseAlignment AlignPoses(const double* a, const double* b) {
   t.x0 = xa - xb * c - zb * s;
   t.z0 = za + xb * s - zb * c;
   double squared = 0;
-  for (int j = 0; j < kJointCount; ++j) {
+  for (int k = 0; k < count; ++k) {
+    const int j = joints[k];
     const double x = b[3 * j], y = b[3 * j + 1], z = b[3 * j + 2];
     const double dx = a[3 * j] - (x * c + z * s + t.x0);
     const double dy = a[3 * j + 1] - y;
@@ -59,6 +63,15 @@ PoseAlignment AlignPoses(const double* a, const double* b) {
   }
   result.distance = std::sqrt(squared);
   return result;
+}
+
+PoseAlignment AlignPoses(const double* a, const double* b) {
+  static const std::array<int, kJointCount> all = [] {
+    std::array<int, kJointCount> j{};
+    for (int k = 0; k < kJointCount; ++k) j[std::size_t(k)] = k;
+    return j;
+  }();
+  return AlignJoints(a, b, all.data(), kJointCount);
 }
 
 double PoseDistance(const double* a, const double* b) {

@@ -35,6 +35,9 @@ struct PoseAlignment {
 // used as given: choreo measures D_pose on root-relative joints (JointPositions minus the root),
 // world positions give the same theta and distance up to the root heights' difference.
 PoseAlignment AlignPoses(const double* a, const double* b);
+// As AlignPoses over only the `count` joints listed in `joints` (the distance too): e.g. the feet,
+// to place a dance where a pose stands.
+PoseAlignment AlignJoints(const double* a, const double* b, const int* joints, int count);
 // AlignPoses(a, b).distance.
 double PoseDistance(const double* a, const double* b);
 

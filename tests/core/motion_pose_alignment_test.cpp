@@ -104,6 +104,44 @@ TEST(MotionPoseAlignment, DistanceIsInvariantToYawAndTranslationOfEitherPose) {
   }
 }
 
+TEST(MotionPoseAlignment, AlignJointsOverEveryJointIsAlignPoses) {
+  const Motion m = testing::RandomMotion(20, 9, 2.0);
+  std::array<int, kJointCount> all;
+  for (int j = 0; j < kJointCount; ++j) all[std::size_t(j)] = j;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Pose a = FkPose(m, trial), b = FkPose(m, 19 - trial);
+    const PoseAlignment whole = AlignPoses(a.data(), b.data());
+    const PoseAlignment listed = AlignJoints(a.data(), b.data(), all.data(), kJointCount);
+    // Bit for bit: the paper's method places its segments with AlignPoses.
+    EXPECT_EQ(listed.transform.theta, whole.transform.theta);
+    EXPECT_EQ(listed.transform.x0, whole.transform.x0);
+    EXPECT_EQ(listed.transform.z0, whole.transform.z0);
+    EXPECT_EQ(listed.distance, whole.distance);
+  }
+}
+
+TEST(MotionPoseAlignment, AlignJointsFitsOnlyTheListedJoints) {
+  // a's feet are b's moved by a known transform; the rest of a's body is another pose.
+  const Motion m = testing::RandomMotion(30, 17, 2.5);
+  const int feet[] = {kLeftAnkle, kLeftToes, kRightAnkle, kRightToes};
+  util::Random rng(5);
+  for (int trial = 0; trial < 15; ++trial) {
+    const Pose b = FkPose(m, trial);
+    const HorizontalTransform applied{rng.Uniform(-M_PI, M_PI), rng.Uniform(-3, 3),
+                                      rng.Uniform(-3, 3)};
+    Pose a = Transformed(FkPose(m, 29 - trial), applied);
+    const Pose b_moved = Transformed(b, applied);
+    for (const int j : feet)
+      for (int k = 0; k < 3; ++k) a[3 * j + k] = b_moved[3 * j + k];
+    const PoseAlignment found = AlignJoints(a.data(), b.data(), feet, 4);
+    EXPECT_NEAR(Wrap(found.transform.theta - applied.theta), 0.0, 1e-9);
+    EXPECT_NEAR(found.transform.x0, applied.x0, 1e-9);
+    EXPECT_NEAR(found.transform.z0, applied.z0, 1e-9);
+    EXPECT_NEAR(found.distance, 0.0, 1e-9);  // the other joints do not count
+    EXPECT_GT(AlignPoses(a.data(), b.data()).distance, 0.05);
+  }
+}
+
 TEST(MotionPoseAlignment, TransformAlgebra) {
   const HorizontalTransform t1{0.7, 1.5, -2.0}, t2{-2.1, 0.3, 0.9};
   const Eigen::Vector3d p(0.4, 1.1, -0.6);

@@ -249,6 +249,73 @@ TEST(Generator, InitialPoseStartsTheDance) {
   EXPECT_EQ(again.joints, pose.joints);
 }
 
+// Mean horizontal distance between the feet (ankles and toes) of two poses of 24 x 3 values.
+double FeetApart(const double* a, const double* b) {
+  double sum = 0.0;
+  for (const int j :
+       {motion::kLeftAnkle, motion::kLeftToes, motion::kRightAnkle, motion::kRightToes})
+    sum += std::hypot(a[3 * j] - b[3 * j], a[3 * j + 2] - b[3 * j + 2]);
+  return sum / 4.0;
+}
+
+// World joints (24 x 3) of frame f of a motion.
+std::vector<double> JointsAt(const motion::Motion& m, int f) {
+  std::vector<double> joints(3 * motion::kJointCount);
+  motion::ForwardKinematicsPose(
+      m.root_positions[f], &m.local_rotations[std::size_t(f) * motion::kJointCount], joints.data());
+  return joints;
+}
+
+// `joints` moved by t.
+std::vector<double> Placed(const motion::HorizontalTransform& t, std::vector<double> joints) {
+  for (std::size_t j = 0; j < joints.size(); j += 3) {
+    const Eigen::Vector3d q = t.Apply(Eigen::Vector3d(joints[j], joints[j + 1], joints[j + 2]));
+    for (int k = 0; k < 3; ++k) joints[j + k] = q[k];
+  }
+  return joints;
+}
+
+TEST(Generator, FromAnInitialPoseTheFirstSegmentStandsWhereThePoseStands) {
+  // With feet locked (the default) the first segment is placed by its feet, not by its whole
+  // body, so the foot lock has nothing to carry once the lead-in is over. The initial poses twist
+  // the torso 70 degrees over the hips: aligning whole bodies would turn the segment's feet away
+  // from the pose's. Where the first interval ends, the dance's feet are the segment's own as the
+  // feet-only placement put them.
+  const Generator& generator = SharedGenerator();
+  static constexpr int kFeet[] = {motion::kLeftAnkle, motion::kLeftToes, motion::kRightAnkle,
+                                  motion::kRightToes};
+  double to_feet_placed = 0.0, to_body_placed = 0.0, feet_apart = 0.0, body_apart = 0.0;
+  constexpr int kSeeds = 6;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    InitialPose pose = generator.LoadInitialPose("random", seed);
+    pose.rotations[motion::kBelly] =
+        Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitY()) * pose.rotations[motion::kBelly];
+    std::vector<double> start(3 * motion::kJointCount);
+    motion::ForwardKinematicsPose(pose.root, pose.rotations.data(), start.data());
+    pose.joints.assign(start.begin(), start.end());
+    const Generation g =
+        generator.GenerateForFile(SharedDatabase().held_out[1], GenerateSettings{}, &pose);
+    const PlacedSegment& first_interval = g.dance.segments.front();
+    const float* f = generator.index().SegmentFirstJoints(first_interval.segment);
+    const std::vector<double> first(f, f + 3 * motion::kJointCount);
+    const motion::PoseAlignment feet = motion::AlignJoints(start.data(), first.data(), kFeet, 4);
+    const motion::PoseAlignment body = motion::AlignPoses(start.data(), first.data());
+    feet_apart += FeetApart(Placed(feet.transform, first).data(), start.data()) / kSeeds;
+    body_apart += FeetApart(Placed(body.transform, first).data(), start.data()) / kSeeds;
+    const std::vector<double> source = JointsAt(*generator.tracks().Motion(first_interval.track),
+                                                first_interval.source_last_frame);
+    const std::vector<double> out = JointsAt(g.dance.motion, first_interval.end_frame);
+    to_feet_placed += FeetApart(out.data(), Placed(feet.transform, source).data()) / kSeeds;
+    to_body_placed += FeetApart(out.data(), Placed(body.transform, source).data()) / kSeeds;
+  }
+  RecordProperty("pose_feet_to_segment_feet_placed_by_feet_m", std::to_string(feet_apart));
+  RecordProperty("pose_feet_to_segment_feet_placed_by_body_m", std::to_string(body_apart));
+  RecordProperty("dance_feet_to_feet_placed_m", std::to_string(to_feet_placed));
+  RecordProperty("dance_feet_to_body_placed_m", std::to_string(to_body_placed));
+  ASSERT_GT(body_apart, 2.0 * feet_apart);  // the twist separates the two placements
+  EXPECT_LT(to_feet_placed, 0.25 * to_body_placed);
+}
+
 TEST(Generator, SongsWithoutBeatsGetADanceOfTheirLength) {
   const Generator& generator = SharedGenerator();
   for (const bool silent : {true, false}) {

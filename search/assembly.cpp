@@ -134,6 +134,19 @@ std::vector<double> HalfTimeWarp(int first, int source_length, int middle, int l
   return times;
 }
 
+// Where the first segment (its first pose's world joints) starts from an initial pose. By its
+// feet (ankles and toes), with the feet locked: the lock holds them where the pose stands through
+// the lead-in, so the segment's stance should be there too. Else Eq. 3 over the whole body.
+HorizontalTransform PlaceOnPose(const InitialPose& pose, const float* first_joints, bool by_feet) {
+  static constexpr int kFeet[] = {motion::kLeftAnkle, motion::kLeftToes, motion::kRightAnkle,
+                                  motion::kRightToes};
+  const std::vector<double> start = ToDouble(pose.joints.data());
+  const std::vector<double> first = ToDouble(first_joints);
+  return (by_feet ? motion::AlignJoints(start.data(), first.data(), kFeet, 4)
+                  : motion::AlignPoses(start.data(), first.data()))
+      .transform;
+}
+
 // The state Synthesize carries from step to step, and the steps.
 struct Assembly {
   const storage::DatabaseIndex& index;
@@ -216,17 +229,7 @@ void Assembly::PlaceUnit(int i, const Unit& unit) {
   const bool continues = i > 0 && pool.predecessor[c] == previous_last && previous_last >= 0;
   previous_last = last;
   if (i == 0) {
-    if (initial) {
-      // With feet locked, where the pose stands: the first segment's feet onto the pose's, so
-      // the lock has the least to carry (the lead-in eases the body in); else Eq. 3's alignment.
-      static constexpr int kFeet[] = {motion::kLeftAnkle, motion::kLeftToes, motion::kRightAnkle,
-                                      motion::kRightToes};
-      const std::vector<double> pose = ToDouble(initial->joints.data());
-      const std::vector<double> first = ToDouble(index.SegmentFirstJoints(s));
-      placement[0] = (place_on_feet ? motion::AlignJoints(pose.data(), first.data(), kFeet, 4)
-                                    : motion::AlignPoses(pose.data(), first.data()))
-                         .transform;
-    }
+    if (initial) placement[0] = PlaceOnPose(*initial, index.SegmentFirstJoints(s), place_on_feet);
   } else if (continues) {
     placement[i] = placement[i - 1];
   } else {

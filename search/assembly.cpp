@@ -147,7 +147,7 @@ HorizontalTransform PlaceOnPose(const InitialPose& pose, const float* first_join
       .transform;
 }
 
-// The state Synthesize carries from step to step, and the steps.
+// The state AssembleDance carries from step to step, and the steps.
 struct Assembly {
   const storage::DatabaseIndex& index;
   TrackCache& tracks;
@@ -155,17 +155,23 @@ struct Assembly {
   const CandidatePool& pool;
   const std::vector<int>& path;
   const InitialPose* initial;
+  const AssemblySettings& settings;
   AssembledDance out;
   std::vector<HorizontalTransform> placement;  // per beat interval
   std::vector<int> junctions;                  // output frames
   int previous_last = -1;                      // the candidate the last placed unit ended with
-  double half_time_accent = 0.0;               // AssemblySettings::half_time_accent
-  bool place_on_feet = false;                  // from an initial pose: align the feet (foot lock)
 
   // An output of the song's length, at its frame rate.
   Assembly(const storage::DatabaseIndex& db, TrackCache& cache, const SongAnalysis& analysis,
-           const CandidatePool& candidates, const std::vector<int>& units, const InitialPose* pose)
-      : index(db), tracks(cache), song(analysis), pool(candidates), path(units), initial(pose) {
+           const CandidatePool& candidates, const std::vector<int>& units, const InitialPose* pose,
+           const AssemblySettings& assembly)
+      : index(db),
+        tracks(cache),
+        song(analysis),
+        pool(candidates),
+        path(units),
+        initial(pose),
+        settings(assembly) {
     out.motion.fps = song.fps;
     out.motion.Resize(song.frame_count);
   }
@@ -176,7 +182,9 @@ struct Assembly {
   void RecordUnit(int i, int span, int c, int last, int length, int source_length);
   void LeadIn(bool ease_in);
   void FillAfterLastBeat();
-  void Finish(const AssemblySettings& settings, bool ease_in);
+  void Finish(bool ease_in);
+  // A half-time unit (span 2) warped by HalfTimeWarp rather than uniformly.
+  bool AccentsHalfTime(int span) const { return span == 2 && settings.half_time_accent > 0.0; }
 };
 
 // Fewer than two beats: one dance at its own speed for the whole song.
@@ -186,11 +194,9 @@ void Assembly::DanceWholeSong(int fallback) {
   const storage::SegmentRecord& seg = index.segments[pool.segments[c]];
   const auto source = tracks.Motion(seg.track);
   HorizontalTransform t;
+  // Eq. 3 over the whole body: no seams, no leash, so no foot lock here (Finish does not run).
   if (initial) {
-    t = motion::AlignPoses(
-            ToDouble(initial->joints.data()).data(),
-            ToDouble(pool.first_joints.data() + std::size_t(c) * kJointCount * 3).data())
-            .transform;
+    t = PlaceOnPose(*initial, pool.first_joints.data() + std::size_t(c) * kJointCount * 3, false);
   }
   FillAtOwnSpeed(*source, seg.first_frame, t, &out.motion, 0, F - 1);
   out.fills.push_back(Fill(seg, 0, F - 1, seg.first_frame, *source));
@@ -229,7 +235,8 @@ void Assembly::PlaceUnit(int i, const Unit& unit) {
   const bool continues = i > 0 && pool.predecessor[c] == previous_last && previous_last >= 0;
   previous_last = last;
   if (i == 0) {
-    if (initial) placement[0] = PlaceOnPose(*initial, index.SegmentFirstJoints(s), place_on_feet);
+    if (initial)
+      placement[0] = PlaceOnPose(*initial, index.SegmentFirstJoints(s), settings.foot_lock.enabled);
   } else if (continues) {
     placement[i] = placement[i - 1];
   } else {
@@ -242,10 +249,10 @@ void Assembly::PlaceUnit(int i, const Unit& unit) {
   }
   if (span == 2) placement[i + 1] = placement[i];
   const motion::Motion warped =
-      span == 2 && half_time_accent > 0.0
+      AccentsHalfTime(span)
           ? motion::ResampleAt(*source,
                                HalfTimeWarp(seg.first_frame, source_length, beats[i + 1] - beats[i],
-                                            length, half_time_accent))
+                                            length, settings.half_time_accent))
           : motion::ResampleSegment(*source, seg.first_frame, source_length + 1, length + 1);
   for (int k = 0; k <= length; ++k) CopyFrame(warped, k, &out.motion, beats[i] + k);
   motion::ApplyTransform(placement[i], &out.motion, beats[i], beats[i + span] + 1);
@@ -272,7 +279,7 @@ void Assembly::RecordUnit(int i, int span, int c, int last, int length, int sour
     // The source frames this song interval plays (its share of a half-time source beat: up to
     // the source time on the middle song beat, which the accent puts at the source beat's middle).
     const auto source_at = [&](int frame) {
-      if (span == 2 && half_time_accent > 0.0 && frame == beats[i + 1])
+      if (AccentsHalfTime(span) && frame == beats[i + 1])
         return seg.first_frame + int(std::lround(0.5 * source_length));
       return seg.first_frame + int(std::lround((frame - beats[i]) / p.stretch));
     };
@@ -321,7 +328,7 @@ void Assembly::FillAfterLastBeat() {
 }
 
 // Seams, the ease-in from the initial pose, the floor's leash and the foot lock.
-void Assembly::Finish(const AssemblySettings& settings, bool ease_in) {
+void Assembly::Finish(bool ease_in) {
   const int F = song.frame_count;
   const std::vector<int>& beats = song.beats;
   // From an initial pose, the spline bridge meets the first segment at the first beat.
@@ -391,9 +398,7 @@ AssembledDance AssembleDance(const storage::DatabaseIndex& index, TrackCache& tr
   Require(static_cast<int>(path.size()) == M, ErrorKind::kInternal,
           "assembly: the path does not have one candidate per beat interval");
   Require(pool.size() > 0, ErrorKind::kInternal, "assembly: empty candidate pool");
-  Assembly a(index, tracks, song, pool, path, initial);
-  a.half_time_accent = settings.half_time_accent;
-  a.place_on_feet = settings.foot_lock.enabled;
+  Assembly a(index, tracks, song, pool, path, initial, settings);
   if (M == 0) {  // fewer than two beats
     a.DanceWholeSong(fallback);
     return std::move(a.out);
@@ -404,7 +409,7 @@ AssembledDance AssembleDance(const storage::DatabaseIndex& index, TrackCache& tr
   const bool ease_in = initial && settings.blend && settings.seam == SeamKind::kInertialize;
   if (song.beats.front() > 0) a.LeadIn(ease_in);
   if (song.beats.back() < song.frame_count - 1) a.FillAfterLastBeat();
-  a.Finish(settings, ease_in);
+  a.Finish(ease_in);
   return std::move(a.out);
 }
 

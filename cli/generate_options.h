@@ -27,13 +27,11 @@ struct GenerateSettingsOptions {
   search::RetrieverSettings Retriever() const;
 };
 
-// Adds the DB positional and --n-music, --lambda, --beam, --seed, --min-stretch,
-// --max-stretch, --no-blend, --retriever and the settings of docs/architecture.md, "Beyond the
-// paper"
+// Adds the DB positional and --n-music, --lambda, --beam, --seed, --min-stretch, --max-stretch,
+// --no-blend, --retriever and the settings of docs/architecture.md, "Beyond the paper"
 // (--tempo-weight, --fitting-candidates, --max-music, --stretch-weight, --no-beat-multiples,
 // --seam, --seam-half-life, --floor-radius, --floor-pull, --half-time-accent) to `command`; with
-// `paper_flag`, also
-// --paper (the paper's method, any other option given on top of it).
+// `paper_flag`, also --paper (the paper's method, any other option given on top of it).
 std::shared_ptr<GenerateSettingsOptions> AddGenerateSettings(CLI::App* command,
                                                              bool paper_flag = false);
 

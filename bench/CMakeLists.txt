@@ -8,7 +8,7 @@ foreach(source ${bench_sources})
   target_include_directories(bench_${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(bench_${name} PRIVATE choreo_options choreo_core choreo_storage
                                               choreo_preview choreo_indexer choreo_search choreo_synth
+                                              choreo_bench_quality
                                               benchmark::benchmark
                                               nlohmann_json::nlohmann_json)
-  target_compile_definitions(bench_${name} PRIVATE CHOREO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/quality/shared_folder.h"
 #include "core/audio/analysis.h"
 #include "core/parallel.h"
 #include "core/util/median.h"
@@ -46,11 +47,6 @@ double ThreadCpu() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-std::string SharedDir() {
-  if (const char* env = std::getenv("CHOREO_SHARED"); env && *env) return env;
-  return (fs::path(CHOREO_SOURCE_DIR).parent_path() / "shared").string();
 }
 
 struct Clip {
@@ -79,7 +75,8 @@ std::vector<Clip> Clips(const std::string& folder, double min_seconds) {
 // on Debian's reference BLAS, about 3x slower, and would overstate the speed-up). 0 if absent.
 double LibrosaSeconds(const std::string& clip_path) {
   static const nlohmann::json timings = [] {
-    const fs::path file = fs::path(SharedDir()) / "refs" / "librosa" / "timing_openblas.json";
+    const fs::path file =
+        fs::path(choreo::bench::SharedFolder()) / "refs" / "librosa" / "timing_openblas.json";
     std::ifstream in(file);
     if (!in) return nlohmann::json::object();
     return nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -267,7 +264,7 @@ int RunHour(bool keep) {
 
 int main(int argc, char** argv) {
   int runs = 7;
-  std::string folder = SharedDir() + "/data/music";
+  std::string folder = choreo::bench::SharedFolder() + "/data/music";
   bool hour = false;
   bool keep = false;
   for (int i = 1; i < argc; ++i) {

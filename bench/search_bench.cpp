@@ -35,6 +35,7 @@
 #include <tuple>
 #include <vector>
 
+#include "bench/quality/shared_folder.h"
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "core/util/median.h"
@@ -276,15 +277,10 @@ double ThreadCpu() {
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
-std::string SharedDir() {
-  if (const char* env = std::getenv("CHOREO_SHARED"); env && *env) return env;
-  return (fs::path(CHOREO_SOURCE_DIR).parent_path() / "shared").string();
-}
-
 // The real FLAC songs, each linked `copies` times into the work folder so the batch has 48+.
 std::vector<std::string> RealSongs(const Options& o) {
   std::vector<fs::path> flacs;
-  const fs::path music = fs::path(SharedDir()) / "data" / "music";
+  const fs::path music = fs::path(bench::SharedFolder()) / "data" / "music";
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(music, ec)) {
     if (e.path().extension() == ".flac") flacs.push_back(fs::absolute(e.path()));
@@ -496,7 +492,7 @@ void Throughput(const Options& o, const search::Generator& generator, json& out)
   const std::vector<std::string> songs = RealSongs(o);
   if (songs.empty()) {
     std::printf("\n== throughput: skipped, no FLAC songs in %s/data/music ==\n",
-                SharedDir().c_str());
+                bench::SharedFolder().c_str());
     return;
   }
   ThroughputBatch(o, generator, songs, out);

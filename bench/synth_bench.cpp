@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/quality/shared_folder.h"
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "synth/corpus_plan.h"
@@ -132,7 +133,7 @@ enum class Parsed { kRun, kHelp, kBad };
 
 // The options of the command line; kBad (after saying why) for an unknown or incomplete one.
 Parsed ParseOptions(int argc, char** argv, Options* o) {
-  o->realism.real_folder = synth::DefaultRealMotionFolder(CHOREO_SOURCE_DIR "/../shared");
+  o->realism.real_folder = synth::RealMotionFolder(bench::SharedFolder());
   o->plan.songs = 60;
   o->plan.dances_per_song = 23;
   o->plan.seconds = 0.0;  // 20 s, or the realism plan's 13 s for --realism and --joint-limits

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -333,7 +332,8 @@ RealismReport MeasureRealism(const RealismSettings& settings) {
 
 void PrintRealismReport(const RealismReport& report, std::FILE* out, bool brief) {
   std::fprintf(out,
-               "realism: issue 13's targets are judged on the style-matched tables (synthetic "
+               "realism: the targets (docs/synth.md, \"Realism\") are judged on the style-matched "
+               "tables (synthetic "
                "dances of the real folder's genre x situation mix)\n\n");
   if (report.groups.empty()) {
     std::fprintf(out,
@@ -351,15 +351,13 @@ void PrintRealismReport(const RealismReport& report, std::FILE* out, bool brief)
   PrintComparison(report.synthetic, report.real, out, brief);
 }
 
-std::string DefaultRealMotionFolder(const std::string& shared_root) {
-  const char* shared = std::getenv("CHOREO_SHARED");
-  return (shared != nullptr && *shared != '\0' ? std::string(shared) : shared_root) +
-         "/data/motions/aistpp";
+std::string RealMotionFolder(const std::string& shared) {
+  return shared + "/data/motions/aistpp";
 }
 
-void PrintRealismSection(bool quick, std::FILE* out) {
+void PrintRealismSection(const std::string& real_folder, bool quick, std::FILE* out) {
   RealismSettings settings;
-  settings.real_folder = DefaultRealMotionFolder();
+  settings.real_folder = real_folder;
   if (quick) settings.plan.songs = 20;
   std::fprintf(out, "\n");
   if (!fs::is_directory(settings.real_folder)) {

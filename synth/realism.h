@@ -6,10 +6,10 @@
 // speed distributions, floor travel, pelvis-height deviation, foot-contact share, PFC and the
 // kinetic and geometric feature means. Used by `bench_synth --realism` and `choreo bench`.
 //
-// The style-matched comparison (the one issue 13's targets are judged on): the real folder's
-// sequences are grouped by genre x situation (gBR_sBM, gJS_sFM, ... from their AIST++ names),
-// and the synthetic side draws dances of the same genre and situation from the plan, as many
-// per group as give it the real group's share of frames, so that a folder of break basics is
+// The style-matched comparison (the one the realism targets of docs/synth.md are judged on): the
+// real folder's sequences are grouped by genre x situation (gBR_sBM, gJS_sFM, ... from their AIST++
+// names), and the synthetic side draws dances of the same genre and situation from the plan, as
+// many per group as give it the real group's share of frames, so that a folder of break basics is
 // compared with synthetic break basics rather than with all ten styles.
 #pragma once
 
@@ -69,12 +69,11 @@ RealismReport MeasureRealism(const RealismSettings& settings);
 // same tables pooled; `brief` leaves out the 32 geometric features.
 void PrintRealismReport(const RealismReport& report, std::FILE* out, bool brief = false);
 
-// $CHOREO_SHARED/data/motions/aistpp if CHOREO_SHARED is set, else
-// `shared_root`/data/motions/aistpp.
-std::string DefaultRealMotionFolder(const std::string& shared_root = "../shared");
+// The real AIST++ motions of the shared data folder `shared`: shared/data/motions/aistpp.
+std::string RealMotionFolder(const std::string& shared);
 
-// `choreo bench`'s realism section: the brief report on the default folder (a 20-song plan when
-// `quick`), or one line saying why it is skipped when there are no real motions.
-void PrintRealismSection(bool quick, std::FILE* out);
+// `choreo bench`'s realism section: the brief report against `real_folder` (a 20-song plan when
+// `quick`), or one line saying why it is skipped when there are no real motions there.
+void PrintRealismSection(const std::string& real_folder, bool quick, std::FILE* out);
 
 }  // namespace choreo::synth

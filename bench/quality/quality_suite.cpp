@@ -13,6 +13,7 @@
 #include <set>
 
 #include "bench/quality/motion_measures.h"
+#include "bench/quality/shared_folder.h"
 #include "core/error.h"
 #include "core/metrics/evaluation.h"
 #include "core/motion/forward_kinematics.h"
@@ -445,10 +446,7 @@ void QualitySettings::Validate() const {
 }
 
 std::string DefaultSongsFolder() {
-  const char* env = std::getenv("CHOREO_SHARED");
-  const fs::path shared =
-      env && *env ? fs::path(env) : fs::path(CHOREO_SOURCE_DIR).parent_path() / "shared";
-  const fs::path music = shared / "data" / "music";
+  const fs::path music = fs::path(SharedFolder()) / "data" / "music";
   return IsDirectory(music) ? music.string() : std::string();
 }
 

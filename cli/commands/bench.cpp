@@ -15,6 +15,7 @@
 
 #include "bench/quality/quality_report.h"
 #include "bench/quality/quality_suite.h"
+#include "bench/quality/shared_folder.h"
 #include "cli/command.h"
 #include "cli/progress_bar.h"
 #include "cli/scale_bench.h"
@@ -203,7 +204,8 @@ void RunBench(const BenchOptions& o, int threads, ProgressSink& progress) {
   BenchRetrieval(o.quick, &report);
 
   PrintRows(report.rows);
-  synth::PrintRealismSection(o.quick, stdout);  // how the synthetic dances move against real ones
+  // How the synthetic dances move against real ones.
+  synth::PrintRealismSection(synth::RealMotionFolder(bench::SharedFolder()), o.quick, stdout);
   if (!o.json.empty()) {
     storage::WriteFileAtomically(o.json, report.j.dump(2) + "\n");
     std::printf("json: %s\n", o.json.c_str());

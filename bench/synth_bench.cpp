@@ -73,15 +73,21 @@ std::string MoveAt(const synth::Dance& dance, const synth::DanceSpec& spec, int 
 // human joint limit, and in how many joint-frames: the whole corpus, not only the tests' dances.
 void PrintJointLimits(const synth::CorpusPlanSettings& settings) {
   const synth::CorpusPlan plan = synth::PlanCorpus(settings);
+  const auto checked = [&](const synth::SongPlan& song) {
+    const std::string_view genre = synth::DanceStyles()[std::size_t(song.style)].genre;
+    return genre == "gBR" || genre == "gJS";
+  };
+  std::vector<synth::Song> songs(plan.songs.size());  // each checked song rendered once
+  tbb::parallel_for(std::size_t{0}, plan.songs.size(), [&](std::size_t i) {
+    if (checked(plan.songs[i])) songs[i] = synth::SynthesizeSong(plan.songs[i].spec);
+  });
   std::vector<std::size_t> counts(plan.dances.size(), 0), frames(plan.dances.size(), 0);
   std::vector<double> worst(plan.dances.size(), 0.0);
   std::vector<std::vector<std::string>> kinds(plan.dances.size());
   tbb::parallel_for(std::size_t{0}, plan.dances.size(), [&](std::size_t i) {
     const synth::DancePlan& d = plan.dances[i];
-    const synth::SongPlan& song_plan = plan.songs[std::size_t(d.song)];
-    const std::string_view genre = synth::DanceStyles()[std::size_t(song_plan.style)].genre;
-    if (genre != "gBR" && genre != "gJS") return;
-    const synth::Song song = synth::SynthesizeSong(song_plan.spec);
+    if (!checked(plan.songs[std::size_t(d.song)])) return;
+    const synth::Song& song = songs[std::size_t(d.song)];
     const synth::DanceSpec spec =
         synth::PlannedDanceSpec(plan, d, song.beat_times, song.beats_per_bar);
     const synth::Dance dance = synth::SynthesizeDance(spec);
@@ -102,9 +108,8 @@ void PrintJointLimits(const synth::CorpusPlanSettings& settings) {
     bad += counts[i] > 0, beyond = std::max(beyond, worst[i]);
   }
   std::printf(
-      "joint limits: %zu of %zu break and jazz dances leave one, %zu joint-frames in %zu frames, "
-      "up to "
-      "%.1f deg beyond\n",
+      "joint limits: %zu of %zu break and jazz dances leave one, %zu joint-frames in %zu "
+      "frames, up to %.1f deg beyond\n",
       bad, dances, joint_frames, all, beyond);
   std::map<std::string, std::size_t> by_kind;  // (sorted: the same order at any thread count)
   for (const auto& list : kinds)
@@ -117,8 +122,8 @@ constexpr const char* kUsage =
     "                   [--dir DIR]\n"
     "       bench_synth --realism [--real DIR] [--songs N] [--dances-per-song N] [--seconds S]\n"
     "                   [--seed K]\n"
-    "       bench_synth --joint-limits [--songs N] [--dances-per-song N] [--seconds S] [--seed "
-    "K]\n";
+    "       bench_synth --joint-limits [--songs N] [--dances-per-song N] [--seconds S]\n"
+    "                   [--seed K]\n";
 
 struct Options {
   enum class Mode { kThroughput, kRealism, kJointLimits } mode = Mode::kThroughput;

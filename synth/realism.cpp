@@ -70,24 +70,22 @@ std::vector<const Clip*> Select(const std::vector<Clip>& clips,
 }
 
 // The plan's dances `dances`, each to its song's true beats (every song rendered once).
-std::vector<Clip> SyntheticClips(const synth::CorpusPlan& plan,
-                                 const std::vector<std::size_t>& dances) {
+std::vector<Clip> SyntheticClips(const CorpusPlan& plan, const std::vector<std::size_t>& dances) {
   std::vector<int> songs;
   for (std::size_t d : dances) songs.push_back(plan.dances[d].song);
   std::sort(songs.begin(), songs.end());
   songs.erase(std::unique(songs.begin(), songs.end()), songs.end());
-  std::vector<synth::Song> rendered(songs.size());
+  std::vector<Song> rendered(songs.size());
   tbb::parallel_for(std::size_t{0}, songs.size(), [&](std::size_t i) {
-    rendered[i] = synth::SynthesizeSong(plan.songs[std::size_t(songs[i])].spec);
+    rendered[i] = SynthesizeSong(plan.songs[std::size_t(songs[i])].spec);
   });
   std::vector<Clip> clips(dances.size());
   tbb::parallel_for(std::size_t{0}, dances.size(), [&](std::size_t i) {
-    const synth::DancePlan& dance_plan = plan.dances[dances[i]];
+    const DancePlan& dance_plan = plan.dances[dances[i]];
     const auto at = std::lower_bound(songs.begin(), songs.end(), dance_plan.song);
-    const synth::Song& song = rendered[std::size_t(at - songs.begin())];
-    const synth::DanceSpec spec =
-        synth::PlannedDanceSpec(plan, dance_plan, song.beat_times, song.beats_per_bar);
-    const synth::Dance dance = synth::SynthesizeDance(spec);
+    const Song& song = rendered[std::size_t(at - songs.begin())];
+    const DanceSpec spec = PlannedDanceSpec(plan, dance_plan, song.beat_times, song.beats_per_bar);
+    const Dance dance = SynthesizeDance(spec);
     clips[i].joints = motion::ForwardKinematics(dance.motion);
     clips[i].fps = dance.motion.fps;
     clips[i].style = StyleLabel(dance_plan.name);
@@ -96,7 +94,7 @@ std::vector<Clip> SyntheticClips(const synth::CorpusPlan& plan,
 }
 
 // The pooled sample: song i's dance i mod dances-per-song, so sBM and sFM alternate.
-std::vector<std::size_t> PooledDances(const synth::CorpusPlan& plan) {
+std::vector<std::size_t> PooledDances(const CorpusPlan& plan) {
   const std::size_t per_song = std::size_t(plan.settings.dances_per_song);
   std::vector<std::size_t> dances;
   for (std::size_t i = 0; i < plan.songs.size(); ++i) dances.push_back(i * per_song + i % per_song);
@@ -135,7 +133,7 @@ std::map<std::string, double> RealFrames(const std::vector<Clip>& real) {
 // For each real genre x situation, as many of the plan's dances of that genre and situation as
 // give it its real share of `total` (synthetic dances are all as long), spread evenly over
 // the plan's songs and dancers.
-std::vector<std::size_t> MatchedDances(const synth::CorpusPlan& plan,
+std::vector<std::size_t> MatchedDances(const CorpusPlan& plan,
                                        const std::map<std::string, double>& real_frames,
                                        int total) {
   double all = 0.0;
@@ -308,7 +306,7 @@ RealismTargets JudgeRealism(const RealismSide& synthetic, const RealismSide& rea
 
 RealismReport MeasureRealism(const RealismSettings& settings) {
   RealismReport report;
-  const synth::CorpusPlan plan = synth::PlanCorpus(settings.plan);
+  const CorpusPlan plan = PlanCorpus(settings.plan);
   const std::vector<Clip> real = RealClips(settings.real_folder);
   const std::vector<Clip> pooled = SyntheticClips(plan, PooledDances(plan));
   const auto all = [](const Clip&) { return true; };

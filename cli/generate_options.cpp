@@ -117,7 +117,8 @@ std::shared_ptr<GenerateSettingsOptions> AddGenerateSettings(CLI::App* command, 
   AddSettingFlag(
       command, p, "--no-foot-lock",
       [](GenerateSettings& s) -> bool& { return s.assembly.foot_lock.enabled; }, false,
-      "Let seams and the floor leash move planted feet (no foot locking)");
+      "Let seams and the floor leash move planted feet (no foot locking), and place the first "
+      "segment on an initial pose by its whole body, not its feet");
   AddSetting(
       command, p, "--foot-lock-speed",
       [](GenerateSettings& s) -> double& { return s.assembly.foot_lock.max_speed; },

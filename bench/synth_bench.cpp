@@ -9,7 +9,7 @@
 //   bench_synth --realism [--real DIR] [--songs 60] [--dances-per-song 23] [--seconds 13]
 //               [--seed 7]    (DIR: default $CHOREO_SHARED or ../shared, data/motions/aistpp)
 //   bench_synth --joint-limits [--songs 60] [--dances-per-song 23] [--seconds 13] [--seed 7]
-//               (FindJointLimitViolations on every break and jazz dance of the plan)
+//               (FindJointLimitViolations on every dance of the plan)
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -69,24 +69,18 @@ std::string MoveAt(const synth::Dance& dance, const synth::DanceSpec& spec, int 
   return std::string(now) + " after " + std::string(before);
 }
 
-// How many of the plan's break and jazz dances (the genres with floorwork and get-ups) leave a
-// human joint limit, and in how many joint-frames: the whole corpus, not only the tests' dances.
+// How many of the plan's dances leave a human joint limit, and in how many joint-frames: the
+// whole corpus, not only the tests' dances.
 void PrintJointLimits(const synth::CorpusPlanSettings& settings) {
   const synth::CorpusPlan plan = synth::PlanCorpus(settings);
-  const auto checked = [&](const synth::SongPlan& song) {
-    const std::string_view genre = synth::DanceStyles()[std::size_t(song.style)].genre;
-    return genre == "gBR" || genre == "gJS";
-  };
-  std::vector<synth::Song> songs(plan.songs.size());  // each checked song rendered once
-  tbb::parallel_for(std::size_t{0}, plan.songs.size(), [&](std::size_t i) {
-    if (checked(plan.songs[i])) songs[i] = synth::SynthesizeSong(plan.songs[i].spec);
-  });
+  std::vector<synth::Song> songs(plan.songs.size());
+  tbb::parallel_for(std::size_t{0}, plan.songs.size(),
+                    [&](std::size_t i) { songs[i] = synth::SynthesizeSong(plan.songs[i].spec); });
   std::vector<std::size_t> counts(plan.dances.size(), 0), frames(plan.dances.size(), 0);
   std::vector<double> worst(plan.dances.size(), 0.0);
   std::vector<std::vector<std::string>> kinds(plan.dances.size());
   tbb::parallel_for(std::size_t{0}, plan.dances.size(), [&](std::size_t i) {
     const synth::DancePlan& d = plan.dances[i];
-    if (!checked(plan.songs[std::size_t(d.song)])) return;
     const synth::Song& song = songs[std::size_t(d.song)];
     const synth::DanceSpec spec =
         synth::PlannedDanceSpec(plan, d, song.beat_times, song.beats_per_bar);
@@ -103,12 +97,11 @@ void PrintJointLimits(const synth::CorpusPlanSettings& settings) {
   std::size_t dances = 0, bad = 0, joint_frames = 0, all = 0;
   double beyond = 0.0;
   for (std::size_t i = 0; i < counts.size(); ++i) {
-    if (frames[i] == 0) continue;
     ++dances, all += frames[i], joint_frames += counts[i];
     bad += counts[i] > 0, beyond = std::max(beyond, worst[i]);
   }
   std::printf(
-      "joint limits: %zu of %zu break and jazz dances leave one, %zu joint-frames in %zu "
+      "joint limits: %zu of %zu dances leave one, %zu joint-frames in %zu "
       "frames, up to %.1f deg beyond\n",
       bad, dances, joint_frames, all, beyond);
   std::map<std::string, std::size_t> by_kind;  // (sorted: the same order at any thread count)

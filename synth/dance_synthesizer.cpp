@@ -8,6 +8,7 @@
 #include "core/motion/forward_kinematics.h"
 #include "core/util/random.h"
 #include "synth/dance_moves.h"
+#include "synth/joint_limits.h"
 
 namespace choreo::synth {
 namespace {
@@ -28,6 +29,9 @@ constexpr double kSquatHeelRaise = 18.0 * kDegrees;
 constexpr double kWidestKneeTurn = 25.0 * kDegrees;  // from where the pelvis faces
 constexpr int kContactIterations = 4;  // of the leg's IK, to keep a planted foot's contact point
 constexpr double kSquatExtraKneeDeg = 20.0;
+// The legs keep a degree inside the hip's flexion and twist limits (synth/joint_limits.h).
+constexpr double kHipFlexionMaxDeg = HumanJointLimits{}.hip_flexion_deg - 1.0;
+constexpr double kHipTwistMaxDeg = HumanJointLimits{}.hip_twist_deg - 1.0;
 
 Eigen::Vector2d RotateHeading(const Eigen::Vector2d& v, double heading_rad) {
   const double c = std::cos(heading_rad), s = std::sin(heading_rad);
@@ -385,6 +389,34 @@ void LimitRootHeight(const FrameTargets& targets, const LegIkSettings& ik, Eigen
   }
 }
 
+// A kick or knee lift so high (the pelvis tilted back) that the hip would flex past its range
+// swings the free leg down about the hip's side axis by the excess; a knee turned so far from
+// where the pelvis faces that the hip would twist past its range turns back about the
+// hip-to-ankle line (which leaves the ankle where it is).
+void KeepHipInRange(const Eigen::Quaterniond& pelvis, bool planted, const LegIkSettings& ik,
+                    LegIkInput* in, LegIkResult* leg) {
+  const int hip_joint = in->side == Side::kLeft ? motion::kLeftHip : motion::kRightHip;
+  const Eigen::Vector3d hip = HipPosition(in->side, in->pelvis_position, pelvis);
+  const double flexion_excess = HipFlexionDeg(hip_joint, leg->hip) - kHipFlexionMaxDeg;
+  if (!planted && flexion_excess > 0.0) {
+    const Eigen::Quaterniond down(
+        Eigen::AngleAxisd(flexion_excess * kDegrees, pelvis * Eigen::Vector3d::UnitX()));
+    in->ankle_target = hip + down * (in->ankle_target - hip);
+    in->knee_direction = down * in->knee_direction;
+    in->foot_rotation = down * in->foot_rotation;
+    *leg = SolveLegIk(*in, ik);
+  }
+  for (int i = 0; i < 3; ++i) {  // the line is near the thigh, not on it: a step or two more
+    const double twist = HipTwistDeg(hip_joint, leg->hip);
+    const double twist_excess = std::abs(twist) - kHipTwistMaxDeg;
+    if (twist_excess <= 0.0) break;
+    const Eigen::Vector3d line = (in->ankle_target - hip).normalized();
+    in->knee_direction = Eigen::AngleAxisd(-std::copysign(twist_excess, twist) * kDegrees, line) *
+                         in->knee_direction;
+    *leg = SolveLegIk(*in, ik);
+  }
+}
+
 // The hip, knee and ankle rotations of leg `s` (into `r`) that put its ankle on its target.
 void SolveLeg(const FrameTargets& targets, int s, const Eigen::Vector3d& root,
               const LegIkSettings& ik, Eigen::Quaterniond* r) {
@@ -410,6 +442,7 @@ void SolveLeg(const FrameTargets& targets, int s, const Eigen::Vector3d& root,
           .normalized();
   in.foot_rotation = targets.foot_rotation[s];
   LegIkResult leg = SolveLegIk(in, ik);
+  KeepHipInRange(targets.pelvis, foot.planted, ik, &in, &leg);
   // An ankle that cannot turn as far as asked turns the foot about the ankle, which would
   // move the point it stands on: move the ankle instead, so that this point stays put.
   if (foot.planted) {

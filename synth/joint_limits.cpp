@@ -33,7 +33,21 @@ double TwistDeg(const Eigen::Quaterniond& q_in, const Eigen::Vector3d& axis) {
   return 2.0 * std::atan2(along, q.w()) * kToDegrees;
 }
 
+Eigen::Vector3d RestThigh(int hip) {
+  return motion::RestOffsets()[hip == motion::kLeftHip ? motion::kLeftKnee : motion::kRightKnee]
+      .normalized();
+}
+
 }  // namespace
+
+double HipFlexionDeg(int hip, const Eigen::Quaterniond& hip_rotation) {
+  const Eigen::Vector3d rest = RestThigh(hip), thigh = hip_rotation * rest;
+  return (std::atan2(thigh.z(), -thigh.y()) - std::atan2(rest.z(), -rest.y())) * kToDegrees;
+}
+
+double HipTwistDeg(int hip, const Eigen::Quaterniond& hip_rotation) {
+  return TwistDeg(hip_rotation, RestThigh(hip));
+}
 
 std::string Describe(const JointLimitViolation& v) {
   std::ostringstream s;
@@ -79,8 +93,7 @@ std::vector<JointLimitViolation> FindJointLimitViolations(const motion::Motion& 
       const Eigen::Quaterniond& hq = m.Rotation(f, hip);
       const Eigen::Vector3d rest_thigh = offsets[knee].normalized();
       const Eigen::Vector3d t = hq * rest_thigh;
-      const double hip_flexion = std::atan2(t.z(), -t.y()) * kToDegrees -
-                                 std::atan2(rest_thigh.z(), -rest_thigh.y()) * kToDegrees;
+      const double hip_flexion = HipFlexionDeg(hip, hq);
       if (hip_flexion > limits.hip_flexion_deg)
         report(f, hip, "hip flexion", hip_flexion, limits.hip_flexion_deg);
       if (-hip_flexion > limits.hip_extension_deg)
@@ -92,7 +105,7 @@ std::vector<JointLimitViolation> FindJointLimitViolations(const motion::Motion& 
         report(f, hip, "hip abduction", abduction, limits.hip_abduction_deg);
       if (-abduction > limits.hip_adduction_deg)
         report(f, hip, "hip adduction", -abduction, limits.hip_adduction_deg);
-      const double twist = std::abs(TwistDeg(hq, rest_thigh));
+      const double twist = std::abs(HipTwistDeg(hip, hq));
       if (twist > limits.hip_twist_deg) report(f, hip, "hip twist", twist, limits.hip_twist_deg);
     }
     for (int side = 0; side < 2; ++side) {

@@ -45,4 +45,11 @@ std::vector<JointLimitViolation> FindJointLimitViolations(const motion::Motion& 
 
 std::string Describe(const JointLimitViolation& violation);
 
+// The hip's measures that FindJointLimitViolations checks, from the local rotation of hip joint
+// `hip` (kLeftHip or kRightHip), in degrees: flexion (+, the thigh forward and up from its rest
+// direction in the pelvis' sagittal plane; - is extension) and the twist about the thigh. The
+// synthesizer keeps its legs within the same limits with them.
+double HipFlexionDeg(int hip, const Eigen::Quaterniond& hip_rotation);
+double HipTwistDeg(int hip, const Eigen::Quaterniond& hip_rotation);
+
 }  // namespace choreo::synth

@@ -13,6 +13,7 @@
 #include "core/metrics/beat_align.h"
 #include "core/metrics/kinematic_beats.h"
 #include "core/motion/forward_kinematics.h"
+#include "synth/corpus_plan.h"
 #include "synth/dance_moves.h"
 #include "synth/joint_limits.h"
 #include "synth/leg_ik.h"
@@ -265,6 +266,30 @@ TEST(SynthDanceSynthesizer, JointAnglesStayWithinHumanLimits) {
           << violations.size() << " violations, the first: " << Describe(violations[0]);
     }
   }
+}
+
+// Dances of the AIST++-sized plan that left the hip's range before the legs were kept inside it
+// (bench_synth --joint-limits): a knee lift, a kick out of a turn, ballet's port de bras lifting
+// the free leg (flexion past 125 deg), and house jacking on a turned-out planted foot (twist).
+TEST(SynthDanceSynthesizer, HighLegsAndTurnedKneesStayWithinTheHipsRange) {
+  CorpusPlanSettings settings;
+  settings.songs = 60, settings.dances_per_song = 23, settings.seconds = 13, settings.seed = 7;
+  const CorpusPlan plan = PlanCorpus(settings);
+  const std::set<std::string> names = {"gMH_sFM_cAll_d12_mMH0_ch18", "gJS_sFM_cAll_d25_mJS1_ch10",
+                                       "gJB_sBM_cAll_d28_mJB3_ch07", "gHO_sBM_cAll_d17_mHO3_ch11"};
+  int checked = 0;
+  for (const DancePlan& planned : plan.dances) {
+    if (names.count(planned.name) == 0) continue;
+    SCOPED_TRACE(planned.name);
+    const Song song = SynthesizeSong(plan.songs[std::size_t(planned.song)].spec);
+    const Dance dance =
+        SynthesizeDance(PlannedDanceSpec(plan, planned, song.beat_times, song.beats_per_bar));
+    const auto violations = FindJointLimitViolations(dance.motion);
+    EXPECT_TRUE(violations.empty())
+        << violations.size() << " violations, the first: " << Describe(violations[0]);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
 }
 
 TEST(SynthDanceSynthesizer, DeterministicForASeed) {

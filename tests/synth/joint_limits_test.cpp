@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "core/motion/skeleton.h"
+
 namespace choreo::synth {
 namespace {
 
@@ -39,6 +41,18 @@ TEST(SynthJointLimits, RestAndOrdinaryPosesPass) {
   m.Rotation(0, kNeck) = Rot(30, Eigen::Vector3d::UnitY());
   const auto violations = FindJointLimitViolations(m);
   EXPECT_TRUE(violations.empty()) << Describe(violations[0]);
+}
+
+TEST(SynthJointLimits, HipMeasuresAreTheAnglesOfAKnownRotation) {
+  for (const int hip : {kLeftHip, kRightHip}) {
+    EXPECT_NEAR(HipFlexionDeg(hip, Eigen::Quaterniond::Identity()), 0.0, 1e-9);
+    EXPECT_NEAR(HipFlexionDeg(hip, Rot(-90, Eigen::Vector3d::UnitX())), 90.0, 1e-9);  // forward
+    EXPECT_NEAR(HipFlexionDeg(hip, Rot(20, Eigen::Vector3d::UnitX())), -20.0, 1e-9);  // back
+    const Eigen::Vector3d thigh = RestOffsets()[hip == kLeftHip ? kLeftKnee : kRightKnee];
+    EXPECT_NEAR(HipTwistDeg(hip, Rot(30, thigh)), 30.0, 1e-9);
+    EXPECT_NEAR(HipTwistDeg(hip, Rot(-45, thigh)), -45.0, 1e-9);
+    EXPECT_NEAR(HipFlexionDeg(hip, Rot(30, thigh)), 0.0, 1e-9);  // a twist does not flex
+  }
 }
 
 TEST(SynthJointLimits, CatchesImpossiblePoses) {

@@ -1,5 +1,6 @@
 #include "synth/joint_limits.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -45,6 +46,14 @@ double HipFlexionDeg(int hip, const Eigen::Quaterniond& hip_rotation) {
   return (std::atan2(thigh.z(), -thigh.y()) - std::atan2(rest.z(), -rest.y())) * kToDegrees;
 }
 
+double HipAbductionDeg(int hip, const Eigen::Quaterniond& hip_rotation) {
+  const Eigen::Vector3d rest = RestThigh(hip), thigh = hip_rotation * rest;
+  const double outward = hip == motion::kLeftHip ? 1.0 : -1.0;  // +x is the left side
+  return (std::asin(std::clamp(outward * thigh.x(), -1.0, 1.0)) -
+          std::asin(std::clamp(outward * rest.x(), -1.0, 1.0))) *
+         kToDegrees;
+}
+
 double HipTwistDeg(int hip, const Eigen::Quaterniond& hip_rotation) {
   return TwistDeg(hip_rotation, RestThigh(hip));
 }
@@ -62,9 +71,22 @@ std::vector<JointLimitViolation> FindJointLimitViolations(const motion::Motion& 
   using namespace motion;
   std::vector<JointLimitViolation> out;
   const JointPositions positions = ForwardKinematics(m);
-  const auto& offsets = RestOffsets();
-  auto report = [&](int frame, int joint, const char* measure, double value, double limit) {
+  auto report = [&](int frame, int joint, const std::string& measure, double value, double limit) {
     if (out.size() < max_reports) out.push_back({frame, joint, measure, value, limit});
+  };
+  // A hinge (knee, elbow) at `joint` between bones from `from` and to `to`: the angle between
+  // the bones, and whether its rotation turns about its hinge axis.
+  auto hinge = [&](int frame, int from, int joint, int to, const std::string& name, double max_deg,
+                   const Eigen::Vector3d& axis) {
+    const double flexion = AngleBetweenDeg(positions.At(frame, joint) - positions.At(frame, from),
+                                           positions.At(frame, to) - positions.At(frame, joint));
+    if (flexion > max_deg) report(frame, joint, name + " flexion", flexion, max_deg);
+    const Eigen::Quaterniond& q = m.Rotation(frame, joint);
+    if (AngleDeg(q) > 10.0) {
+      const double off = AxisDeviationDeg(q, axis);
+      if (off > limits.hinge_off_axis_deg)
+        report(frame, joint, name + " off its hinge", off, limits.hinge_off_axis_deg);
+    }
   };
   for (int f = 0; f < m.FrameCount() && out.size() < max_reports; ++f) {
     const Eigen::Quaterniond& root = m.Rotation(f, kRoot);
@@ -76,31 +98,16 @@ std::vector<JointLimitViolation> FindJointLimitViolations(const motion::Motion& 
       const int hip = side == 0 ? kLeftHip : kRightHip;
       const int knee = side == 0 ? kLeftKnee : kRightKnee;
       const int ankle = side == 0 ? kLeftAnkle : kRightAnkle;
-      const double outward = side == 0 ? 1.0 : -1.0;  // +x is the left side
-      // Knee: flexion between thigh and shin, about its hinge (+x), never backwards.
-      const Eigen::Vector3d thigh = positions.At(f, knee) - positions.At(f, hip);
-      const Eigen::Vector3d shin = positions.At(f, ankle) - positions.At(f, knee);
-      const double flexion = AngleBetweenDeg(thigh, shin);
-      if (flexion > limits.knee_max_deg)
-        report(f, knee, "knee flexion", flexion, limits.knee_max_deg);
-      const Eigen::Quaterniond& kq = m.Rotation(f, knee);
-      if (AngleDeg(kq) > 10.0) {
-        const double off = AxisDeviationDeg(kq, Eigen::Vector3d::UnitX());
-        if (off > limits.hinge_off_axis_deg)
-          report(f, knee, "knee off its hinge", off, limits.hinge_off_axis_deg);
-      }
+      // The knee flexes about its local +x.
+      hinge(f, hip, knee, ankle, "knee", limits.knee_max_deg, Eigen::Vector3d::UnitX());
       // Hip: the thigh's direction in the pelvis frame, and the twist about the thigh.
       const Eigen::Quaterniond& hq = m.Rotation(f, hip);
-      const Eigen::Vector3d rest_thigh = offsets[knee].normalized();
-      const Eigen::Vector3d t = hq * rest_thigh;
-      const double hip_flexion = HipFlexionDeg(hip, hq);
-      if (hip_flexion > limits.hip_flexion_deg)
-        report(f, hip, "hip flexion", hip_flexion, limits.hip_flexion_deg);
-      if (-hip_flexion > limits.hip_extension_deg)
-        report(f, hip, "hip extension", -hip_flexion, limits.hip_extension_deg);
-      const double abduction = (std::asin(std::clamp(outward * t.x(), -1.0, 1.0)) -
-                                std::asin(std::clamp(outward * rest_thigh.x(), -1.0, 1.0))) *
-                               kToDegrees;
+      const double flexion = HipFlexionDeg(hip, hq);
+      if (flexion > limits.hip_flexion_deg)
+        report(f, hip, "hip flexion", flexion, limits.hip_flexion_deg);
+      if (-flexion > limits.hip_extension_deg)
+        report(f, hip, "hip extension", -flexion, limits.hip_extension_deg);
+      const double abduction = HipAbductionDeg(hip, hq);
       if (abduction > limits.hip_abduction_deg)
         report(f, hip, "hip abduction", abduction, limits.hip_abduction_deg);
       if (-abduction > limits.hip_adduction_deg)
@@ -109,22 +116,10 @@ std::vector<JointLimitViolation> FindJointLimitViolations(const motion::Motion& 
       if (twist > limits.hip_twist_deg) report(f, hip, "hip twist", twist, limits.hip_twist_deg);
     }
     for (int side = 0; side < 2; ++side) {
-      const int shoulder = side == 0 ? kLeftShoulder : kRightShoulder;
-      const int elbow = side == 0 ? kLeftElbow : kRightElbow;
-      const int wrist = side == 0 ? kLeftWrist : kRightWrist;
-      const Eigen::Vector3d upper = positions.At(f, elbow) - positions.At(f, shoulder);
-      const Eigen::Vector3d fore = positions.At(f, wrist) - positions.At(f, elbow);
-      const double flexion = AngleBetweenDeg(upper, fore);
-      if (flexion > limits.elbow_max_deg)
-        report(f, elbow, "elbow flexion", flexion, limits.elbow_max_deg);
       // The left elbow flexes about its local -y, the right about +y (forearm forward, palm down).
-      const Eigen::Quaterniond& eq = m.Rotation(f, elbow);
-      if (AngleDeg(eq) > 10.0) {
-        const Eigen::Vector3d hinge(0.0, side == 0 ? -1.0 : 1.0, 0.0);
-        const double off = AxisDeviationDeg(eq, hinge);
-        if (off > limits.hinge_off_axis_deg)
-          report(f, elbow, "elbow off its hinge", off, limits.hinge_off_axis_deg);
-      }
+      hinge(f, side == 0 ? kLeftShoulder : kRightShoulder, side == 0 ? kLeftElbow : kRightElbow,
+            side == 0 ? kLeftWrist : kRightWrist, "elbow", limits.elbow_max_deg,
+            Eigen::Vector3d(0.0, side == 0 ? -1.0 : 1.0, 0.0));
     }
     for (int j = 0; j < kJointCount; ++j) {
       switch (j) {

@@ -47,9 +47,11 @@ std::string Describe(const JointLimitViolation& violation);
 
 // The hip's measures that FindJointLimitViolations checks, from the local rotation of hip joint
 // `hip` (kLeftHip or kRightHip), in degrees: flexion (+, the thigh forward and up from its rest
-// direction in the pelvis' sagittal plane; - is extension) and the twist about the thigh. The
-// synthesizer keeps its legs within the same limits with them.
+// direction in the pelvis' sagittal plane; - is extension), abduction (+, the thigh out to its
+// side; - is adduction) and the twist about the thigh. The synthesizer keeps its legs within the
+// same limits with them.
 double HipFlexionDeg(int hip, const Eigen::Quaterniond& hip_rotation);
+double HipAbductionDeg(int hip, const Eigen::Quaterniond& hip_rotation);
 double HipTwistDeg(int hip, const Eigen::Quaterniond& hip_rotation);
 
 }  // namespace choreo::synth

@@ -52,6 +52,10 @@ TEST(SynthJointLimits, HipMeasuresAreTheAnglesOfAKnownRotation) {
     EXPECT_NEAR(HipTwistDeg(hip, Rot(30, thigh)), 30.0, 1e-9);
     EXPECT_NEAR(HipTwistDeg(hip, Rot(-45, thigh)), -45.0, 1e-9);
     EXPECT_NEAR(HipFlexionDeg(hip, Rot(30, thigh)), 0.0, 1e-9);  // a twist does not flex
+    // Out to its own side (+x is the left): the rest thigh is a little off vertical, so near.
+    const double out = hip == kLeftHip ? 1.0 : -1.0;
+    EXPECT_NEAR(HipAbductionDeg(hip, Rot(out * 30, Eigen::Vector3d::UnitZ())), 30.0, 1.0);
+    EXPECT_NEAR(HipAbductionDeg(hip, Rot(-out * 20, Eigen::Vector3d::UnitZ())), -20.0, 1.0);
   }
 }
 

@@ -321,6 +321,23 @@ void AddNotes(const metrics::EvaluationReport& report, const DanceSet& set,
   }
 }
 
+// Dances' speeds over the database's: their mean joint speed, their hands' p99, and the speed
+// at which the database danced what they play (`source_speed`, m/s; 0 when no span has a source).
+struct SpeedRatios {
+  double speed = 0.0, hand_p99 = 0.0, source = 0.0;
+  double source_speed = 0.0;
+};
+
+SpeedRatios SpeedRatiosOf(const MotionSummary& motion, const std::vector<SourceSpan>& spans,
+                          const DatabaseMeasures& reference) {
+  SpeedRatios r;
+  r.speed = motion.mean_joint_speed / reference.motion.mean_joint_speed;
+  r.hand_p99 = motion.hand_p99_speed / reference.motion.hand_p99_speed;
+  r.source_speed = SourceSpeed(spans, reference.dances);
+  r.source = r.source_speed / reference.motion.mean_joint_speed;
+  return r;
+}
+
 // The piece whose dances fill most of the spans' output frames (nullptr if none does).
 const storage::MusicRecord* MostPlayedPiece(const std::vector<SourceSpan>& spans,
                                             const storage::DatabaseIndex& index) {
@@ -362,10 +379,9 @@ std::vector<SongFigures> PerSong(const DanceSet& set, const metrics::SetScores& 
     if (const storage::MusicRecord* piece = MostPlayedPiece(spans, index)) {
       f.music = piece->id, f.music_tempo_bpm = piece->tempo_bpm;
     }
-    const MotionSummary summary = SummarizeMotions(mine);
-    f.speed_ratio = summary.mean_joint_speed / reference.motion.mean_joint_speed;
-    f.hand_p99_ratio = summary.hand_p99_speed / reference.motion.hand_p99_speed;
-    f.source_speed_ratio = SourceSpeed(spans, reference.dances) / reference.motion.mean_joint_speed;
+    const SpeedRatios speeds = SpeedRatiosOf(SummarizeMotions(mine), spans, reference);
+    f.speed_ratio = speeds.speed, f.hand_p99_ratio = speeds.hand_p99;
+    f.source_speed_ratio = speeds.source;
     if (scored > 0) f.beat_align = beat_align / scored;
     if (kinds[0] > 0) {
       f.half_time_share = double(kinds[1]) / kinds[0];
@@ -407,15 +423,14 @@ QualityColumn ScoreSet(const DanceSet& set, const eval::EntrySource& db,
   std::vector<MotionMeasures> measures;
   for (const EvaluationMotion& m : set.motions) measures.push_back(MeasureMotion(m.joints, m.fps));
   const MotionSummary motion = SummarizeMotions(measures);
-  c.speed_ratio = motion.mean_joint_speed / reference.motion.mean_joint_speed;
-  c.hand_p99_ratio = motion.hand_p99_speed / reference.motion.hand_p99_speed;
   std::vector<SourceSpan> all_sources;
   for (const auto& spans : set.sources)
     all_sources.insert(all_sources.end(), spans.begin(), spans.end());
-  const double source_speed = SourceSpeed(all_sources, reference.dances);
-  if (source_speed > 0.0) {
-    c.source_speed_ratio = source_speed / reference.motion.mean_joint_speed;
-    c.speed_over_sources = motion.mean_joint_speed / source_speed;
+  const SpeedRatios speeds = SpeedRatiosOf(motion, all_sources, reference);
+  c.speed_ratio = speeds.speed, c.hand_p99_ratio = speeds.hand_p99;
+  if (speeds.source_speed > 0.0) {
+    c.source_speed_ratio = speeds.source;
+    c.speed_over_sources = motion.mean_joint_speed / speeds.source_speed;
   }
   c.pelvis_max_distance = motion.pelvis_max_distance;
   c.pelvis_median_distance = motion.pelvis_median_distance;

@@ -115,8 +115,9 @@ BatchSummary RunBatch(const Generator& generator, const std::vector<BatchJob>& j
         Generation g = generator.GenerateForFile(job.song, settings.generate);
         WriteGeneration(job.output, job.song, settings.generate, &g, generator, settings.compress);
         if (preview) {
-          settings.write_preview(PreviewPathFor(job.output), job, g);
-          RecordPreviewFile(ProvenancePath(job.output), PreviewPathFor(job.output));
+          const std::string html = PreviewPathFor(job.output);
+          settings.write_preview(html, job, g);
+          RecordPreviewFile(ProvenancePath(job.output), html);
         }
         out.status = SongOutcome::Status::kGenerated;
         out.frames = g.dance.motion.FrameCount();
